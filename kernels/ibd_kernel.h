@@ -1,0 +1,209 @@
+/*
+ * ibd_kernel.h -- the per-node arithmetic of the IBD diffusion operator, shared verbatim by the
+ * C++ CPU engine and the OpenCL kernels (STYLE.md item 1: one formula, one place).
+ *
+ * Written in the C99 subset that OpenCL C also accepts. The file has no include guard on
+ * purpose: C++ includes it once per precision inside a namespace with `ibd_real` defined
+ * (see src_fix_ibd/core/ibd/kernel.hpp); an OpenCL program includes it once with
+ * `-D ibd_real=float|double`.
+ *
+ * Discretisation (MATH.md section 2): cell-centred finite volumes on the computational cube
+ * [-1,1]^3 with n cells per direction, spacing h = 2/n. The conserved quantity is
+ * J rho c_p T; the flux through a face normal to xi_d is
+ *     F = h^2 * (Khat_dd dT/dxi_d + Khat_de dT/dxi_e + Khat_df dT/dxi_f)
+ * with Khat = J F^-1 K F^-T evaluated at the face centre. Face centres never coincide with the
+ * eight singular cube corners, so the metric is never evaluated there (MATH.md section 1).
+ * Every interior face flux is computed by one function with the same operands from both sides,
+ * so what leaves one cell enters its neighbour bit for bit and total heat changes only through
+ * the boundary.
+ *
+ * Units: the metric arrays describe the unit shape (largest semi-axis 1) with K = I; the caller
+ * passes flux_scale = k * L * h and area_scale = L^2 for a particle of size L and conductivity k.
+ * Face coefficients are multiplied by h^2/h = h, tangential gradients are "per index" (h dT/dxi).
+ *
+ * Layouts (all row-major, x slowest):
+ *   cell (i,j,k)                : (i*n + j)*n + k
+ *   kface[d][c][face]           : d = normal direction, c = 0,1,2 for Khat_dd, Khat_de, Khat_df
+ *                                 with e = (d+1)%3, f = (d+2)%3; face = (p_d*n + p_e)*n + p_f,
+ *                                 p_d in [0,n]; block size (n+1)*n*n
+ *   barea[d][side][p_e*n + p_f] : boundary face area of the unit shape (h^2 included)
+ *   bpatch[d][side][p_e*n + p_f]: patch id of each boundary face
+ *   patch[id][4]                : type, value, h_conv, t_inf (IBD_BC_* below, physical units)
+ */
+
+#ifndef IBD_FN
+#  ifdef __OPENCL_VERSION__
+#    define IBD_FN inline
+#  else
+#    define IBD_FN static inline
+#  endif
+#endif
+#ifndef IBD_GLOBAL
+#  ifdef __OPENCL_VERSION__
+#    define IBD_GLOBAL __global
+#  else
+#    define IBD_GLOBAL
+#  endif
+#endif
+
+#ifndef IBD_BC_TYPES_DEFINED
+#define IBD_BC_TYPES_DEFINED
+/* Boundary patch types, stored as the first of the four patch parameters. */
+#define IBD_BC_NEUMANN 0   /* value = heat flux into the body, W/m^2 (0 = adiabatic) */
+#define IBD_BC_DIRICHLET 1 /* value = surface temperature, K */
+#define IBD_BC_ROBIN 2     /* h_conv W/(m^2 K) to a fluid at t_inf, K */
+#define IBD_PATCH_STRIDE 4
+#endif
+
+/* Index of cell p = (p0,p1,p2). */
+IBD_FN int ibd_cell(int n, int p0, int p1, int p2) { return (p0 * n + p1) * n + p2; }
+
+/* Index of the face of direction d whose normal coordinate is pd, tangential pe, pf. */
+IBD_FN int ibd_face(int n, int pd, int pe, int pf) { return (pd * n + pe) * n + pf; }
+
+/* Offset of boundary face (d, side) with tangential coordinates pe, pf in barea/bpatch. */
+IBD_FN int ibd_bface(int n, int d, int side, int pe, int pf) {
+    return ((d * 2 + side) * n + pe) * n + pf;
+}
+
+/* Stride of the cell index along direction d. */
+IBD_FN int ibd_stride(int n, int d) { return d == 0 ? n * n : (d == 1 ? n : 1); }
+
+/* Interior face flux, heat gained by the low-side cell L from its high-side neighbour R, in
+ * units of flux_scale: Khat_dd (T_R - T_L) + Khat_de <dT_e> + Khat_df <dT_f>, where <dT_e> is
+ * the mean of the per-index tangential gradients of the two cells (MATH.md section 2). */
+IBD_FN ibd_real ibd_interior_flux(ibd_real kdd, ibd_real kde, ibd_real kdf,
+                                  ibd_real t_low, ibd_real t_high,
+                                  ibd_real ge_low, ibd_real ge_high,
+                                  ibd_real gf_low, ibd_real gf_high) {
+    return kdd * (t_high - t_low) +
+           (ibd_real)0.5 * (kde * (ge_low + ge_high) + kdf * (gf_low + gf_high));
+}
+
+/* Boundary face flux, heat gained by cell P (temperature tp), in watts. The normal gradient
+ * uses the half-cell distance to the face; tangential derivatives of the boundary data are
+ * left out (they vanish for data uniform on a patch). Robin: the convective resistance
+ * 1/(h A) in series with the half-cell conduction resistance 1/G. */
+IBD_FN ibd_real ibd_boundary_flux(int type, ibd_real value, ibd_real h_conv, ibd_real t_inf,
+                                  ibd_real kdd, ibd_real area, ibd_real tp,
+                                  ibd_real flux_scale, ibd_real area_scale) {
+    ibd_real g = (ibd_real)2 * flux_scale * kdd;
+    if (type == IBD_BC_DIRICHLET) return g * (value - tp);
+    if (type == IBD_BC_ROBIN) {
+        ibd_real ha = h_conv * area_scale * area;
+        return ha > (ibd_real)0 ? (t_inf - tp) * (g * ha / (g + ha)) : (ibd_real)0;
+    }
+    return value * area_scale * area;
+}
+
+/* Per-index gradient h dT/dxi_e at cell p. Next to the boundary the missing neighbour is the
+ * boundary face: a Dirichlet value half a cell away, otherwise the cell itself (one-sided). */
+IBD_FN ibd_real ibd_tangent_gradient(int n, int p0, int p1, int p2, int e,
+                                     IBD_GLOBAL const ibd_real* t,
+                                     IBD_GLOBAL const unsigned char* bpatch,
+                                     IBD_GLOBAL const ibd_real* patch) {
+    int p[3];
+    p[0] = p0; p[1] = p1; p[2] = p2;
+    int c = ibd_cell(n, p0, p1, p2);
+    int s = ibd_stride(n, e);
+    int pe = p[(e + 1) % 3], pf = p[(e + 2) % 3];
+    ibd_real lo, hi, dist = (ibd_real)0;
+    if (p[e] > 0) {
+        lo = t[c - s]; dist += (ibd_real)1;
+    } else {
+        IBD_GLOBAL const ibd_real* q = patch + IBD_PATCH_STRIDE * bpatch[ibd_bface(n, e, 0, pe, pf)];
+        if ((int)q[0] == IBD_BC_DIRICHLET) { lo = q[1]; dist += (ibd_real)0.5; } else { lo = t[c]; }
+    }
+    if (p[e] < n - 1) {
+        hi = t[c + s]; dist += (ibd_real)1;
+    } else {
+        IBD_GLOBAL const ibd_real* q = patch + IBD_PATCH_STRIDE * bpatch[ibd_bface(n, e, 1, pe, pf)];
+        if ((int)q[0] == IBD_BC_DIRICHLET) { hi = q[1]; dist += (ibd_real)0.5; } else { hi = t[c]; }
+    }
+    return (hi - lo) / dist;
+}
+
+/* The three per-index gradients of cell c, stored as g[d * cells + c] (pass 1 of a sweep). */
+IBD_FN void ibd_cell_gradients(int n, int p0, int p1, int p2,
+                               IBD_GLOBAL const ibd_real* t,
+                               IBD_GLOBAL const unsigned char* bpatch,
+                               IBD_GLOBAL const ibd_real* patch,
+                               IBD_GLOBAL ibd_real* g) {
+    int cells = n * n * n;
+    int c = ibd_cell(n, p0, p1, p2);
+    for (int d = 0; d < 3; ++d)
+        g[d * cells + c] = ibd_tangent_gradient(n, p0, p1, p2, d, t, bpatch, patch);
+}
+
+/* Heat gained by cell (low) through its face towards cell low + e_d, both cells inside, in
+ * units of flux_scale; g holds the gradients of pass 1. */
+IBD_FN ibd_real ibd_face_flux_between(int n, int d, int l0, int l1, int l2,
+                                      IBD_GLOBAL const ibd_real* t,
+                                      IBD_GLOBAL const ibd_real* g,
+                                      IBD_GLOBAL const ibd_real* kface) {
+    int e = (d + 1) % 3, f = (d + 2) % 3;
+    int lp[3];
+    lp[0] = l0; lp[1] = l1; lp[2] = l2;
+    int cells = n * n * n;
+    int block = (n + 1) * n * n;
+    int cl = ibd_cell(n, l0, l1, l2);
+    int ch = cl + ibd_stride(n, d);
+    int face = ibd_face(n, lp[d] + 1, lp[e], lp[f]);
+    return ibd_interior_flux(kface[(d * 3 + 0) * block + face], kface[(d * 3 + 1) * block + face],
+                             kface[(d * 3 + 2) * block + face], t[cl], t[ch],
+                             g[e * cells + cl], g[e * cells + ch],
+                             g[f * cells + cl], g[f * cells + ch]);
+}
+
+/* Heat gained by cell p through its boundary face (d, side), in watts. */
+IBD_FN ibd_real ibd_cell_boundary_flux(int n, int d, int side, int p0, int p1, int p2,
+                                       IBD_GLOBAL const ibd_real* t,
+                                       IBD_GLOBAL const ibd_real* kface,
+                                       IBD_GLOBAL const ibd_real* barea,
+                                       IBD_GLOBAL const unsigned char* bpatch,
+                                       IBD_GLOBAL const ibd_real* patch,
+                                       ibd_real flux_scale, ibd_real area_scale) {
+    int p[3];
+    p[0] = p0; p[1] = p1; p[2] = p2;
+    int e = (d + 1) % 3, f = (d + 2) % 3;
+    int block = (n + 1) * n * n;
+    int bf = ibd_bface(n, d, side, p[e], p[f]);
+    IBD_GLOBAL const ibd_real* q = patch + IBD_PATCH_STRIDE * bpatch[bf];
+    ibd_real kdd = kface[(d * 3 + 0) * block + ibd_face(n, side * n, p[e], p[f])];
+    return ibd_boundary_flux((int)q[0], q[1], q[2], q[3], kdd, barea[bf],
+                             t[ibd_cell(n, p0, p1, p2)], flux_scale, area_scale);
+}
+
+/* Net heat gained by cell p per unit time, in watts (sources excluded): the sum over its six
+ * faces (pass 2 of a sweep; g from ibd_cell_gradients). Dividing by rho c_p L^3 vol[p] gives
+ * dT/dt. */
+IBD_FN ibd_real ibd_cell_residual(int n, int p0, int p1, int p2,
+                                  IBD_GLOBAL const ibd_real* t,
+                                  IBD_GLOBAL const ibd_real* g,
+                                  IBD_GLOBAL const ibd_real* kface,
+                                  IBD_GLOBAL const ibd_real* barea,
+                                  IBD_GLOBAL const unsigned char* bpatch,
+                                  IBD_GLOBAL const ibd_real* patch,
+                                  ibd_real flux_scale, ibd_real area_scale) {
+    int p[3];
+    p[0] = p0; p[1] = p1; p[2] = p2;
+    ibd_real interior = (ibd_real)0, boundary = (ibd_real)0;
+    for (int d = 0; d < 3; ++d) {
+        if (p[d] < n - 1) {
+            interior += ibd_face_flux_between(n, d, p0, p1, p2, t, g, kface);
+        } else {
+            boundary += ibd_cell_boundary_flux(n, d, 1, p0, p1, p2, t, kface, barea, bpatch,
+                                               patch, flux_scale, area_scale);
+        }
+        if (p[d] > 0) {
+            int q[3];
+            q[0] = p0; q[1] = p1; q[2] = p2;
+            q[d] -= 1;
+            interior -= ibd_face_flux_between(n, d, q[0], q[1], q[2], t, g, kface);
+        } else {
+            boundary += ibd_cell_boundary_flux(n, d, 0, p0, p1, p2, t, kface, barea, bpatch,
+                                               patch, flux_scale, area_scale);
+        }
+    }
+    return flux_scale * interior + boundary;
+}

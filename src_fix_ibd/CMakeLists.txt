@@ -1,0 +1,52 @@
+# Core: numerics only, no LIGGGHTS, OpenCL or MPI.
+add_library(ibd_core STATIC
+  core/ibd/geometry.cpp
+  core/ibd/metric.cpp
+  core/ibd/boundary.cpp
+  core/ibd/operator.cpp
+  core/ibd/stepper.cpp
+  core/ibd/integrators.cpp
+  core/ibd/solver.cpp
+  core/ibd/reference.cpp
+  core/ibd/json.cpp
+)
+target_include_directories(ibd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core ${IBD_KERNEL_DIR})
+target_link_libraries(ibd_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen PRIVATE ibd_warnings)
+
+# I/O: VTK XML writer for internal fields.
+if(IBD_WITH_VTK)
+  find_package(VTK 9 COMPONENTS IOXML CommonDataModel CommonCore QUIET)
+  if(NOT VTK_FOUND)
+    message(WARNING "VTK 9 not found: building without the VTK writer")
+    set(IBD_WITH_VTK OFF PARENT_SCOPE)
+    set(IBD_WITH_VTK OFF)
+  endif()
+endif()
+add_library(ibd_io STATIC io/vtk_writer.cpp io/slice.cpp)
+target_include_directories(ibd_io PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ibd_io PUBLIC ibd_core PRIVATE ibd_warnings)
+if(IBD_WITH_VTK)
+  target_compile_definitions(ibd_io PUBLIC IBD_HAVE_VTK=1)
+  target_link_libraries(ibd_io PRIVATE VTK::IOXML VTK::CommonDataModel VTK::CommonCore)
+endif()
+
+add_executable(ibd-solo apps/ibd_solo.cpp apps/cli.cpp)
+target_include_directories(ibd-solo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ibd-solo PRIVATE ibd_core ibd_io ibd_warnings)
+
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/opencl/CMakeLists.txt AND IBD_WITH_OPENCL)
+  add_subdirectory(opencl)
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/apps/ibd_bench.cpp)
+  add_executable(ibd-bench apps/ibd_bench.cpp apps/cli.cpp)
+  target_include_directories(ibd-bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_link_libraries(ibd-bench PRIVATE ibd_core ibd_io ibd_warnings)
+  if(TARGET ibd_opencl)
+    target_link_libraries(ibd-bench PRIVATE ibd_opencl)
+  endif()
+endif()
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/liggghts/CMakeLists.txt AND IBD_WITH_LIGGGHTS)
+  add_subdirectory(liggghts)
+endif()
+
+install(TARGETS ibd-solo RUNTIME DESTINATION bin)

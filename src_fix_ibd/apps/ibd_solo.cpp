@@ -1,0 +1,187 @@
+// ibd-solo: one superquadric particle, no LIGGGHTS. See README "ibd-solo".
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <stdexcept>
+
+#include "apps/cli.hpp"
+#include "ibd/integrator.hpp"
+#include "ibd/json.hpp"
+#include "ibd/reference.hpp"
+#include "ibd/solver.hpp"
+#include "io/slice.hpp"
+#include "io/vtk_writer.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace {
+
+const char* kUsage =
+    "usage: ibd-solo --shape a,b,c,m --grid N --k K --rho RHO --cp CP --init T0 --t-end T\n"
+    "                [--dt DT] [--scheme NAME] [--precision double|float]\n"
+    "                [--bc PATCH:dirichlet:T | PATCH:neumann:FLUX | PATCH:robin:H:TINF ...]\n"
+    "                [--corner-width W] [--reference sphere] [--vtk FILE] [--slice FILE]\n"
+    "                [--threads N] [--json]\n"
+    "  PATCH: all +x -x +y -y +z -z corners rest; later --bc rules override earlier ones,\n"
+    "  'rest' takes only faces no earlier rule took; unassigned faces are adiabatic.\n"
+    "  --dt: output interval; each interval is sub-cycled within the scheme's stable step.\n"
+    "  --reference sphere: error against the series solution (a = b = c, m = 2, one 'all'\n"
+    "  rule, dirichlet or robin).\n";
+
+struct Reference {
+    bool enabled = false;
+    bool robin = false;
+    double t_surface = 0;  // Dirichlet value or fluid temperature
+    double biot = 0;
+};
+
+Reference reference_for(const ibd::cli::Args& args, const ibd::Shape& shape,
+                        const std::vector<std::pair<ibd::PatchSelector, ibd::PatchBc>>& rules,
+                        const ibd::Material& mat) {
+    Reference ref;
+    if (!args.has("--reference")) return ref;
+    if (args.text("--reference", "") != "sphere")
+        args.fail("--reference", "'" + args.text("--reference", "") + "' is not known (sphere)");
+    if (!(shape.a == shape.b && shape.b == shape.c && shape.m == 2.0))
+        args.fail("--reference", "sphere needs --shape R,R,R,2");
+    if (rules.size() != 1 || rules[0].first != ibd::PatchSelector::All ||
+        rules[0].second.type == IBD_BC_NEUMANN)
+        args.fail("--reference", "sphere needs exactly one --bc all:dirichlet:T or all:robin:H:TINF");
+    ref.enabled = true;
+    ref.robin = rules[0].second.type == IBD_BC_ROBIN;
+    ref.t_surface = ref.robin ? rules[0].second.t_inf : rules[0].second.value;
+    ref.biot = rules[0].second.h * shape.a / mat.k;
+    return ref;
+}
+
+double reference_value(const Reference& ref, double r, double t, double t0, double alpha, double radius) {
+    const double theta = ref.robin ? ibd::reference::sphere_robin(r, t, alpha, radius, ref.biot)
+                                   : ibd::reference::sphere_dirichlet(r, t, alpha, radius);
+    return ref.t_surface + (t0 - ref.t_surface) * theta;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    using namespace ibd;
+    const cli::Args args(argc, argv,
+                         {"--shape", "--grid", "--k", "--rho", "--cp", "--init", "--t-end", "--dt",
+                          "--scheme", "--bc", "--precision", "--reference", "--vtk", "--slice",
+                          "--corner-width", "--threads"},
+                         {"--json"}, kUsage);
+    for (const char* req : {"--shape", "--grid", "--init", "--t-end"})
+        if (!args.has(req)) args.fail(req, "is required");
+
+    const std::vector<double> sv = args.numbers("--shape", 4);
+    const Shape shape{sv[0], sv[1], sv[2], sv[3]};
+    if (const std::string bad = shape.validate(); !bad.empty()) args.fail("--shape", bad);
+    const int n = static_cast<int>(args.integer("--grid", 16, 4));
+    const Material mat{args.positive("--k", 1), args.positive("--rho", 1), args.positive("--cp", 1)};
+    const double t0 = args.number("--init", 0);
+    const double t_end = args.number("--t-end", 0);
+    if (t_end < 0) args.fail("--t-end", "must be >= 0");
+    const double dt_out = args.has("--dt") ? args.positive("--dt", 1) : t_end;
+    const std::string scheme = args.text("--scheme", "euler");
+    if (!find_scheme(scheme)) args.fail("--scheme", "'" + scheme + "' is not one of " + scheme_names());
+    Precision precision = Precision::Double;
+    if (!parse_precision(args.text("--precision", "double"), precision))
+        args.fail("--precision", "'" + args.text("--precision", "") + "' is not double|float");
+    const double corner_width = args.number("--corner-width", 0.25);
+    if (!(corner_width > 0 && corner_width <= 1)) args.fail("--corner-width", "must be in (0, 1]");
+#ifdef _OPENMP
+    if (args.has("--threads")) omp_set_num_threads(static_cast<int>(args.integer("--threads", 1, 1)));
+#endif
+
+    std::vector<std::pair<PatchSelector, PatchBc>> rules;
+    for (const std::string& spec : args.all("--bc")) {
+        PatchSelector p;
+        PatchBc bc;
+        std::string why;
+        if (!parse_bc(spec, p, bc, why)) args.fail("--bc", why);
+        rules.emplace_back(p, bc);
+    }
+    const Reference ref = reference_for(args, shape, rules, mat);
+
+    auto solver = make_solver(shape, n, mat, Boundary::from_rules(n, rules, corner_width), precision);
+    solver->set_parallel_inside(true);
+    solver->fill(t0);
+
+    const auto start = std::chrono::steady_clock::now();
+    double t = 0;
+    long steps = 0, sweeps = 0;
+    double dt_used = 0;
+    while (t < t_end) {
+        const double dt = std::min(dt_out, t_end - t);
+        const AdvanceResult r = solver->advance(dt, scheme);
+        steps += r.substeps;
+        sweeps += r.sweeps;
+        dt_used = r.dt_sub;
+        if (!r.ok) {
+            const Vec3 x = solver->cell_position(static_cast<std::size_t>(r.bad_cell));
+            std::fprintf(stderr,
+                         "ERROR: numerical instability: %s (body position %g %g %g) at step %ld, "
+                         "t = %g\n",
+                         r.message.c_str(), x[0], x[1], x[2], steps - r.substeps + r.bad_substep, t);
+            return 3;
+        }
+        t = (t_end - t - dt <= 1e-15 * t_end) && dt == t_end - t ? t_end : t + dt;
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+    const Stats st = solver->stats();
+    JsonObject out;
+    out.add("center_T", st.center_T).add("mean_T", st.mean_T).add("min_T", st.min_T)
+        .add("max_T", st.max_T).add("surface_T", st.surface_T).add("heat_rate_W", st.heat_rate_W)
+        .add("energy_J", st.energy_J).add("energy_rel_drift", solver->energy_rel_drift())
+        .add("steps", steps).add("sweeps", sweeps).add("dt", dt_used).add("dt_requested", dt_out)
+        .add("dt_stable", solver->stable_dt()).add("wall_s", wall).add("scheme", scheme)
+        .add("precision", precision == Precision::Double ? "double" : "float").add("grid", n)
+        .add("t_end", t_end).add("cells", static_cast<long>(solver->cells()))
+        .add("bytes_per_particle", static_cast<long>(solver->bytes()));
+
+    if (ref.enabled) {
+        const double alpha = mat.diffusivity(), radius = shape.a;
+        const std::vector<double>& vol = solver->metric().volume();
+        double max_err = 0, sq = 0, total = 0, ref_mean = 0;
+        for (std::size_t c = 0; c < solver->cells(); ++c) {
+            const Vec3 x = solver->cell_position(c);
+            const double r = std::sqrt(x[0] * x[0] + x[1] * x[1] + x[2] * x[2]);
+            const double exact = reference_value(ref, r, t_end, t0, alpha, radius);
+            const double e = solver->value(c) - exact;
+            max_err = std::max(max_err, std::fabs(e));
+            sq += vol[c] * e * e;
+            total += vol[c];
+            ref_mean += vol[c] * exact;
+        }
+        const double ref_centre = reference_value(ref, 0.0, t_end, t0, alpha, radius);
+        out.add("max_abs_err", max_err).add("l2_err", std::sqrt(sq / total))
+            .add("ref_center_T", ref_centre).add("ref_mean_T", ref_mean / total)
+            .add("center_err", st.center_T - ref_centre).add("mean_err", st.mean_T - ref_mean / total);
+    }
+    if (args.has("--vtk")) {
+        std::string why;
+        if (!io::write_fields(args.text("--vtk", ""), {{solver.get(), {}, 0}}, why)) {
+            std::fprintf(stderr, "ERROR: --vtk: %s\n", why.c_str());
+            return 1;
+        }
+    }
+    if (args.has("--slice")) {
+        std::ofstream f(args.text("--slice", ""));
+        if (!f) args.fail("--slice", "cannot open '" + args.text("--slice", "") + "' for writing");
+        f << io::central_slice_json(*solver, t_end) << "\n";
+    }
+    if (args.has("--json")) {
+        std::printf("%s\n", out.str().c_str());
+    } else {
+        std::printf("ibd-solo: grid %d, %s, %s, t = %g: %ld steps (dt %.4g, stable %.4g), %.3f s\n",
+                    n, scheme.c_str(), precision == Precision::Double ? "double" : "float", t_end,
+                    steps, dt_used, solver->stable_dt(), wall);
+        std::printf("  T centre %.10g  mean %.10g  min %.10g  max %.10g  energy drift %.3g\n",
+                    st.center_T, st.mean_T, st.min_T, st.max_T, solver->energy_rel_drift());
+        std::printf("  %s\n", out.str().c_str());
+    }
+    return 0;
+}

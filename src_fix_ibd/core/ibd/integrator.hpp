@@ -1,0 +1,52 @@
+// Time integrators behind one table (STYLE.md item 3): adding a scheme touches integrators.cpp.
+#pragma once
+#include <string>
+#include <vector>
+
+#include "ibd/operator.hpp"
+#include "ibd/solver.hpp"
+
+namespace ibd {
+
+// Everything a scheme needs to advance one particle's field in place.
+template <class Real> struct Stepper {
+    OperatorView<Real> op;
+    Real* t = nullptr;            // the field, advanced in place
+    std::size_t cells = 0;
+    const Real* inv_vol = nullptr;  // 1 / unit-shape cell volume
+    double inv_mass_scale = 0;      // 1 / (rho c_p L^3)
+    const std::vector<PointSource>* sources = nullptr;
+    Ledger* ledger = nullptr;
+    double dt_stable = 0;    // forward Euler limit 2 / Gershgorin rate, s
+    double dt_positive = 0;  // limit below which explicit updates are convex combinations, s
+    bool parallel = false;   // OpenMP inside one particle (ibd-solo); off inside the fix
+
+    // r = heat gained per cell, W, sources included.
+    void residual(const Real* field, Real* r) const;
+    // out = dT/dt.
+    void rate(const Real* field, Real* out) const;
+    // Heat entering through boundary and sources, W.
+    double heat_in_rate(const Real* field) const;
+    double source_rate() const;
+    // Thread-local scratch array number `slot` (cells long), reused across particles.
+    Real* scratch(int slot) const;
+    Real* gradient_scratch() const;  // 3 cells, used by residual()
+};
+
+template <class Real> using AdvanceFn = AdvanceResult (*)(Stepper<Real>&, double dt);
+
+struct SchemeEntry {
+    const char* name;
+    const char* summary;
+    AdvanceFn<double> run_double;
+    AdvanceFn<float> run_float;
+};
+
+const std::vector<SchemeEntry>& scheme_table();
+const SchemeEntry* find_scheme(const std::string& name);
+std::string scheme_names();  // "euler|..." for messages
+
+// Index of the first non-finite value, or -1.
+template <class Real> long first_non_finite(const Real* t, std::size_t cells);
+
+}  // namespace ibd

@@ -1,0 +1,36 @@
+// The shared kernel header (kernels/ibd_kernel.h) instantiated for both precisions.
+// ibd::kernel<double>::cell_residual(...) and ibd::kernel<float>::... call the very same
+// expressions the OpenCL kernels compile.
+#pragma once
+
+namespace ibd {
+namespace kernel_double {
+#define ibd_real double
+#include "ibd_kernel.h"
+#undef ibd_real
+}  // namespace kernel_double
+namespace kernel_float {
+#define ibd_real float
+#include "ibd_kernel.h"
+#undef ibd_real
+}  // namespace kernel_float
+
+template <class Real> struct Kernel;
+
+#define IBD_KERNEL_TABLE(NS)                                                   \
+    static constexpr auto cell_residual = &NS::ibd_cell_residual;              \
+    static constexpr auto cell_gradients = &NS::ibd_cell_gradients;            \
+    static constexpr auto cell_boundary_flux = &NS::ibd_cell_boundary_flux;    \
+    static constexpr auto boundary_flux = &NS::ibd_boundary_flux;              \
+    static constexpr auto tangent_gradient = &NS::ibd_tangent_gradient;
+
+template <> struct Kernel<double> { IBD_KERNEL_TABLE(kernel_double) };
+template <> struct Kernel<float> { IBD_KERNEL_TABLE(kernel_float) };
+#undef IBD_KERNEL_TABLE
+
+inline int cell_index(int n, int i, int j, int k) { return kernel_double::ibd_cell(n, i, j, k); }
+inline int bface_index(int n, int d, int side, int pe, int pf) {
+    return kernel_double::ibd_bface(n, d, side, pe, pf);
+}
+
+}  // namespace ibd

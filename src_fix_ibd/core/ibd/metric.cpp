@@ -1,0 +1,122 @@
+#include "ibd/metric.hpp"
+
+#include <cmath>
+#include <numeric>
+#include <stdexcept>
+
+#include "ibd/kernel.hpp"
+
+namespace ibd {
+
+Metric::Metric(const Shape& unit, int n, const Mat3& k_ratio)
+    : unit_(unit), n_(n), k_ratio_(k_ratio) {
+    if (n < 4) throw std::invalid_argument("grid " + std::to_string(n) + " must be >= 4");
+    const std::string bad = unit.validate();
+    if (!bad.empty()) throw std::invalid_argument(bad);
+    const double h = 2.0 / n;
+    const std::size_t block = static_cast<std::size_t>(n + 1) * n * n;
+    kface_d_.assign(9 * block, 0.0);
+    barea_d_.assign(6 * static_cast<std::size_t>(n) * n, 0.0);
+    vol_.assign(cells(), 0.0);
+    for (int d = 0; d < 3; ++d) {
+        const int e = (d + 1) % 3, f = (d + 2) % 3;
+        for (int pd = 0; pd <= n; ++pd)
+            for (int pe = 0; pe < n; ++pe)
+                for (int pf = 0; pf < n; ++pf) {
+                    Vec3 xi{};
+                    xi[d] = -1.0 + pd * h;  // face centre: never a cube corner
+                    xi[e] = -1.0 + (pe + 0.5) * h;
+                    xi[f] = -1.0 + (pf + 0.5) * h;
+                    const Mat3 F = jacobian(unit, xi);
+                    const Mat3 kh = transformed_conductivity(F, k_ratio);
+                    const std::size_t face = kernel_double::ibd_face(n, pd, pe, pf);
+                    kface_d_[(d * 3 + 0) * block + face] = kh[d][d];
+                    kface_d_[(d * 3 + 1) * block + face] = kh[d][e];
+                    kface_d_[(d * 3 + 2) * block + face] = kh[d][f];
+                    if (pd == 0 || pd == n) {
+                        // Nanson: dA = |J F^-T N| dA_xi, the norm of column d of cof(F).
+                        const Mat3 inv = inverse(F);
+                        const double jdet = det(F);
+                        double s = 0;
+                        for (int r = 0; r < 3; ++r) s += (jdet * inv[d][r]) * (jdet * inv[d][r]);
+                        barea_d_[kernel_double::ibd_bface(n, d, pd == n, pe, pf)] =
+                            std::sqrt(s) * h * h;
+                    }
+                }
+    }
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            for (int k = 0; k < n; ++k)
+                vol_[cell_index(n, i, j, k)] = det(jacobian(unit, cell_xi(i, j, k))) * h * h * h;
+    inv_vol_d_.resize(vol_.size());
+    for (std::size_t c = 0; c < vol_.size(); ++c) inv_vol_d_[c] = 1.0 / vol_[c];
+    inv_vol_f_.assign(inv_vol_d_.begin(), inv_vol_d_.end());
+    kface_f_.assign(kface_d_.begin(), kface_d_.end());
+    barea_f_.assign(barea_d_.begin(), barea_d_.end());
+}
+
+Vec3 Metric::cell_xi(int i, int j, int k) const {
+    const double h = this->h();
+    return {-1.0 + (i + 0.5) * h, -1.0 + (j + 0.5) * h, -1.0 + (k + 0.5) * h};
+}
+
+Vec3 Metric::cell_centre(std::size_t c) const {
+    const int n = n_;
+    const int i = static_cast<int>(c / (n * n)), j = static_cast<int>((c / n) % n),
+              k = static_cast<int>(c % n);
+    return map_to_body(unit_, cell_xi(i, j, k));
+}
+
+Vec3 Metric::boundary_face_centre(int d, int side, int pe, int pf) const {
+    const double h = this->h();
+    Vec3 xi{};
+    xi[d] = side ? 1.0 : -1.0;
+    xi[(d + 1) % 3] = -1.0 + (pe + 0.5) * h;
+    xi[(d + 2) % 3] = -1.0 + (pf + 0.5) * h;
+    return map_to_body(unit_, xi);
+}
+
+double Metric::total_volume() const { return std::accumulate(vol_.begin(), vol_.end(), 0.0); }
+
+double Metric::total_boundary_area() const {
+    return std::accumulate(barea_d_.begin(), barea_d_.end(), 0.0);
+}
+
+std::size_t Metric::bytes() const {
+    return (kface_d_.size() + barea_d_.size() + vol_.size() + inv_vol_d_.size()) * sizeof(double) +
+           (kface_f_.size() + barea_f_.size() + inv_vol_f_.size()) * sizeof(float);
+}
+
+ScaledShape normalise(const Shape& s) {
+    const double l = s.largest_semi_axis();
+    return {Shape{s.a / l, s.b / l, s.c / l, s.m}, l};
+}
+
+MetricCache& MetricCache::global() {
+    static MetricCache cache;
+    return cache;
+}
+
+std::shared_ptr<const Metric> MetricCache::get(const Shape& unit, int n, const Mat3& k_ratio) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& m : entries_) {
+        const Shape& u = m->unit_shape();
+        if (m->n() == n && u.a == unit.a && u.b == unit.b && u.c == unit.c && u.m == unit.m &&
+            m->k_ratio() == k_ratio)
+            return m;
+    }
+    entries_.push_back(std::make_shared<const Metric>(unit, n, k_ratio));
+    return entries_.back();
+}
+
+std::size_t MetricCache::size() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return entries_.size();
+}
+
+void MetricCache::clear() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    entries_.clear();
+}
+
+}  // namespace ibd

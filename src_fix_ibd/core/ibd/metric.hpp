@@ -1,0 +1,79 @@
+// Metric coefficients of one normalised shape on one grid, computed once and shared by every
+// particle of that shape (and of any size: a particle of size L scales them by L, see
+// kernels/ibd_kernel.h). MATH.md section 2.
+#pragma once
+#include <memory>
+#include <mutex>
+#include <vector>
+
+#include "ibd/geometry.hpp"
+
+namespace ibd {
+
+class Metric {
+public:
+    // `unit` must have largest semi-axis 1; `k_ratio` is K/k in the body frame (identity when
+    // isotropic). n >= 4 cells per direction.
+    Metric(const Shape& unit, int n, const Mat3& k_ratio = identity3());
+
+    int n() const { return n_; }
+    double h() const { return 2.0 / n_; }
+    const Shape& unit_shape() const { return unit_; }
+    const Mat3& k_ratio() const { return k_ratio_; }
+    std::size_t cells() const { return static_cast<std::size_t>(n_) * n_ * n_; }
+
+    // Face coefficients Khat (unit shape, K = k_ratio), layout of kernels/ibd_kernel.h.
+    template <class Real> const std::vector<Real>& kface() const;
+    // Boundary face areas of the unit shape, h^2 included.
+    template <class Real> const std::vector<Real>& barea() const;
+    // Cell volumes of the unit shape: J at the cell centre times h^3.
+    const std::vector<double>& volume() const { return vol_; }
+    // 1 / volume(), per precision (the explicit update multiplies by it).
+    template <class Real> const std::vector<Real>& inv_volume() const;
+    // Cell centre of cell c in the unit-shape body frame.
+    Vec3 cell_centre(std::size_t c) const;
+    // Centre of boundary face bf (index of kernels/ibd_kernel.h) in the unit-shape body frame.
+    Vec3 boundary_face_centre(int d, int side, int pe, int pf) const;
+    Vec3 cell_xi(int i, int j, int k) const;
+
+    double total_volume() const;         // unit shape
+    double total_boundary_area() const;  // unit shape
+    std::size_t bytes() const;
+
+private:
+    Shape unit_;
+    int n_;
+    Mat3 k_ratio_;
+    std::vector<double> kface_d_, barea_d_, vol_;
+    std::vector<double> inv_vol_d_;
+    std::vector<float> kface_f_, barea_f_, inv_vol_f_;
+};
+
+template <> inline const std::vector<double>& Metric::kface<double>() const { return kface_d_; }
+template <> inline const std::vector<float>& Metric::kface<float>() const { return kface_f_; }
+template <> inline const std::vector<double>& Metric::barea<double>() const { return barea_d_; }
+template <> inline const std::vector<double>& Metric::inv_volume<double>() const { return inv_vol_d_; }
+template <> inline const std::vector<float>& Metric::inv_volume<float>() const { return inv_vol_f_; }
+template <> inline const std::vector<float>& Metric::barea<float>() const { return barea_f_; }
+
+// A particle's shape normalised to largest semi-axis 1, plus its scale L.
+struct ScaledShape {
+    Shape unit;
+    double scale;
+};
+ScaledShape normalise(const Shape& s);
+
+// Thread-safe cache: one Metric per (normalised shape, grid, conductivity ratio).
+class MetricCache {
+public:
+    static MetricCache& global();
+    std::shared_ptr<const Metric> get(const Shape& unit, int n, const Mat3& k_ratio = identity3());
+    std::size_t size() const;
+    void clear();
+
+private:
+    mutable std::mutex mutex_;
+    std::vector<std::shared_ptr<const Metric>> entries_;
+};
+
+}  // namespace ibd

@@ -1,0 +1,213 @@
+#include "ibd/operator.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <mutex>
+#include <tuple>
+
+#include "ibd/kernel.hpp"
+
+namespace ibd {
+
+template <class Real>
+OperatorView<Real> make_view(const Metric& metric, const PatchMap& map, const Real* patch,
+                             double k, double scale) {
+    OperatorView<Real> v;
+    v.n = metric.n();
+    v.kface = metric.kface<Real>().data();
+    v.barea = metric.barea<Real>().data();
+    v.bpatch = map.ids().data();
+    v.patch = patch;
+    v.flux_scale = static_cast<Real>(k * scale * metric.h());
+    v.area_scale = static_cast<Real>(scale * scale);
+    return v;
+}
+
+template <class Real>
+void apply_residual(const OperatorView<Real>& op, const Real* t, Real* g, Real* r, bool parallel) {
+    const int n = op.n;
+#pragma omp parallel if (parallel)
+    {
+#pragma omp for schedule(static)
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j)
+                for (int k = 0; k < n; ++k)
+                    Kernel<Real>::cell_gradients(n, i, j, k, t, op.bpatch, op.patch, g);
+#pragma omp for schedule(static)
+        for (int i = 0; i < n; ++i)
+            for (int j = 0; j < n; ++j)
+                for (int k = 0; k < n; ++k)
+                    r[cell_index(n, i, j, k)] = Kernel<Real>::cell_residual(
+                        n, i, j, k, t, g, op.kface, op.barea, op.bpatch, op.patch, op.flux_scale,
+                        op.area_scale);
+    }
+}
+
+namespace {
+// Calls fn(d, side, i, j, k) for every boundary face, (i, j, k) the adjacent cell.
+template <class Fn> void for_each_boundary_face(int n, Fn&& fn) {
+    for (int d = 0; d < 3; ++d)
+        for (int side = 0; side < 2; ++side)
+            for (int pe = 0; pe < n; ++pe)
+                for (int pf = 0; pf < n; ++pf) {
+                    int p[3];
+                    p[d] = side ? n - 1 : 0;
+                    p[(d + 1) % 3] = pe;
+                    p[(d + 2) % 3] = pf;
+                    fn(d, side, pe, pf, p[0], p[1], p[2]);
+                }
+}
+}  // namespace
+
+template <class Real> double boundary_heat_rate(const OperatorView<Real>& op, const Real* t) {
+    double sum = 0;
+    for_each_boundary_face(op.n, [&](int d, int side, int, int, int i, int j, int k) {
+        sum += Kernel<Real>::cell_boundary_flux(op.n, d, side, i, j, k, t, op.kface, op.barea,
+                                                op.bpatch, op.patch, op.flux_scale,
+                                                op.area_scale);
+    });
+    return sum;
+}
+
+template <class Real>
+double surface_mean_temperature(const OperatorView<Real>& op, const Real* t) {
+    const int n = op.n;
+    const std::size_t block = static_cast<std::size_t>(n + 1) * n * n;
+    double weighted = 0, area = 0;
+    for_each_boundary_face(n, [&](int d, int side, int pe, int pf, int i, int j, int k) {
+        const int bf = bface_index(n, d, side, pe, pf);
+        const Real* q = op.patch + IBD_PATCH_STRIDE * op.bpatch[bf];
+        const double a = op.barea[bf];
+        const double tp = t[cell_index(n, i, j, k)];
+        double ts = tp;
+        if (static_cast<int>(q[0]) == IBD_BC_DIRICHLET) {
+            ts = q[1];
+        } else if (static_cast<int>(q[0]) == IBD_BC_ROBIN) {
+            // Flux continuity G (ts - tp) = hA (t_inf - ts).
+            const double kdd = op.kface[(d * 3) * block + kernel_double::ibd_face(n, side * n, pe, pf)];
+            const double g = 2.0 * op.flux_scale * kdd;
+            const double ha = q[2] * op.area_scale * a;
+            ts = (g * tp + ha * q[3]) / (g + ha);
+        }
+        weighted += a * ts;
+        area += a;
+    });
+    return weighted / area;
+}
+
+void SparseOperator::multiply(const double* x, double* y) const {
+    for (int r = 0; r < rows; ++r) {
+        double s = 0;
+        for (int p = row_ptr[r]; p < row_ptr[r + 1]; ++p) s += val[p] * x[col[p]];
+        y[r] = s;
+    }
+}
+
+SparseOperator assemble(const OperatorView<double>& op) {
+    // Coefficients are read off the kernel itself (one formula): with the boundary data set to
+    // zero the residual is linear, and the column of cell j is the residual of a unit field at j,
+    // which touches at most the 19 cells of j's stencil.
+    const int n = op.n;
+    const int cells = n * n * n;
+    SparseOperator out;
+    out.rows = cells;
+    int npatch = 0;
+    for (int f = 0; f < 6 * n * n; ++f) npatch = std::max(npatch, int(op.bpatch[f]) + 1);
+    std::vector<double> zero_patch(op.patch, op.patch + IBD_PATCH_STRIDE * npatch);
+    for (int p = 0; p < npatch; ++p) {
+        zero_patch[p * IBD_PATCH_STRIDE + 1] = 0;  // value
+        zero_patch[p * IBD_PATCH_STRIDE + 3] = 0;  // t_inf
+    }
+    OperatorView<double> lin = op;
+    lin.patch = zero_patch.data();
+
+    std::vector<double> unit(cells, 0.0), grad(3 * static_cast<std::size_t>(cells), 0.0);
+    std::vector<std::vector<std::pair<int, double>>> rows(cells);
+    auto neighbourhood = [n](int i, int j, int k, auto&& fn) {  // the 19-point stencil
+        for (int di = -1; di <= 1; ++di)
+            for (int dj = -1; dj <= 1; ++dj)
+                for (int dk = -1; dk <= 1; ++dk) {
+                    if (std::abs(di) + std::abs(dj) + std::abs(dk) == 3) continue;
+                    const int a = i + di, b = j + dj, c = k + dk;
+                    if (a < 0 || b < 0 || c < 0 || a >= n || b >= n || c >= n) continue;
+                    fn(a, b, c);
+                }
+    };
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            for (int k = 0; k < n; ++k) {
+                const int c = cell_index(n, i, j, k);
+                unit[c] = 1.0;
+                // Gradients are nonzero only next to c; the residual only next to those.
+                neighbourhood(i, j, k, [&](int a, int b, int cc) {
+                    kernel_double::ibd_cell_gradients(n, a, b, cc, unit.data(), lin.bpatch,
+                                                      lin.patch, grad.data());
+                });
+                neighbourhood(i, j, k, [&](int a, int b, int cc) {
+                    const double v = kernel_double::ibd_cell_residual(
+                        n, a, b, cc, unit.data(), grad.data(), lin.kface, lin.barea, lin.bpatch,
+                        lin.patch, lin.flux_scale, lin.area_scale);
+                    if (v != 0.0) rows[cell_index(n, a, b, cc)].push_back({c, v});
+                });
+                neighbourhood(i, j, k, [&](int a, int b, int cc) {
+                    for (int d = 0; d < 3; ++d) grad[d * cells + cell_index(n, a, b, cc)] = 0.0;
+                });
+                unit[c] = 0.0;
+            }
+    out.row_ptr.assign(1, 0);
+    for (auto& row : rows) {
+        std::sort(row.begin(), row.end());
+        for (const auto& [c, v] : row) {
+            out.col.push_back(c);
+            out.val.push_back(v);
+        }
+        out.row_ptr.push_back(static_cast<int>(out.col.size()));
+    }
+    out.affine.assign(cells, 0.0);
+    apply_residual(op, unit.data(), grad.data(), out.affine.data());  // unit is zero again
+    return out;
+}
+
+RateBounds rate_bounds_unit(const Metric& metric, const Boundary& boundary) {
+    using Key = std::tuple<const Metric*, const PatchMap*, std::vector<int>>;
+    static std::mutex mutex;
+    static std::map<Key, RateBounds> cache;
+    std::vector<int> types;
+    for (const PatchBc& v : boundary.values) types.push_back(v.type);
+    Key key{&metric, boundary.map.get(), types};
+    {
+        std::lock_guard<std::mutex> lock(mutex);
+        auto it = cache.find(key);
+        if (it != cache.end()) return it->second;
+    }
+    const std::vector<double> patch = boundary.packed_stiffest();
+    const OperatorView<double> op = make_view<double>(metric, *boundary.map, patch.data(), 1.0, 1.0);
+    const SparseOperator a = assemble(op);
+    const std::vector<double>& inv_vol = metric.inv_volume<double>();
+    RateBounds bounds;
+    for (int r = 0; r < a.rows; ++r) {
+        double sum = 0, diag = 0;
+        for (int p = a.row_ptr[r]; p < a.row_ptr[r + 1]; ++p) {
+            sum += std::fabs(a.val[p]);
+            if (a.col[p] == r) diag = std::fabs(a.val[p]);
+        }
+        bounds.gershgorin = std::max(bounds.gershgorin, sum * inv_vol[r]);
+        bounds.diagonal = std::max(bounds.diagonal, diag * inv_vol[r]);
+    }
+    std::lock_guard<std::mutex> lock(mutex);
+    cache[key] = bounds;
+    return bounds;
+}
+
+#define IBD_INSTANTIATE(Real)                                                                  \
+    template OperatorView<Real> make_view<Real>(const Metric&, const PatchMap&, const Real*,   \
+                                                double, double);                               \
+    template void apply_residual<Real>(const OperatorView<Real>&, const Real*, Real*, Real*, bool); \
+    template double boundary_heat_rate<Real>(const OperatorView<Real>&, const Real*);          \
+    template double surface_mean_temperature<Real>(const OperatorView<Real>&, const Real*);
+IBD_INSTANTIATE(double)
+IBD_INSTANTIATE(float)
+#undef IBD_INSTANTIATE
+
+}  // namespace ibd

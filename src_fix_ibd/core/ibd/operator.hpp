@@ -1,0 +1,63 @@
+// The discrete diffusion operator of one particle: residual (heat gain per cell, W), boundary
+// heat rate, an assembled sparse copy (for implicit schemes and the stability bound).
+#pragma once
+#include <cstddef>
+#include <memory>
+#include <vector>
+
+#include "ibd/boundary.hpp"
+#include "ibd/metric.hpp"
+
+namespace ibd {
+
+// What the kernel needs, as raw arrays (the same arguments the OpenCL kernels take).
+template <class Real> struct OperatorView {
+    int n = 0;
+    const Real* kface = nullptr;
+    const Real* barea = nullptr;
+    const unsigned char* bpatch = nullptr;
+    const Real* patch = nullptr;
+    Real flux_scale = 0;  // k L h
+    Real area_scale = 0;  // L^2
+};
+
+template <class Real>
+OperatorView<Real> make_view(const Metric& metric, const PatchMap& map, const Real* patch,
+                             double k, double scale);
+
+// r[c] = heat gained by cell c, W (sources excluded), for every cell; g is scratch of 3 cells.
+// OpenMP over x-slabs when `parallel`.
+template <class Real>
+void apply_residual(const OperatorView<Real>& op, const Real* t, Real* g, Real* r,
+                    bool parallel = false);
+
+// Net heat entering through the boundary, W.
+template <class Real> double boundary_heat_rate(const OperatorView<Real>& op, const Real* t);
+
+// Area-weighted mean surface temperature: Dirichlet faces at their value, Robin faces at the
+// series-resistance surface temperature, Neumann faces at the adjacent cell (first order).
+template <class Real> double surface_mean_temperature(const OperatorView<Real>& op, const Real* t);
+
+// r = A t + b in compressed rows, double precision.
+struct SparseOperator {
+    int rows = 0;
+    std::vector<int> row_ptr, col;
+    std::vector<double> val;
+    std::vector<double> affine;  // b
+    void multiply(const double* x, double* y) const;  // y = A x (without b)
+};
+SparseOperator assemble(const OperatorView<double>& op);
+
+// Rates of M^-1 A (M = rho c_p L^3 vol) for unit material and size (k = rho c_p = L = 1), with
+// every Robin face at its stiffest (h -> inf). For a particle multiply by k / (rho c_p L^2).
+// gershgorin = max_c sum_j |A_cj| / M_c bounds the spectral radius, so forward Euler is stable
+// below 2 / gershgorin; diagonal = max_c |A_cc| / M_c, and below 1 / diagonal every explicit
+// update is a convex combination where the stencil weights are positive. Cached per
+// (metric, patch map, patch types).
+struct RateBounds {
+    double gershgorin = 0;
+    double diagonal = 0;
+};
+RateBounds rate_bounds_unit(const Metric& metric, const Boundary& boundary);
+
+}  // namespace ibd

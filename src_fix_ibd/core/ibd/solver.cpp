@@ -1,0 +1,213 @@
+#include "ibd/solver.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "ibd/integrator.hpp"
+#include "ibd/kernel.hpp"
+#include "ibd/operator.hpp"
+
+namespace ibd {
+
+std::string Material::validate() const {
+    std::ostringstream msg;
+    if (!(k > 0) || !std::isfinite(k)) msg << "conductivity k = " << k << " must be > 0";
+    else if (!(rho > 0) || !std::isfinite(rho)) msg << "density rho = " << rho << " must be > 0";
+    else if (!(cp > 0) || !std::isfinite(cp)) msg << "heat capacity cp = " << cp << " must be > 0";
+    return msg.str();
+}
+
+bool parse_precision(const std::string& word, Precision& out) {
+    if (word == "double") out = Precision::Double;
+    else if (word == "float") out = Precision::Float;
+    else return false;
+    return true;
+}
+
+Vec3 ParticleSolver::cell_position(std::size_t cell) const {
+    Vec3 x = metric_->cell_centre(cell);
+    for (double& v : x) v *= scale_;
+    return x;
+}
+
+double ParticleSolver::stable_dt() const {
+    const RateBounds b = rate_bounds_unit(*metric_, boundary_);
+    return 2.0 / (b.gershgorin * material_.diffusivity() / (scale_ * scale_));
+}
+
+double ParticleSolver::energy_rel_drift() const {
+    const double stored = energy();
+    const double in = ledger_.boundary_J + ledger_.source_J;
+    const double ref = std::max({std::fabs(ledger_.initial_J), std::fabs(stored), std::fabs(in),
+                                 std::numeric_limits<double>::min()});
+    return (stored - ledger_.initial_J - in) / ref;
+}
+
+namespace {
+
+template <class Real> class ParticleSolverT final : public ParticleSolver {
+public:
+    ParticleSolverT(std::shared_ptr<const Metric> metric, double scale, const Material& material,
+                    const Boundary& boundary)
+        : ParticleSolver(std::move(metric), scale, material, boundary),
+          field_(metric_->cells(), Real(0)) {
+        set_boundary(boundary);
+    }
+
+    Precision precision() const override {
+        return sizeof(Real) == sizeof(double) ? Precision::Double : Precision::Float;
+    }
+
+    void set_boundary(const Boundary& b) override {
+        if (b.map->n() != metric_->n())
+            throw std::invalid_argument("boundary map grid does not match the metric grid");
+        boundary_ = b;
+        patch_ = b.packed<Real>();
+    }
+
+    void fill(double t0) override {
+        std::fill(field_.begin(), field_.end(), static_cast<Real>(t0));
+        restart_ledger();
+    }
+
+    void set_field(const std::function<double(const Vec3&)>& f) override {
+        for (std::size_t c = 0; c < field_.size(); ++c)
+            field_[c] = static_cast<Real>(f(cell_position(c)));
+        restart_ledger();
+    }
+
+    double value(std::size_t cell) const override { return field_[cell]; }
+
+    AdvanceResult advance(double dt, const std::string& scheme) override {
+        const SchemeEntry* entry = find_scheme(scheme);
+        if (!entry) throw std::invalid_argument("unknown scheme '" + scheme + "'");
+        Stepper<Real> s = stepper();
+        if constexpr (sizeof(Real) == sizeof(double)) return entry->run_double(s, dt);
+        else return entry->run_float(s, dt);
+    }
+
+    Stats stats() const override {
+        Stats st;
+        const std::vector<double>& vol = metric_->volume();
+        double weighted = 0, total = 0;
+        st.min_T = std::numeric_limits<double>::infinity();
+        st.max_T = -st.min_T;
+        for (std::size_t c = 0; c < field_.size(); ++c) {
+            const double v = field_[c];
+            weighted += vol[c] * v;
+            total += vol[c];
+            st.min_T = std::min(st.min_T, v);
+            st.max_T = std::max(st.max_T, v);
+        }
+        st.mean_T = weighted / total;
+        st.center_T = centre_value();
+        const OperatorView<Real> op = view();
+        st.surface_T = surface_mean_temperature(op, field_.data());
+        double src = 0;
+        for (const PointSource& p : sources_) src += p.watts;
+        st.heat_rate_W = boundary_heat_rate(op, field_.data()) + src;
+        st.energy_J = energy();
+        return st;
+    }
+
+    double energy() const override {
+        const std::vector<double>& vol = metric_->volume();
+        double sum = 0;
+        for (std::size_t c = 0; c < field_.size(); ++c) sum += vol[c] * field_[c];
+        return sum * mass_scale();
+    }
+
+    void pack(double* out) const override {
+        for (std::size_t c = 0; c < field_.size(); ++c) out[c] = field_[c];
+        out[field_.size() + 0] = ledger_.initial_J;
+        out[field_.size() + 1] = ledger_.boundary_J;
+        out[field_.size() + 2] = ledger_.source_J;
+    }
+
+    void unpack(const double* in) override {
+        for (std::size_t c = 0; c < field_.size(); ++c) field_[c] = static_cast<Real>(in[c]);
+        ledger_.initial_J = in[field_.size() + 0];
+        ledger_.boundary_J = in[field_.size() + 1];
+        ledger_.source_J = in[field_.size() + 2];
+    }
+
+    std::size_t bytes() const override {
+        return field_.size() * sizeof(Real) + patch_.size() * sizeof(Real) +
+               sources_.size() * sizeof(PointSource) + sizeof(*this);
+    }
+
+    Real* data() { return field_.data(); }
+
+private:
+    double mass_scale() const {
+        return material_.rho * material_.cp * scale_ * scale_ * scale_;
+    }
+
+    void restart_ledger() {
+        ledger_ = Ledger{};
+        ledger_.initial_J = energy();
+    }
+
+    OperatorView<Real> view() const {
+        return make_view<Real>(*metric_, *boundary_.map, patch_.data(), material_.k, scale_);
+    }
+
+    Stepper<Real> stepper() {
+        Stepper<Real> s;
+        s.op = view();
+        s.t = field_.data();
+        s.cells = field_.size();
+        s.inv_vol = metric_->inv_volume<Real>().data();
+        s.inv_mass_scale = 1.0 / mass_scale();
+        s.sources = &sources_;
+        s.ledger = &ledger_;
+        const RateBounds b = rate_bounds_unit(*metric_, boundary_);
+        const double to_physical = material_.diffusivity() / (scale_ * scale_);
+        s.dt_stable = 2.0 / (b.gershgorin * to_physical);
+        s.dt_positive = 1.0 / (b.diagonal * to_physical);
+        s.parallel = parallel_inside_;
+        return s;
+    }
+
+    // Temperature at xi = 0: the central cell (odd n) or the mean of the 8 central cells.
+    double centre_value() const {
+        const int n = metric_->n();
+        if (n % 2 == 1) return field_[cell_index(n, n / 2, n / 2, n / 2)];
+        double sum = 0;
+        for (int i = n / 2 - 1; i <= n / 2; ++i)
+            for (int j = n / 2 - 1; j <= n / 2; ++j)
+                for (int k = n / 2 - 1; k <= n / 2; ++k) sum += field_[cell_index(n, i, j, k)];
+        return sum / 8.0;
+    }
+
+    std::vector<Real> field_;
+    std::vector<Real> patch_;
+};
+
+}  // namespace
+
+std::unique_ptr<ParticleSolver> ParticleSolver::create(Precision precision,
+                                                       std::shared_ptr<const Metric> metric,
+                                                       double scale, const Material& material,
+                                                       const Boundary& boundary) {
+    const std::string bad = material.validate();
+    if (!bad.empty()) throw std::invalid_argument(bad);
+    if (!(scale > 0)) throw std::invalid_argument("particle scale must be > 0");
+    if (precision == Precision::Float)
+        return std::make_unique<ParticleSolverT<float>>(std::move(metric), scale, material, boundary);
+    return std::make_unique<ParticleSolverT<double>>(std::move(metric), scale, material, boundary);
+}
+
+std::unique_ptr<ParticleSolver> make_solver(const Shape& shape, int n, const Material& material,
+                                            const Boundary& boundary, Precision precision) {
+    const std::string bad = shape.validate();
+    if (!bad.empty()) throw std::invalid_argument(bad);
+    const ScaledShape s = normalise(shape);
+    return ParticleSolver::create(precision, MetricCache::global().get(s.unit, n), s.scale,
+                                  material, boundary);
+}
+
+}  // namespace ibd

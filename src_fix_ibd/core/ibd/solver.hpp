@@ -1,0 +1,122 @@
+// One particle's temperature field and its time stepping.
+#pragma once
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ibd/boundary.hpp"
+#include "ibd/metric.hpp"
+
+namespace ibd {
+
+struct Material {
+    double k = 1;    // W/(m K)
+    double rho = 1;  // kg/m^3
+    double cp = 1;   // J/(kg K)
+    double diffusivity() const { return k / (rho * cp); }
+    std::string validate() const;  // empty when valid
+};
+
+// A heat source (or sink, watts < 0) in one cell: the hook for contact heat.
+struct PointSource {
+    std::size_t cell = 0;
+    double watts = 0;
+};
+
+// Per-particle temperature statistics (the fix's per-atom columns, in this order).
+struct Stats {
+    double mean_T = 0, min_T = 0, max_T = 0, center_T = 0, surface_T = 0;
+    double heat_rate_W = 0;  // net heat entering (boundary + sources) at the current field
+    double energy_J = 0;     // sum rho c_p V T
+};
+
+// Heat bookkeeping since the field was set.
+struct Ledger {
+    double initial_J = 0;   // stored heat when the field was set
+    double boundary_J = 0;  // entered through the boundary
+    double source_J = 0;    // entered through point sources
+};
+
+struct AdvanceResult {
+    long substeps = 0;  // time steps taken
+    long sweeps = 0;    // operator applications
+    double dt_sub = 0;  // last sub-step
+    bool ok = true;     // false: non-finite value found
+    long bad_cell = -1;
+    long bad_substep = -1;
+    std::string message;
+};
+
+enum class Precision { Double, Float };
+bool parse_precision(const std::string& word, Precision& out);
+
+class ParticleSolver {
+public:
+    static std::unique_ptr<ParticleSolver> create(Precision precision,
+                                                  std::shared_ptr<const Metric> metric,
+                                                  double scale, const Material& material,
+                                                  const Boundary& boundary);
+    virtual ~ParticleSolver() = default;
+
+    virtual Precision precision() const = 0;
+    const Metric& metric() const { return *metric_; }
+    const std::shared_ptr<const Metric>& metric_ptr() const { return metric_; }
+    double scale() const { return scale_; }
+    const Material& material() const { return material_; }
+    const Boundary& boundary() const { return boundary_; }
+    std::size_t cells() const { return metric_->cells(); }
+
+    virtual void set_boundary(const Boundary& b) = 0;
+    void set_material(const Material& m) { material_ = m; }
+    void set_sources(std::vector<PointSource> s) { sources_ = std::move(s); }
+    const std::vector<PointSource>& sources() const { return sources_; }
+
+    // Set the field (and restart the ledger).
+    virtual void fill(double t0) = 0;
+    virtual void set_field(const std::function<double(const Vec3& body_x)>& f) = 0;
+    virtual double value(std::size_t cell) const = 0;
+    // Body-frame position of a cell centre for this particle's size.
+    Vec3 cell_position(std::size_t cell) const;
+
+    // Forward Euler stability limit 2 / (Gershgorin bound), seconds.
+    double stable_dt() const;
+    // Advance by dt with the named scheme (see integrator.hpp), sub-cycling as the scheme needs.
+    virtual AdvanceResult advance(double dt, const std::string& scheme = "euler") = 0;
+
+    // OpenMP over the cells of this one particle (ibd-solo); the fix parallelises over
+    // particles instead and leaves this off.
+    void set_parallel_inside(bool on) { parallel_inside_ = on; }
+
+    virtual Stats stats() const = 0;
+    virtual double energy() const = 0;
+    const Ledger& ledger() const { return ledger_; }
+    // (stored - initial - boundary - source) / scale, scale = max(|initial|, |stored|, heat in).
+    double energy_rel_drift() const;
+
+    // State for migration and restart: the field and the ledger, as doubles.
+    std::size_t state_size() const { return cells() + 3; }
+    virtual void pack(double* out) const = 0;
+    virtual void unpack(const double* in) = 0;
+    // Bytes this particle owns (field + its small tables), metric not included.
+    virtual std::size_t bytes() const = 0;
+
+protected:
+    ParticleSolver(std::shared_ptr<const Metric> metric, double scale, const Material& material,
+                   const Boundary& boundary)
+        : metric_(std::move(metric)), scale_(scale), material_(material), boundary_(boundary) {}
+    std::shared_ptr<const Metric> metric_;
+    double scale_;
+    Material material_;
+    Boundary boundary_;
+    std::vector<PointSource> sources_;
+    Ledger ledger_;
+    bool parallel_inside_ = false;
+};
+
+// Solver for a shape (any size): finds or builds the shared metric.
+std::unique_ptr<ParticleSolver> make_solver(const Shape& shape, int n, const Material& material,
+                                            const Boundary& boundary,
+                                            Precision precision = Precision::Double);
+
+}  // namespace ibd

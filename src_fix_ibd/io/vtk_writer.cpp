@@ -1,0 +1,106 @@
+#include "io/vtk_writer.hpp"
+
+#include <cmath>
+
+#ifdef IBD_HAVE_VTK
+#include <vtkCellData.h>
+#include <vtkDoubleArray.h>
+#include <vtkMultiBlockDataSet.h>
+#include <vtkNew.h>
+#include <vtkPoints.h>
+#include <vtkStructuredGrid.h>
+#include <vtkXMLMultiBlockDataWriter.h>
+#include <vtkXMLStructuredGridWriter.h>
+#endif
+
+namespace ibd::io {
+
+Vec3 rotate(const std::array<double, 4>& q, const Vec3& v) {
+    const double w = q[0], x = q[1], y = q[2], z = q[3];
+    const double r[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
+                            {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
+                            {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}};
+    return {r[0][0] * v[0] + r[0][1] * v[1] + r[0][2] * v[2],
+            r[1][0] * v[0] + r[1][1] * v[1] + r[1][2] * v[2],
+            r[2][0] * v[0] + r[2][1] * v[1] + r[2][2] * v[2]};
+}
+
+bool vtk_available() {
+#ifdef IBD_HAVE_VTK
+    return true;
+#else
+    return false;
+#endif
+}
+
+#ifdef IBD_HAVE_VTK
+namespace {
+vtkSmartPointer<vtkStructuredGrid> make_grid(const FieldBlock& b) {
+    const Metric& m = b.solver->metric();
+    const int n = m.n();
+    const double h = m.h();
+    auto grid = vtkSmartPointer<vtkStructuredGrid>::New();
+    grid->SetDimensions(n + 1, n + 1, n + 1);
+    vtkNew<vtkPoints> points;
+    points->SetNumberOfPoints(static_cast<vtkIdType>(n + 1) * (n + 1) * (n + 1));
+    // VTK orders points x fastest; our cells are x slowest, so i is the VTK z-like index.
+    vtkIdType id = 0;
+    for (int k = 0; k <= n; ++k)
+        for (int j = 0; j <= n; ++j)
+            for (int i = 0; i <= n; ++i) {
+                Vec3 x = map_to_body(m.unit_shape(), {-1 + i * h, -1 + j * h, -1 + k * h});
+                for (double& v : x) v *= b.solver->scale();
+                const Vec3 r = rotate(b.placement.quaternion, x);
+                points->SetPoint(id++, b.placement.position[0] + r[0],
+                                 b.placement.position[1] + r[1], b.placement.position[2] + r[2]);
+            }
+    grid->SetPoints(points);
+    vtkNew<vtkDoubleArray> temp;
+    temp->SetName("temperature");
+    temp->SetNumberOfTuples(static_cast<vtkIdType>(n) * n * n);
+    id = 0;
+    for (int k = 0; k < n; ++k)
+        for (int j = 0; j < n; ++j)
+            for (int i = 0; i < n; ++i)
+                temp->SetValue(id++, b.solver->value((static_cast<std::size_t>(i) * n + j) * n + k));
+    grid->GetCellData()->AddArray(temp);
+    grid->GetCellData()->SetActiveScalars("temperature");
+    return grid;
+}
+}  // namespace
+#endif
+
+bool write_fields(const std::string& path, const std::vector<FieldBlock>& blocks, std::string& error) {
+#ifdef IBD_HAVE_VTK
+    if (blocks.size() == 1) {
+        vtkNew<vtkXMLStructuredGridWriter> w;
+        w->SetFileName(path.c_str());
+        w->SetInputData(make_grid(blocks[0]));
+        w->SetDataModeToBinary();
+        if (w->Write() != 1) {
+            error = "cannot write VTK file " + path;
+            return false;
+        }
+        return true;
+    }
+    vtkNew<vtkMultiBlockDataSet> mb;
+    mb->SetNumberOfBlocks(static_cast<unsigned>(blocks.size()));
+    for (std::size_t i = 0; i < blocks.size(); ++i) mb->SetBlock(static_cast<unsigned>(i), make_grid(blocks[i]));
+    vtkNew<vtkXMLMultiBlockDataWriter> w;
+    w->SetFileName(path.c_str());
+    w->SetInputData(mb);
+    w->SetDataModeToBinary();
+    if (w->Write() != 1) {
+        error = "cannot write VTK file " + path;
+        return false;
+    }
+    return true;
+#else
+    (void)path;
+    (void)blocks;
+    error = "built without VTK (IBD_WITH_VTK=OFF)";
+    return false;
+#endif
+}
+
+}  // namespace ibd::io
