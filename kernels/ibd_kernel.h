@@ -46,6 +46,11 @@
 #  endif
 #endif
 
+#ifdef __OPENCL_VERSION__
+/* Interior faces are evaluated from both sides and must agree bit for bit. */
+#pragma OPENCL FP_CONTRACT OFF
+#endif
+
 #ifndef IBD_BC_TYPES_DEFINED
 #define IBD_BC_TYPES_DEFINED
 /* Boundary patch types, stored as the first of the four patch parameters. */
@@ -123,6 +128,12 @@ IBD_FN ibd_real ibd_tangent_gradient(int n, int p0, int p1, int p2, int e,
     return (hi - lo) / dist;
 }
 
+/* Is cell p at least one cell away from every boundary face? Such cells take the branch-free
+ * paths below, which give bit-identical results to the general ones. */
+IBD_FN int ibd_is_inner(int n, int p0, int p1, int p2) {
+    return p0 > 0 && p1 > 0 && p2 > 0 && p0 < n - 1 && p1 < n - 1 && p2 < n - 1;
+}
+
 /* The three per-index gradients of cell c, stored as g[d * cells + c] (pass 1 of a sweep). */
 IBD_FN void ibd_cell_gradients(int n, int p0, int p1, int p2,
                                IBD_GLOBAL const ibd_real* t,
@@ -131,12 +142,28 @@ IBD_FN void ibd_cell_gradients(int n, int p0, int p1, int p2,
                                IBD_GLOBAL ibd_real* g) {
     int cells = n * n * n;
     int c = ibd_cell(n, p0, p1, p2);
+    if (ibd_is_inner(n, p0, p1, p2)) {
+        /* (hi - lo) / 2, as ibd_tangent_gradient computes it (halving is exact) */
+        g[c] = (t[c + n * n] - t[c - n * n]) * (ibd_real)0.5;
+        g[cells + c] = (t[c + n] - t[c - n]) * (ibd_real)0.5;
+        g[2 * cells + c] = (t[c + 1] - t[c - 1]) * (ibd_real)0.5;
+        return;
+    }
     for (int d = 0; d < 3; ++d)
         g[d * cells + c] = ibd_tangent_gradient(n, p0, p1, p2, d, t, bpatch, patch);
 }
 
 /* Heat gained by cell (low) through its face towards cell low + e_d, both cells inside, in
  * units of flux_scale; g holds the gradients of pass 1. */
+/* Flux through the face of direction d at face index `face` between cells cl and ch = cl + s_d;
+ * e, f the tangential directions. Same operands as ibd_face_flux_between. */
+IBD_FN ibd_real ibd_face_flux_at(IBD_GLOBAL const ibd_real* kd, int block, int face, int cl, int ch,
+                                 IBD_GLOBAL const ibd_real* t, IBD_GLOBAL const ibd_real* ge,
+                                 IBD_GLOBAL const ibd_real* gf) {
+    return ibd_interior_flux(kd[face], kd[block + face], kd[2 * block + face], t[cl], t[ch],
+                             ge[cl], ge[ch], gf[cl], gf[ch]);
+}
+
 IBD_FN ibd_real ibd_face_flux_between(int n, int d, int l0, int l1, int l2,
                                       IBD_GLOBAL const ibd_real* t,
                                       IBD_GLOBAL const ibd_real* g,
@@ -147,12 +174,31 @@ IBD_FN ibd_real ibd_face_flux_between(int n, int d, int l0, int l1, int l2,
     int cells = n * n * n;
     int block = (n + 1) * n * n;
     int cl = ibd_cell(n, l0, l1, l2);
-    int ch = cl + ibd_stride(n, d);
-    int face = ibd_face(n, lp[d] + 1, lp[e], lp[f]);
-    return ibd_interior_flux(kface[(d * 3 + 0) * block + face], kface[(d * 3 + 1) * block + face],
-                             kface[(d * 3 + 2) * block + face], t[cl], t[ch],
-                             g[e * cells + cl], g[e * cells + ch],
-                             g[f * cells + cl], g[f * cells + ch]);
+    return ibd_face_flux_at(kface + d * 3 * block, block, ibd_face(n, lp[d] + 1, lp[e], lp[f]), cl,
+                            cl + ibd_stride(n, d), t, g + e * cells, g + f * cells);
+}
+
+/* ibd_cell_residual for an inner cell (ibd_is_inner): six interior faces, no branches. */
+IBD_FN ibd_real ibd_inner_cell_residual(int n, int i, int j, int k,
+                                        IBD_GLOBAL const ibd_real* t,
+                                        IBD_GLOBAL const ibd_real* g,
+                                        IBD_GLOBAL const ibd_real* kface, ibd_real flux_scale) {
+    int cells = n * n * n, block = (n + 1) * n * n;
+    int c = ibd_cell(n, i, j, k), sx = n * n, sy = n;
+    IBD_GLOBAL const ibd_real* gx = g;
+    IBD_GLOBAL const ibd_real* gy = g + cells;
+    IBD_GLOBAL const ibd_real* gz = g + 2 * cells;
+    IBD_GLOBAL const ibd_real* kx = kface;
+    IBD_GLOBAL const ibd_real* ky = kface + 3 * block;
+    IBD_GLOBAL const ibd_real* kz = kface + 6 * block;
+    /* x faces: e = y, f = z; y faces: e = z, f = x; z faces: e = x, f = y */
+    ibd_real r = ibd_face_flux_at(kx, block, ibd_face(n, i + 1, j, k), c, c + sx, t, gy, gz) -
+                 ibd_face_flux_at(kx, block, ibd_face(n, i, j, k), c - sx, c, t, gy, gz);
+    r += ibd_face_flux_at(ky, block, ibd_face(n, j + 1, k, i), c, c + sy, t, gz, gx) -
+         ibd_face_flux_at(ky, block, ibd_face(n, j, k, i), c - sy, c, t, gz, gx);
+    r += ibd_face_flux_at(kz, block, ibd_face(n, k + 1, i, j), c, c + 1, t, gx, gy) -
+         ibd_face_flux_at(kz, block, ibd_face(n, k, i, j), c - 1, c, t, gx, gy);
+    return flux_scale * r;
 }
 
 /* Heat gained by cell p through its boundary face (d, side), in watts. */
@@ -185,6 +231,8 @@ IBD_FN ibd_real ibd_cell_residual(int n, int p0, int p1, int p2,
                                   IBD_GLOBAL const unsigned char* bpatch,
                                   IBD_GLOBAL const ibd_real* patch,
                                   ibd_real flux_scale, ibd_real area_scale) {
+    if (ibd_is_inner(n, p0, p1, p2))
+        return ibd_inner_cell_residual(n, p0, p1, p2, t, g, kface, flux_scale);
     int p[3];
     p[0] = p0; p[1] = p1; p[2] = p2;
     ibd_real interior = (ibd_real)0, boundary = (ibd_real)0;

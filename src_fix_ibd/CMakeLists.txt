@@ -30,6 +30,14 @@ if(IBD_WITH_VTK)
   target_link_libraries(ibd_io PRIVATE VTK::IOXML VTK::CommonDataModel VTK::CommonCore)
 endif()
 
+# Extra core sources (integrators and tools) -- keep additions inside this block.
+# BEGIN integrators block
+target_sources(ibd_core PRIVATE core/ibd/rkl2.cpp core/ibd/implicit.cpp)
+add_executable(ibd-stiffness apps/ibd_stiffness.cpp apps/cli.cpp)
+target_include_directories(ibd-stiffness PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(ibd-stiffness PRIVATE ibd_core ibd_warnings)
+# END integrators block
+
 add_executable(ibd-solo apps/ibd_solo.cpp apps/cli.cpp)
 target_include_directories(ibd-solo PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(ibd-solo PRIVATE ibd_core ibd_io ibd_warnings)
@@ -50,3 +58,9 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/liggghts/CMakeLists.txt AND IBD_WITH_LIGGG
 endif()
 
 install(TARGETS ibd-solo RUNTIME DESTINATION bin)
+
+# BEGIN pool block
+# Multi-particle pool and the OpenMP CPU engine (core; used by ibd-bench, the OpenCL engine
+# and the LIGGGHTS adapter).
+target_sources(ibd_core PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/core/ibd/pool.cpp)
+# END pool block

@@ -106,19 +106,27 @@ int main(int argc, char** argv) {
     const Reference ref = reference_for(args, shape, rules, mat);
 
     auto solver = make_solver(shape, n, mat, Boundary::from_rules(n, rules, corner_width), precision);
-    solver->set_parallel_inside(true);
+    solver->set_parallel_inside(n >= 24);  // below that, thread start-up costs more than it saves
     solver->fill(t0);
 
     const auto start = std::chrono::steady_clock::now();
     double t = 0;
     long steps = 0, sweeps = 0;
     double dt_used = 0;
+    long linear_iterations = 0;
+    double linear_rel_residual = 0;
     while (t < t_end) {
         const double dt = std::min(dt_out, t_end - t);
         const AdvanceResult r = solver->advance(dt, scheme);
         steps += r.substeps;
         sweeps += r.sweeps;
         dt_used = r.dt_sub;
+        linear_iterations += r.linear_iterations;
+        linear_rel_residual = std::max(linear_rel_residual, r.linear_rel_residual);
+        if (!r.ok && r.bad_cell < 0) {
+            std::fprintf(stderr, "ERROR: %s at t = %g\n", r.message.c_str(), t);
+            return 3;
+        }
         if (!r.ok) {
             const Vec3 x = solver->cell_position(static_cast<std::size_t>(r.bad_cell));
             std::fprintf(stderr,
@@ -136,7 +144,8 @@ int main(int argc, char** argv) {
     out.add("center_T", st.center_T).add("mean_T", st.mean_T).add("min_T", st.min_T)
         .add("max_T", st.max_T).add("surface_T", st.surface_T).add("heat_rate_W", st.heat_rate_W)
         .add("energy_J", st.energy_J).add("energy_rel_drift", solver->energy_rel_drift())
-        .add("steps", steps).add("sweeps", sweeps).add("dt", dt_used).add("dt_requested", dt_out)
+        .add("steps", steps).add("sweeps", sweeps)
+        .add("linear_iterations", linear_iterations).add("linear_rel_residual", linear_rel_residual).add("dt", dt_used).add("dt_requested", dt_out)
         .add("dt_stable", solver->stable_dt()).add("wall_s", wall).add("scheme", scheme)
         .add("precision", precision == Precision::Double ? "double" : "float").add("grid", n)
         .add("t_end", t_end).add("cells", static_cast<long>(solver->cells()))

@@ -158,11 +158,11 @@ template <class Real> std::vector<Real> Boundary::packed() const {
 template std::vector<double> Boundary::packed<double>() const;
 template std::vector<float> Boundary::packed<float>() const;
 
-std::vector<double> Boundary::packed_stiffest() const {
+std::vector<double> Boundary::packed_for_bound(double h_scale) const {
     std::vector<double> out = packed<double>();
-    // g*ha/(g+ha) -> g as ha -> inf; 1e30 keeps the product finite for any sane g.
     for (std::size_t p = 0; p < values.size(); ++p)
-        if (values[p].type == IBD_BC_ROBIN) out[p * IBD_PATCH_STRIDE + 2] = 1e30;
+        if (values[p].type == IBD_BC_ROBIN && values[p].h > 0)
+            out[p * IBD_PATCH_STRIDE + 2] = std::exp2(std::ceil(std::log2(values[p].h * h_scale)));
     return out;
 }
 

@@ -64,9 +64,10 @@ struct Boundary {
                                double corner_width = 0.25);
     // The kernel's patch table, 4 numbers per patch.
     template <class Real> std::vector<Real> packed() const;
-    // The same table with every Robin coefficient made infinite: the largest conductance any
-    // Robin face can have, used for the stability bound.
-    std::vector<double> packed_stiffest() const;
+    // The table used for the stability bound of a unit-size, unit-conductivity particle: every
+    // Robin coefficient made dimensionless (h L / k, `h_scale` = L / k) and rounded up to the
+    // next power of two (a stiffer face bounds the real one, and the bound's cache stays small).
+    std::vector<double> packed_for_bound(double h_scale) const;
     bool has_type(int type) const;
 };
 

@@ -8,6 +8,15 @@
 
 namespace ibd {
 
+namespace {
+// Gauss-Legendre nodes and weights on [-1, 1].
+std::vector<std::pair<double, double>> gauss_legendre(int order) {
+    if (order <= 1) return {{0.0, 2.0}};
+    if (order == 2) return {{-1 / std::sqrt(3.0), 1.0}, {1 / std::sqrt(3.0), 1.0}};
+    return {{-std::sqrt(0.6), 5.0 / 9}, {0.0, 8.0 / 9}, {std::sqrt(0.6), 5.0 / 9}};
+}
+}  // namespace
+
 Metric::Metric(const Shape& unit, int n, const Mat3& k_ratio)
     : unit_(unit), n_(n), k_ratio_(k_ratio) {
     if (n < 4) throw std::invalid_argument("grid " + std::to_string(n) + " must be >= 4");
@@ -44,10 +53,22 @@ Metric::Metric(const Shape& unit, int n, const Mat3& k_ratio)
                     }
                 }
     }
+    // Cell volume: J integrated over the cell by Gauss-Legendre quadrature (exact mapped volume
+    // to quadrature accuracy; points stay inside the cell, never on a corner).
+    const std::vector<std::pair<double, double>> gauss = gauss_legendre(3);
     for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j)
-            for (int k = 0; k < n; ++k)
-                vol_[cell_index(n, i, j, k)] = det(jacobian(unit, cell_xi(i, j, k))) * h * h * h;
+            for (int k = 0; k < n; ++k) {
+                const Vec3 c = cell_xi(i, j, k);
+                double v = 0;
+                for (const auto& [x0, w0] : gauss)
+                    for (const auto& [x1, w1] : gauss)
+                        for (const auto& [x2, w2] : gauss)
+                            v += w0 * w1 * w2 *
+                                 det(jacobian(unit, {c[0] + 0.5 * h * x0, c[1] + 0.5 * h * x1,
+                                                     c[2] + 0.5 * h * x2}));
+                vol_[cell_index(n, i, j, k)] = v * h * h * h / 8.0;
+            }
     inv_vol_d_.resize(vol_.size());
     for (std::size_t c = 0; c < vol_.size(); ++c) inv_vol_d_[c] = 1.0 / vol_[c];
     inv_vol_f_.assign(inv_vol_d_.begin(), inv_vol_d_.end());

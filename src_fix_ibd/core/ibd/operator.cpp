@@ -169,19 +169,24 @@ SparseOperator assemble(const OperatorView<double>& op) {
     return out;
 }
 
-RateBounds rate_bounds_unit(const Metric& metric, const Boundary& boundary) {
-    using Key = std::tuple<const Metric*, const PatchMap*, std::vector<int>>;
+RateBounds rate_bounds_unit(const Metric& metric, const Boundary& boundary, double h_scale) {
+    // Keyed by the patch types and the rounded Biot numbers: everything else scales exactly
+    // with k / (rho c_p L^2).
+    const std::vector<double> patch = boundary.packed_for_bound(h_scale);
+    using Key = std::tuple<const Metric*, const PatchMap*, std::vector<double>>;
     static std::mutex mutex;
     static std::map<Key, RateBounds> cache;
-    std::vector<int> types;
-    for (const PatchBc& v : boundary.values) types.push_back(v.type);
+    std::vector<double> types;
+    for (std::size_t p = 0; p < boundary.values.size(); ++p) {
+        types.push_back(patch[p * IBD_PATCH_STRIDE]);
+        types.push_back(patch[p * IBD_PATCH_STRIDE + 2]);
+    }
     Key key{&metric, boundary.map.get(), types};
     {
         std::lock_guard<std::mutex> lock(mutex);
         auto it = cache.find(key);
         if (it != cache.end()) return it->second;
     }
-    const std::vector<double> patch = boundary.packed_stiffest();
     const OperatorView<double> op = make_view<double>(metric, *boundary.map, patch.data(), 1.0, 1.0);
     const SparseOperator a = assemble(op);
     const std::vector<double>& inv_vol = metric.inv_volume<double>();
@@ -198,6 +203,13 @@ RateBounds rate_bounds_unit(const Metric& metric, const Boundary& boundary) {
     std::lock_guard<std::mutex> lock(mutex);
     cache[key] = bounds;
     return bounds;
+}
+
+StepLimits step_limits(const Metric& metric, const Boundary& boundary, double k, double alpha,
+                       double scale) {
+    const RateBounds b = rate_bounds_unit(metric, boundary, scale / k);
+    const double to_physical = alpha / (scale * scale);
+    return {2.0 / (b.gershgorin * to_physical), 1.0 / (b.diagonal * to_physical)};
 }
 
 #define IBD_INSTANTIATE(Real)                                                                  \

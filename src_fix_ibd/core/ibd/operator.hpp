@@ -49,7 +49,8 @@ struct SparseOperator {
 SparseOperator assemble(const OperatorView<double>& op);
 
 // Rates of M^-1 A (M = rho c_p L^3 vol) for unit material and size (k = rho c_p = L = 1), with
-// every Robin face at its stiffest (h -> inf). For a particle multiply by k / (rho c_p L^2).
+// Robin coefficients as Biot numbers h L / k (h_scale = L / k) rounded up to a power of two.
+// For a particle multiply by k / (rho c_p L^2).
 // gershgorin = max_c sum_j |A_cj| / M_c bounds the spectral radius, so forward Euler is stable
 // below 2 / gershgorin; diagonal = max_c |A_cc| / M_c, and below 1 / diagonal every explicit
 // update is a convex combination where the stencil weights are positive. Cached per
@@ -58,6 +59,16 @@ struct RateBounds {
     double gershgorin = 0;
     double diagonal = 0;
 };
-RateBounds rate_bounds_unit(const Metric& metric, const Boundary& boundary);
+RateBounds rate_bounds_unit(const Metric& metric, const Boundary& boundary, double h_scale);
+
+// Explicit step limits of one particle (conductivity k, diffusivity alpha, size L), seconds:
+// stable = 2 / Gershgorin rate, positive = 1 / diagonal rate (see RateBounds).
+struct StepLimits {
+    double stable = 0;
+    double positive = 0;
+    double explicit_step() const { return stable < positive ? stable : positive; }
+};
+StepLimits step_limits(const Metric& metric, const Boundary& boundary, double k, double alpha,
+                       double scale);
 
 }  // namespace ibd

@@ -34,8 +34,7 @@ Vec3 ParticleSolver::cell_position(std::size_t cell) const {
 }
 
 double ParticleSolver::stable_dt() const {
-    const RateBounds b = rate_bounds_unit(*metric_, boundary_);
-    return 2.0 / (b.gershgorin * material_.diffusivity() / (scale_ * scale_));
+    return step_limits(*metric_, boundary_, material_.k, material_.diffusivity(), scale_).stable;
 }
 
 double ParticleSolver::energy_rel_drift() const {
@@ -164,10 +163,10 @@ private:
         s.inv_mass_scale = 1.0 / mass_scale();
         s.sources = &sources_;
         s.ledger = &ledger_;
-        const RateBounds b = rate_bounds_unit(*metric_, boundary_);
-        const double to_physical = material_.diffusivity() / (scale_ * scale_);
-        s.dt_stable = 2.0 / (b.gershgorin * to_physical);
-        s.dt_positive = 1.0 / (b.diagonal * to_physical);
+        const StepLimits lim =
+            step_limits(*metric_, boundary_, material_.k, material_.diffusivity(), scale_);
+        s.dt_stable = lim.stable;
+        s.dt_positive = lim.positive;
         s.parallel = parallel_inside_;
         return s;
     }

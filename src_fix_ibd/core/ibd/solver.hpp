@@ -46,6 +46,10 @@ struct AdvanceResult {
     long bad_cell = -1;
     long bad_substep = -1;
     std::string message;
+    // Implicit schemes: Krylov iterations summed over the sub-steps, and the largest relative
+    // linear residual ||rhs - L x|| / ||rhs|| of any sub-step (0 for explicit schemes).
+    long linear_iterations = 0;
+    double linear_rel_residual = 0;
 };
 
 enum class Precision { Double, Float };

@@ -1,0 +1,257 @@
+// ibd-bench: throughput of the pool engines (CPU, OpenCL resident/swapped). One JSON object on
+// stdout, progress on stderr. See docs/opencl.md "ibd-bench".
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <vector>
+
+#include "apps/cli.hpp"
+#include "ibd/json.hpp"
+#include "ibd/pool.hpp"
+#ifdef IBD_HAVE_OPENCL
+#include "opencl/engine.hpp"
+#endif
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace {
+
+const char* kUsage =
+    "usage: ibd-bench [--particles N] [--grid G] [--steps S] [--backend cpu|opencl]\n"
+    "                 [--precision float|double] [--shape a,b,c,m] [--threads T]\n"
+    "                 [--mode resident|swapped] [--packet P] [--queues Q] [--swap-memory BYTES]\n"
+    "                 [--residency K] [--chunk C] [--local L] [--device SPEC] [--poison]\n"
+    "                 [--copy-mib M]\n"
+    "  Advances N particles by S forward Euler sub-steps (one advance call, after a 1-step\n"
+    "  warm-up) and prints one JSON object. --packet/--swap-memory imply --mode swapped.\n"
+    "  --copy-mib: size of each buffer of the host copy-bandwidth probe (default 256).\n";
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point t0) {
+    return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// Host copy bandwidth: best of 5 OpenMP-parallel copies of `mib` MiB, counting read + write
+// (the STREAM "copy" convention: 2 x size bytes per copy).
+double copy_gbps(std::size_t mib, int threads) {
+    const std::size_t n = mib * (1u << 20) / sizeof(double);
+    std::vector<double> a(n), b(n);
+    const long ln = static_cast<long>(n);
+#pragma omp parallel for schedule(static) num_threads(threads)
+    for (long i = 0; i < ln; ++i) {  // first touch by the threads that copy
+        a[i] = 1.0;
+        b[i] = 0.0;
+    }
+    double best = 0;
+    for (int rep = 0; rep < 5; ++rep) {
+        const auto t0 = Clock::now();
+#pragma omp parallel num_threads(threads)
+        {
+#ifdef _OPENMP
+            const long nt = omp_get_num_threads(), id = omp_get_thread_num();
+#else
+            const long nt = 1, id = 0;
+#endif
+            const long lo = ln * id / nt, hi = ln * (id + 1) / nt;
+            std::memcpy(b.data() + lo, a.data() + lo, (hi - lo) * sizeof(double));
+        }
+        best = std::max(best, 2.0 * n * sizeof(double) / seconds_since(t0) / 1e9);
+    }
+    if (b[n / 2] != 1.0) std::fprintf(stderr, "copy probe: wrong result\n");
+    return best;
+}
+
+long peak_rss_bytes() {
+    rusage u{};
+    getrusage(RUSAGE_SELF, &u);
+    return u.ru_maxrss * 1024L;  // Linux: KiB
+}
+
+struct Settings {
+    long particles, grid, steps, threads;
+    std::string backend, precision, mode, device;
+    ibd::Shape shape;
+    long packet, queues, residency, chunk, local;
+    double swap_memory;
+    long copy_mib;
+    bool poison;
+};
+
+template <class Real> std::unique_ptr<ibd::ParticlePool<Real>> build_pool(const Settings& s) {
+    using ibd::PatchBc;
+    using ibd::PatchSelector;
+    const ibd::ScaledShape ss = ibd::normalise(s.shape);
+    const int n = static_cast<int>(s.grid);
+    const ibd::Boundary b = ibd::Boundary::from_rules(
+        n, {{PatchSelector::MinusX, PatchBc::dirichlet(400.0)},
+            {PatchSelector::PlusX, PatchBc::robin(50.0, 300.0)}});
+    auto pool = std::make_unique<ibd::ParticlePool<Real>>(
+        ibd::MetricCache::global().get(ss.unit, n), b.map);
+    const ibd::Material mat{2.0, 2500.0, 800.0};
+    const std::size_t cells = pool->cells();
+    for (long i = 0; i < s.particles; ++i) {
+        const std::size_t k = pool->add(ss.scale, mat, b.values);
+        pool->fill(k, 300.0 + static_cast<double>(i % 10));
+        pool->set_sources(k, {{(37 * k) % cells, 1e-3}, {(101 * k + 7) % cells, -5e-4}});
+    }
+    return pool;
+}
+
+template <class Real>
+std::unique_ptr<ibd::PoolEngine<Real>> build_engine(const Settings& s, ibd::JsonObject& out) {
+    if (s.backend == "cpu") return std::make_unique<ibd::CpuPoolEngine<Real>>(s.threads);
+#ifdef IBD_HAVE_OPENCL
+    ibd::ocl::EngineOptions o;
+    o.mode = s.mode;
+    o.device = s.device;
+    o.packet = static_cast<std::size_t>(s.packet);
+    o.queues = static_cast<int>(s.queues);
+    o.swap_memory = static_cast<std::size_t>(s.swap_memory);
+    o.residency_substeps = s.residency;
+    o.chunk = static_cast<std::size_t>(s.chunk);
+    o.local_size = static_cast<std::size_t>(s.local);
+    o.poison = s.poison;
+    o.host_threads = static_cast<int>(s.threads);
+    o.verbose = true;
+    (void)out;
+    return ibd::ocl::make_engine<Real>(o);
+#else
+    (void)out;
+    throw std::runtime_error("--backend opencl: this ibd-bench was built without OpenCL "
+                             "(IBD_WITH_OPENCL=OFF or no OpenCL found)");
+#endif
+}
+
+template <class Real> ibd::JsonObject run(const Settings& s) {
+    ibd::JsonObject out;
+    std::cerr << "ibd-bench: building " << s.particles << " particles, grid " << s.grid << "\n";
+    auto pool = build_pool<Real>(s);
+    auto engine = build_engine<Real>(s, out);
+    const double limit = pool->substep_limit(0);
+    std::cerr << "ibd-bench: warm-up (1 sub-step)\n";
+    engine->advance(*pool, limit * 0.999);
+    std::cerr << "ibd-bench: timing " << s.steps << " sub-steps\n";
+    const auto t0 = Clock::now();
+    const ibd::PoolAdvanceReport rep = engine->advance(*pool, s.steps * limit * 0.999);
+    const double secs = seconds_since(t0);
+    const long rss = peak_rss_bytes();  // before the probe allocates its buffers
+    std::cerr << "ibd-bench: " << secs << " s; copy-bandwidth probe\n";
+    const double gbps = copy_gbps(static_cast<std::size_t>(s.copy_mib), static_cast<int>(s.threads));
+
+    const double updates = rep.cell_updates;
+    const double ups = updates / secs;
+    // Traffic models, bytes per node update: "must move" = read + write of the field once per
+    // sub-step (metric tables are shared by all particles and stay in cache); "implementation"
+    // = what the 4-pass sub-step touches if nothing stayed in cache: T read 3x + written 1x,
+    // gradients written 3 + read 3 (of neighbours), residual written 1 + read 1.
+    const double must_bytes = 2.0 * sizeof(Real), impl_bytes = 12.0 * sizeof(Real);
+    out.add("backend", s.backend)
+        .add("precision", s.precision)
+        .add("particles", s.particles)
+        .add("grid", s.grid)
+        .add("cells", static_cast<long>(pool->cells()))
+        .add("steps", rep.max_substeps)
+        .add("threads", s.threads);
+    if (s.backend == "opencl") {
+#ifdef IBD_HAVE_OPENCL
+        const auto info = static_cast<ibd::ocl::OpenClEngine<Real>&>(*engine).info();
+        out.add("mode", info.mode)
+            .add("device", info.platform + " / " + info.device)
+            .add("packet", static_cast<long>(info.packet))
+            .add("queues", info.queues)
+            .add("residency_substeps", info.residency_substeps)
+            .add("chunk", static_cast<long>(info.chunk))
+            .add("local_size", static_cast<long>(info.local_size))
+            .add("swap_memory", s.swap_memory)
+            .add("field_device_bytes", static_cast<double>(info.field_device_bytes))
+            .add("poison", s.poison)
+            .add("build_options", info.build_options);
+#endif
+    }
+    out.add("seconds", secs)
+        .add("node_updates_per_s", ups)
+        .add("ns_per_particle_step", secs * 1e9 / (static_cast<double>(s.particles) * rep.max_substeps))
+        .add("bytes_moved_host_device", rep.bytes_host_device)
+        .add("copy_GBps", gbps)
+        .add("traffic_model", "2*sizeof(real) B per node update (field read+write once per sub-step)")
+        .add("achieved_GBps", ups * must_bytes / 1e9)
+        .add("roofline_fraction", ups * must_bytes / (gbps * 1e9))
+        .add("roofline_fraction_impl_model", ups * impl_bytes / (gbps * 1e9))
+        .add("peak_rss_bytes", rss)
+        .add("pool_field_bytes", static_cast<double>(pool->field_bytes()))
+        .add("bytes_per_particle", static_cast<long>(pool->bytes_per_particle()))
+        .add("ok", rep.ok)
+        .add("mean_T_particle0", pool->stats(0).mean_T);
+    if (!rep.ok) out.add("message", rep.message);
+    return out;
+}
+
+Settings parse(int argc, char** argv) {
+    const ibd::cli::Args args(argc, argv,
+                              {"--particles", "--grid", "--steps", "--backend", "--precision",
+                               "--shape", "--threads", "--mode", "--packet", "--queues",
+                               "--swap-memory", "--residency", "--chunk", "--local", "--device",
+                               "--copy-mib"},
+                              {"--poison"}, kUsage);
+    Settings s;
+    s.particles = args.integer("--particles", 100, 1);
+    s.grid = args.integer("--grid", 16, 4);
+    s.steps = args.integer("--steps", 10, 1);
+#ifdef _OPENMP
+    s.threads = args.integer("--threads", omp_get_max_threads(), 1);
+#else
+    s.threads = args.integer("--threads", 1, 1);
+#endif
+    s.backend = args.text("--backend", "cpu");
+    if (s.backend != "cpu" && s.backend != "opencl") args.fail("--backend", "must be cpu or opencl");
+    s.precision = args.text("--precision", "float");
+    if (s.precision != "float" && s.precision != "double")
+        args.fail("--precision", "must be float or double");
+    if (args.has("--shape")) {
+        const std::vector<double> v = args.numbers("--shape", 4);
+        s.shape = {v[0], v[1], v[2], v[3]};
+    } else {
+        s.shape = {1e-3, 0.8e-3, 0.6e-3, 4.0};
+    }
+    const std::string bad = s.shape.validate();
+    if (!bad.empty()) args.fail("--shape", bad);
+    s.packet = args.integer("--packet", 0, 0);
+    s.queues = args.integer("--queues", 2, 1);
+    s.swap_memory = args.number("--swap-memory", 0);
+    s.residency = args.integer("--residency", 0, 0);
+    s.chunk = args.integer("--chunk", 0, 0);
+    s.local = args.integer("--local", 0, 0);
+    s.device = args.text("--device", "");
+    s.poison = args.has("--poison");
+    s.copy_mib = args.integer("--copy-mib", 256, 1);
+    const bool swap_hint = s.packet > 0 || s.swap_memory > 0;
+    s.mode = args.text("--mode", swap_hint ? "swapped" : "resident");
+    if (s.mode != "resident" && s.mode != "swapped") args.fail("--mode", "must be resident or swapped");
+    return s;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+    const Settings s = parse(argc, argv);
+#ifdef _OPENMP
+    omp_set_num_threads(static_cast<int>(s.threads));
+#endif
+    try {
+        const ibd::JsonObject out = s.precision == "double" ? run<double>(s) : run<float>(s);
+        std::printf("%s\n", out.str().c_str());
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "ERROR: %s\n", e.what());
+        return 1;
+    }
+    return 0;
+}

@@ -1,0 +1,331 @@
+#include "ibd/pool.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "ibd/integrator.hpp"
+#include "ibd/kernel.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace ibd {
+
+template <class Real>
+ParticlePool<Real>::ParticlePool(std::shared_ptr<const Metric> metric,
+                                 std::shared_ptr<const PatchMap> map)
+    : metric_(std::move(metric)), map_(std::move(map)), cells_(0) {
+    if (!metric_ || !map_) throw std::invalid_argument("pool needs a metric and a patch map");
+    if (map_->n() != metric_->n())
+        throw std::invalid_argument("pool: boundary map grid does not match the metric grid");
+    cells_ = metric_->cells();
+}
+
+template <class Real>
+std::size_t ParticlePool<Real>::add(double scale, const Material& material,
+                                    const std::vector<PatchBc>& values) {
+    const std::string bad = material.validate();
+    if (!bad.empty()) throw std::invalid_argument(bad);
+    if (!(scale > 0)) throw std::invalid_argument("particle scale must be > 0");
+    const std::size_t i = size();
+    field_.resize((i + 1) * cells_, Real(0));
+    patch_.resize((i + 1) * patch_count() * IBD_PATCH_STRIDE, Real(0));
+    scale_.push_back(scale);
+    limit_.push_back(0);
+    stable_.push_back(0);
+    material_.push_back(material);
+    values_.emplace_back();
+    sources_.emplace_back();
+    ledger_.emplace_back();
+    set_patch_values(i, values);  // also computes the limits
+    return i;
+}
+
+template <class Real> std::size_t ParticlePool<Real>::remove(std::size_t i) {
+    const std::size_t last = size() - 1;
+    if (i != last) {
+        std::copy(field(last), field(last) + cells_, field(i));
+        const std::size_t ps = patch_count() * IBD_PATCH_STRIDE;
+        std::copy(patch_.begin() + last * ps, patch_.begin() + (last + 1) * ps,
+                  patch_.begin() + i * ps);
+        scale_[i] = scale_[last];
+        limit_[i] = limit_[last];
+        stable_[i] = stable_[last];
+        material_[i] = material_[last];
+        values_[i] = std::move(values_[last]);
+        sources_[i] = std::move(sources_[last]);
+        ledger_[i] = ledger_[last];
+    }
+    field_.resize(last * cells_);
+    patch_.resize(last * patch_count() * IBD_PATCH_STRIDE);
+    scale_.pop_back();
+    limit_.pop_back();
+    stable_.pop_back();
+    material_.pop_back();
+    values_.pop_back();
+    sources_.pop_back();
+    ledger_.pop_back();
+    return last;
+}
+
+template <class Real> void ParticlePool<Real>::clear() {
+    while (size() > 0) remove(size() - 1);
+}
+
+template <class Real> void ParticlePool<Real>::set_scale(std::size_t i, double scale) {
+    if (!(scale > 0)) throw std::invalid_argument("particle scale must be > 0");
+    scale_[i] = scale;
+    refresh_limits(i);
+}
+
+template <class Real> void ParticlePool<Real>::set_material(std::size_t i, const Material& m) {
+    const std::string bad = m.validate();
+    if (!bad.empty()) throw std::invalid_argument(bad);
+    material_[i] = m;
+    refresh_limits(i);
+}
+
+template <class Real>
+void ParticlePool<Real>::set_patch_values(std::size_t i, const std::vector<PatchBc>& values) {
+    if (values.size() != patch_count()) {
+        std::ostringstream msg;
+        msg << "pool: " << values.size() << " patch values given, the map has " << patch_count()
+            << " (adiabatic + one per rule)";
+        throw std::invalid_argument(msg.str());
+    }
+    values_[i] = values;
+    const std::vector<Real> packed = boundary(i).template packed<Real>();
+    std::copy(packed.begin(), packed.end(), patch_.begin() + i * packed.size());
+    refresh_limits(i);
+}
+
+template <class Real>
+void ParticlePool<Real>::set_sources(std::size_t i, std::vector<PointSource> s) {
+    for (const PointSource& p : s)
+        if (p.cell >= cells_) throw std::out_of_range("point source cell outside the grid");
+    sources_[i] = std::move(s);
+}
+
+template <class Real> void ParticlePool<Real>::clear_sources() {
+    for (auto& s : sources_) s.clear();
+}
+
+template <class Real> void ParticlePool<Real>::refresh_limits(std::size_t i) {
+    // The limits ParticleSolver uses (operator.hpp step_limits), so sub-step counts agree.
+    const StepLimits lim = step_limits(*metric_, boundary(i), material_[i].k,
+                                       material_[i].diffusivity(), scale_[i]);
+    stable_[i] = lim.stable;
+    limit_[i] = lim.explicit_step();
+}
+
+template <class Real> long ParticlePool<Real>::substeps(std::size_t i, double dt) const {
+    return std::max(1L, static_cast<long>(std::ceil(dt / limit_[i] * (1.0 - 1e-12))));
+}
+
+template <class Real> double ParticlePool<Real>::mass_scale(std::size_t i) const {
+    return material_[i].rho * material_[i].cp * scale_[i] * scale_[i] * scale_[i];
+}
+
+template <class Real> OperatorView<Real> ParticlePool<Real>::view(std::size_t i) const {
+    return make_view<Real>(*metric_, *map_, patch_.data() + i * patch_count() * IBD_PATCH_STRIDE,
+                           material_[i].k, scale_[i]);
+}
+
+template <class Real> void ParticlePool<Real>::fill(std::size_t i, double t0) {
+    std::fill(field(i), field(i) + cells_, static_cast<Real>(t0));
+    restart_ledger(i);
+}
+
+template <class Real>
+void ParticlePool<Real>::set_field(std::size_t i, const std::function<double(const Vec3&)>& f) {
+    Real* t = field(i);
+    for (std::size_t c = 0; c < cells_; ++c) {
+        Vec3 x = metric_->cell_centre(c);
+        for (double& v : x) v *= scale_[i];
+        t[c] = static_cast<Real>(f(x));
+    }
+    restart_ledger(i);
+}
+
+template <class Real> void ParticlePool<Real>::restart_ledger(std::size_t i) {
+    ledger_[i] = Ledger{};
+    ledger_[i].initial_J = energy(i);
+}
+
+template <class Real> double ParticlePool<Real>::energy(std::size_t i) const {
+    const std::vector<double>& vol = metric_->volume();
+    const Real* t = field(i);
+    double sum = 0;
+    for (std::size_t c = 0; c < cells_; ++c) sum += vol[c] * t[c];
+    return sum * mass_scale(i);
+}
+
+// Mirrors ParticleSolverT::stats() (solver.cpp) so a pool particle reports what a solver does.
+template <class Real> Stats ParticlePool<Real>::stats(std::size_t i) const {
+    Stats st;
+    const std::vector<double>& vol = metric_->volume();
+    const Real* t = field(i);
+    double weighted = 0, total = 0;
+    st.min_T = std::numeric_limits<double>::infinity();
+    st.max_T = -st.min_T;
+    for (std::size_t c = 0; c < cells_; ++c) {
+        const double v = t[c];
+        weighted += vol[c] * v;
+        total += vol[c];
+        st.min_T = std::min(st.min_T, v);
+        st.max_T = std::max(st.max_T, v);
+    }
+    st.mean_T = weighted / total;
+    const int n = metric_->n();
+    if (n % 2 == 1) {
+        st.center_T = t[cell_index(n, n / 2, n / 2, n / 2)];
+    } else {
+        double sum = 0;
+        for (int a = n / 2 - 1; a <= n / 2; ++a)
+            for (int b = n / 2 - 1; b <= n / 2; ++b)
+                for (int c = n / 2 - 1; c <= n / 2; ++c) sum += t[cell_index(n, a, b, c)];
+        st.center_T = sum / 8.0;
+    }
+    const OperatorView<Real> op = view(i);
+    st.surface_T = surface_mean_temperature(op, t);
+    double src = 0;
+    for (const PointSource& p : sources_[i]) src += p.watts;
+    st.heat_rate_W = boundary_heat_rate(op, t) + src;
+    st.energy_J = energy(i);
+    return st;
+}
+
+template <class Real> void ParticlePool<Real>::pack(std::size_t i, double* out) const {
+    const Real* t = field(i);
+    for (std::size_t c = 0; c < cells_; ++c) out[c] = t[c];
+    out[cells_ + 0] = ledger_[i].initial_J;
+    out[cells_ + 1] = ledger_[i].boundary_J;
+    out[cells_ + 2] = ledger_[i].source_J;
+}
+
+template <class Real> void ParticlePool<Real>::unpack(std::size_t i, const double* in) {
+    Real* t = field(i);
+    for (std::size_t c = 0; c < cells_; ++c) t[c] = static_cast<Real>(in[c]);
+    ledger_[i].initial_J = in[cells_ + 0];
+    ledger_[i].boundary_J = in[cells_ + 1];
+    ledger_[i].source_J = in[cells_ + 2];
+}
+
+template <class Real> PoolPlan<Real> ParticlePool<Real>::plan(double dt) const {
+    PoolPlan<Real> p;
+    const std::size_t np = size();
+    const std::size_t ps = patch_count() * IBD_PATCH_STRIDE;
+    p.param_stride = static_cast<int>(kPoolParamHead + ps);
+    p.params.assign(np * p.param_stride, Real(0));
+    p.info.assign(np * kPoolInfoStride, 0);
+    p.h.resize(np);
+    for (std::size_t i = 0; i < np; ++i) {
+        const long nsub = substeps(i, dt);
+        p.h[i] = dt / nsub;
+        const OperatorView<Real> op = view(i);
+        Real* row = p.params.data() + i * p.param_stride;
+        row[0] = op.flux_scale;
+        row[1] = op.area_scale;
+        // Same rounding as advance_euler: Real(inv_mass_scale * h) (integrators.cpp).
+        row[2] = static_cast<Real>(1.0 / mass_scale(i) * p.h[i]);
+        std::copy(op.patch, op.patch + ps, row + kPoolParamHead);
+        int* info = p.info.data() + i * kPoolInfoStride;
+        info[0] = static_cast<int>(nsub);
+        info[1] = static_cast<int>(p.src_cell.size());
+        for (const PointSource& s : sources_[i]) {
+            p.src_cell.push_back(static_cast<int>(s.cell));
+            p.src_watts.push_back(static_cast<Real>(s.watts));
+        }
+        info[2] = static_cast<int>(p.src_cell.size());
+        p.max_substeps = std::max(p.max_substeps, nsub);
+    }
+    return p;
+}
+
+template <class Real> std::size_t ParticlePool<Real>::bytes_per_particle() const {
+    return cells_ * sizeof(Real) + patch_count() * IBD_PATCH_STRIDE * sizeof(Real) +
+           4 * sizeof(double) + sizeof(Material) + sizeof(Ledger) +
+           patch_count() * sizeof(PatchBc);
+}
+
+template <class Real> long first_bad_particle(const ParticlePool<Real>& pool) {
+    for (std::size_t i = 0; i < pool.size(); ++i)
+        if (first_non_finite(pool.field(i), pool.cells()) >= 0) return static_cast<long>(i);
+    return -1;
+}
+
+namespace {
+
+// One particle by forward Euler: the exact operation sequence of advance_euler
+// (integrators.cpp) with Stepper::residual (stepper.cpp), so results are bit-identical.
+template <class Real>
+long advance_one(ParticlePool<Real>& pool, std::size_t i, double dt, Real* g, Real* r) {
+    const OperatorView<Real> op = pool.view(i);
+    const std::size_t cells = pool.cells();
+    const Real* inv_vol = pool.metric().template inv_volume<Real>().data();
+    const std::vector<PointSource>& sources = pool.sources(i);
+    const long nsub = pool.substeps(i, dt);
+    const double h = dt / nsub;
+    const Real scale = static_cast<Real>(1.0 / pool.mass_scale(i) * h);
+    double source_rate = 0;
+    for (const PointSource& s : sources) source_rate += s.watts;
+    Real* t = pool.field(i);
+    Ledger& ledger = pool.ledger(i);
+    for (long step = 0; step < nsub; ++step) {
+        apply_residual(op, t, g, r, false);
+        for (const PointSource& s : sources) r[s.cell] += static_cast<Real>(s.watts);
+        ledger.boundary_J += h * boundary_heat_rate(op, t);
+        ledger.source_J += h * source_rate;
+        for (std::size_t c = 0; c < cells; ++c) t[c] += scale * r[c] * inv_vol[c];
+    }
+    return nsub;
+}
+
+}  // namespace
+
+template <class Real>
+PoolAdvanceReport CpuPoolEngine<Real>::advance(ParticlePool<Real>& pool, double dt) {
+    PoolAdvanceReport rep;
+    const long np = static_cast<long>(pool.size());
+    const std::size_t cells = pool.cells();
+    long total = 0, worst = 0;
+    int threads = threads_;
+#ifdef _OPENMP
+    if (threads <= 0) threads = omp_get_max_threads();
+#else
+    threads = 1;
+#endif
+#pragma omp parallel num_threads(threads) reduction(+ : total) reduction(max : worst)
+    {
+        std::vector<Real> g(3 * cells), r(cells);  // per-thread scratch
+#pragma omp for schedule(dynamic, 1)
+        for (long i = 0; i < np; ++i) {
+            const long nsub = advance_one(pool, static_cast<std::size_t>(i), dt, g.data(), r.data());
+            total += nsub;
+            worst = std::max(worst, nsub);
+        }
+    }
+    rep.max_substeps = worst;
+    rep.particle_substeps = total;
+    rep.cell_updates = static_cast<double>(total) * static_cast<double>(cells);
+    rep.bad_particle = first_bad_particle(pool);
+    if (rep.bad_particle >= 0) {
+        rep.ok = false;
+        rep.message = "non-finite temperature in particle " + std::to_string(rep.bad_particle);
+    }
+    return rep;
+}
+
+template class ParticlePool<double>;
+template class ParticlePool<float>;
+template class CpuPoolEngine<double>;
+template class CpuPoolEngine<float>;
+template long first_bad_particle<double>(const ParticlePool<double>&);
+template long first_bad_particle<float>(const ParticlePool<float>&);
+
+}  // namespace ibd

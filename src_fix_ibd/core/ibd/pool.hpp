@@ -1,0 +1,167 @@
+// ParticlePool: many particles of one metric (shape + grid) and one boundary patch map, with
+// their fields in the layout the engines (CPU and OpenCL) consume, and the CPU engine.
+//
+// Layout (docs/opencl.md "Pool layout"): particle-major, cells contiguous,
+//     field(i)[c] = data()[i * cells() + c],  c = (x * n + y) * n + z  (kernels/ibd_kernel.h).
+// Per-particle values are kept in flat arrays as well: the packed patch table (4 numbers per
+// patch, the kernel's `patch` argument), scale, material, and point sources as compact
+// (cell, watts) vectors.
+//
+// Typical use from an adapter (one pool per shape + grid + rule list):
+//     auto pool = std::make_shared<ibd::ParticlePool<double>>(metric, boundary.map);
+//     std::size_t i = pool->add(scale, material, boundary.values);   // index held by the atom
+//     pool->fill(i, 300.0);
+//     pool->set_sources(i, {{cell, watts}, ...});                     // each thermal step
+//     ibd::CpuPoolEngine<double> engine(threads);   // or ibd::ocl::make_engine (opencl/engine.hpp)
+//     ibd::PoolAdvanceReport rep = engine.advance(*pool, dt);
+//     ibd::Stats st = pool->stats(i);
+// Indices are dense: remove(i) moves the last particle into slot i (returns its old index) so
+// an adapter updates one atom's index.
+#pragma once
+#include <cstddef>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ibd/boundary.hpp"
+#include "ibd/metric.hpp"
+#include "ibd/operator.hpp"
+#include "ibd/solver.hpp"
+
+namespace ibd {
+
+// Per-particle parameters the kernels read, one row of `param_stride` numbers per particle:
+//   [0] flux_scale = k L h, [1] area_scale = L^2, [2] step_scale = h_sub / (rho c_p L^3),
+//   [3] unused, [4 ..] the packed patch table (IBD_PATCH_STRIDE per patch).
+// `info` holds three ints per particle: sub-steps this advance, first source, end of sources.
+template <class Real> struct PoolPlan {
+    int param_stride = 0;
+    long max_substeps = 0;
+    std::vector<Real> params;
+    std::vector<int> info;
+    std::vector<int> src_cell;
+    std::vector<Real> src_watts;
+    std::vector<double> h;  // sub-step of each particle, s
+};
+constexpr int kPoolParamHead = 4;
+constexpr int kPoolInfoStride = 3;
+
+template <class Real> class ParticlePool {
+public:
+    ParticlePool(std::shared_ptr<const Metric> metric, std::shared_ptr<const PatchMap> map);
+
+    const Metric& metric() const { return *metric_; }
+    const std::shared_ptr<const Metric>& metric_ptr() const { return metric_; }
+    const PatchMap& map() const { return *map_; }
+    const std::shared_ptr<const PatchMap>& map_ptr() const { return map_; }
+    int n() const { return metric_->n(); }
+    std::size_t cells() const { return cells_; }
+    std::size_t size() const { return scale_.size(); }
+    std::size_t patch_count() const { return map_->rule_count() + 1; }  // id 0 = adiabatic
+
+    // New particle with field 0; `values` has patch_count() entries (index 0: no rule).
+    std::size_t add(double scale, const Material& material, const std::vector<PatchBc>& values);
+    // Moves the last particle into slot i; returns the index that moved (size() before - 1).
+    std::size_t remove(std::size_t i);
+    void clear();
+
+    void set_scale(std::size_t i, double scale);
+    void set_material(std::size_t i, const Material& m);
+    void set_patch_values(std::size_t i, const std::vector<PatchBc>& values);
+    void set_sources(std::size_t i, std::vector<PointSource> s);
+    void clear_sources();  // all particles
+
+    double scale(std::size_t i) const { return scale_[i]; }
+    const Material& material(std::size_t i) const { return material_[i]; }
+    const std::vector<PatchBc>& patch_values(std::size_t i) const { return values_[i]; }
+    const std::vector<PointSource>& sources(std::size_t i) const { return sources_[i]; }
+    Boundary boundary(std::size_t i) const { return {map_, values_[i]}; }
+
+    Real* field(std::size_t i) { return field_.data() + i * cells_; }
+    const Real* field(std::size_t i) const { return field_.data() + i * cells_; }
+    Real* data() { return field_.data(); }
+    const Real* data() const { return field_.data(); }
+
+    // Set a field (and restart its ledger).
+    void fill(std::size_t i, double t0);
+    void set_field(std::size_t i, const std::function<double(const Vec3& body_x)>& f);
+
+    // The kernel's view of particle i (patch table inside the pool).
+    OperatorView<Real> view(std::size_t i) const;
+    double mass_scale(std::size_t i) const;  // rho c_p L^3
+    // Largest explicit sub-step, step_limits(...).explicit_step() (as the euler scheme).
+    double substep_limit(std::size_t i) const { return limit_[i]; }
+    double stable_dt(std::size_t i) const { return stable_[i]; }
+    // Sub-step count and size for an advance by dt (the euler scheme's rule).
+    long substeps(std::size_t i, double dt) const;
+
+    Stats stats(std::size_t i) const;
+    double energy(std::size_t i) const;
+    Ledger& ledger(std::size_t i) { return ledger_[i]; }
+    const Ledger& ledger(std::size_t i) const { return ledger_[i]; }
+
+    // Migration / restart: field + ledger as doubles (same layout as ParticleSolver::pack).
+    std::size_t state_size() const { return cells_ + 3; }
+    void pack(std::size_t i, double* out) const;
+    void unpack(std::size_t i, const double* in);
+
+    // The tables an engine uploads for one advance by dt.
+    PoolPlan<Real> plan(double dt) const;
+
+    std::size_t field_bytes() const { return field_.size() * sizeof(Real); }
+    // Bytes held per particle (field + patch table + scalars), metric not included.
+    std::size_t bytes_per_particle() const;
+
+private:
+    void refresh_limits(std::size_t i);
+    void restart_ledger(std::size_t i);
+
+    std::shared_ptr<const Metric> metric_;
+    std::shared_ptr<const PatchMap> map_;
+    std::size_t cells_;
+    std::vector<Real> field_;
+    std::vector<Real> patch_;  // [particle][patch_count * IBD_PATCH_STRIDE]
+    std::vector<double> scale_, limit_, stable_;
+    std::vector<Material> material_;
+    std::vector<std::vector<PatchBc>> values_;
+    std::vector<std::vector<PointSource>> sources_;
+    std::vector<Ledger> ledger_;
+};
+
+// What one advance of a whole pool did.
+struct PoolAdvanceReport {
+    long max_substeps = 0;        // largest sub-step count of any particle
+    long particle_substeps = 0;   // sum over particles
+    double cell_updates = 0;      // particle_substeps * cells
+    double bytes_host_device = 0; // bytes copied between host and device (0 on the CPU)
+    bool ok = true;
+    long bad_particle = -1;       // first particle with a non-finite value
+    std::string message;
+};
+
+// Engine interface (ARCHITECTURE.md "Seams"): advance(pool, dt) on some backend.
+template <class Real> class PoolEngine {
+public:
+    virtual ~PoolEngine() = default;
+    virtual std::string name() const = 0;
+    virtual PoolAdvanceReport advance(ParticlePool<Real>& pool, double dt) = 0;
+};
+
+// The OpenMP CPU engine: forward Euler with each particle's own sub-cycling, OpenMP over
+// particles with per-thread scratch, the same kernel calls as ParticleSolver::advance (results
+// are bit-identical). threads <= 0: the OpenMP default. Updates each particle's ledger.
+template <class Real> class CpuPoolEngine final : public PoolEngine<Real> {
+public:
+    explicit CpuPoolEngine(int threads = 0) : threads_(threads) {}
+    std::string name() const override { return "cpu"; }
+    PoolAdvanceReport advance(ParticlePool<Real>& pool, double dt) override;
+
+private:
+    int threads_;
+};
+
+// Index of the first particle with a non-finite value, or -1.
+template <class Real> long first_bad_particle(const ParticlePool<Real>& pool);
+
+}  // namespace ibd

@@ -1,0 +1,105 @@
+// RKL2: second-order Runge-Kutta-Legendre super-time-stepping, Meyer, Balsara & Aslam,
+// J. Comput. Phys. 257 (2014) 594-626, eqs. (16)-(18). One super-step of s stages is stable up
+// to dt = dt_FE (s^2 + s - 2) / 4, dt_FE the forward-Euler limit (here the Gershgorin bound
+// 2 / rho(M^-1 A) of operator.hpp). Each stage is one residual sweep (Stepper::rate).
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "ibd/schemes.hpp"
+
+namespace ibd::schemes {
+
+namespace {
+
+constexpr int kMaxStages = 1000;  // longer super-steps are split into equal sub-steps
+
+// b_j of eq. (17): b_0 = b_1 = b_2 = 1/3, b_j = (j^2 + j - 2) / (2 j (j + 1)).
+double rkl2_b(int j) { return j < 2 ? 1.0 / 3.0 : (j * j + j - 2.0) / (2.0 * j * (j + 1.0)); }
+
+// Heat entered by the current stage, tracked with the stage recurrence itself so that the ledger
+// matches the update exactly (the stage is an affine combination of fields and rates).
+struct StageHeat {
+    double boundary = 0, source = 0;
+};
+
+template <class Real> struct Rkl2Step {
+    Stepper<Real>& s;
+    Real *y0, *m0, *rate, *buf[3];
+
+    void axpy_stage(Real* out, const Real* prev1, const Real* prev2, double mu, double nu,
+                    double mut, double gat, double tau) const {
+        const Real c1 = Real(mu), c2 = Real(nu), c0 = Real(1.0 - mu - nu);
+        const Real d1 = Real(mut * tau), d0 = Real(gat * tau);
+        for (std::size_t c = 0; c < s.cells; ++c)
+            out[c] = c1 * prev1[c] + c2 * prev2[c] + c0 * y0[c] + d1 * rate[c] + d0 * m0[c];
+    }
+
+    // One super-step of `stages` stages and length tau; returns the heat it let in.
+    StageHeat run(int stages, double tau) {
+        const double w1 = 4.0 / (double(stages) * stages + stages - 2.0);
+        const double src = s.source_rate();
+        std::memcpy(y0, s.t, s.cells * sizeof(Real));
+        s.rate(y0, m0);
+        const double b_y0 = boundary_heat_rate(s.op, y0);
+        // Stage 1: Y1 = Y0 + mu~_1 tau M(Y0).
+        const double mut1 = rkl2_b(1) * w1;
+        Real* prev2 = y0;
+        Real* prev1 = buf[0];
+        for (std::size_t c = 0; c < s.cells; ++c) prev1[c] = y0[c] + Real(mut1 * tau) * m0[c];
+        StageHeat h2{}, h1{mut1 * tau * b_y0, mut1 * tau * src};
+        for (int j = 2; j <= stages; ++j) {
+            const double bj = rkl2_b(j), bj1 = rkl2_b(j - 1), bj2 = rkl2_b(j - 2);
+            const double mu = (2.0 * j - 1.0) / j * bj / bj1;
+            const double nu = -(j - 1.0) / j * bj / bj2;
+            const double mut = mu * w1, gat = -(1.0 - bj1) * mut;
+            s.rate(prev1, rate);
+            const double b_prev = boundary_heat_rate(s.op, prev1);
+            Real* out = buf[(j - 1) % 3];
+            axpy_stage(out, prev1, prev2, mu, nu, mut, gat, tau);
+            const StageHeat hj{mu * h1.boundary + nu * h2.boundary + mut * tau * b_prev + gat * tau * b_y0,
+                               mu * h1.source + nu * h2.source + (mut + gat) * tau * src};
+            h2 = h1;
+            h1 = hj;
+            prev2 = prev1;
+            prev1 = out;
+        }
+        std::memcpy(s.t, prev1, s.cells * sizeof(Real));
+        return h1;
+    }
+};
+
+}  // namespace
+
+int rkl2_stages(double ratio) {
+    if (!(ratio > 1.0)) return 2;
+    const double s = std::ceil((std::sqrt(9.0 + 16.0 * ratio) - 1.0) / 2.0 - 1e-12);
+    return static_cast<int>(std::max(2.0, s));
+}
+
+template <class Real> AdvanceResult advance_rkl2(Stepper<Real>& s, double dt) {
+    AdvanceResult res;
+    if (!check_step(dt, res)) return res;
+    const double max_ratio = (double(kMaxStages) * kMaxStages + kMaxStages - 2.0) / 4.0;
+    const double ratio = dt / s.dt_stable;
+    const long n = std::max(1L, static_cast<long>(std::ceil(ratio / max_ratio)));
+    const double tau = dt / n;
+    const int stages = rkl2_stages(tau / s.dt_stable);
+    Rkl2Step<Real> step{s, s.scratch(0), s.scratch(1), s.scratch(2),
+                        {s.scratch(3), s.scratch(4), s.scratch(5)}};
+    for (long k = 0; k < n; ++k) {
+        const StageHeat heat = step.run(stages, tau);
+        s.ledger->boundary_J += heat.boundary;
+        s.ledger->source_J += heat.source;
+        res.substeps += 1;
+        res.sweeps += stages;
+        if (!check_finite(s, k, res)) break;
+    }
+    res.dt_sub = tau;
+    return res;
+}
+
+template AdvanceResult advance_rkl2<double>(Stepper<double>&, double);
+template AdvanceResult advance_rkl2<float>(Stepper<float>&, double);
+
+}  // namespace ibd::schemes

@@ -1,0 +1,246 @@
+#include "liggghts/fix_args.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <set>
+#include <sstream>
+
+#include "ibd/integrator.hpp"
+
+namespace ibd::lig {
+
+namespace {
+
+const std::set<std::string> kKeywords = {
+    "grid", "shape", "initial_temperature", "every", "scheme", "precision", "shape_units",
+    "orientation", "surface_temperature", "surface_flux", "convection", "vtk_every",
+    "vtk_prefix", "density", "corner_width"};
+
+bool to_number(const std::string& s, double& out) {
+    if (s.empty()) return false;
+    char* end = nullptr;
+    out = std::strtod(s.c_str(), &end);
+    return *end == '\0' && std::isfinite(out);
+}
+
+bool to_integer(const std::string& s, long& out) {
+    if (s.empty()) return false;
+    char* end = nullptr;
+    out = std::strtol(s.c_str(), &end, 10);
+    return *end == '\0';
+}
+
+// Reads the words after a keyword, one at a time, with messages that name the keyword.
+class Cursor {
+public:
+    explicit Cursor(const std::vector<std::string>& a) : a_(a) {}
+    bool done() const { return i_ >= a_.size(); }
+    const std::string& peek() const { return a_[i_]; }
+    std::string next() { return a_[i_++]; }
+    bool has_value() const { return i_ < a_.size() && !kKeywords.count(a_[i_]); }
+
+    // Value of `key` (what = its meaning, for the message); sets err when missing.
+    bool word(const std::string& key, const std::string& what, std::string& out) {
+        if (!has_value()) return fail("keyword '" + key + "' is missing its value (" + what + ")");
+        out = next();
+        return true;
+    }
+    bool number(const std::string& key, const std::string& what, double& out) {
+        std::string w;
+        if (!word(key, what, w)) return false;
+        if (!to_number(w, out))
+            return fail("keyword '" + key + "': '" + w + "' is not a number (" + what + ")");
+        return true;
+    }
+    bool integer(const std::string& key, const std::string& what, long lo, long& out) {
+        std::string w;
+        if (!word(key, what, w)) return false;
+        if (!to_integer(w, out) || out < lo)
+            return fail("keyword '" + key + "': '" + w + "' is not an integer >= " +
+                        std::to_string(lo) + " (" + what + ")");
+        return true;
+    }
+    bool fail(const std::string& msg) {
+        if (error.empty()) error = msg;
+        return false;
+    }
+    std::string error;
+
+private:
+    const std::vector<std::string>& a_;
+    std::size_t i_ = 0;
+};
+
+bool parse_shape(Cursor& c, int ntypes, FixConfig& cfg) {
+    if (!c.has_value()) return c.fail("keyword 'shape' is missing its value (TYPE a b c m)");
+    while (c.has_value()) {
+        long type = 0;
+        if (!c.integer("shape", "atom type", 1, type)) return false;
+        if (type > ntypes)
+            return c.fail("keyword 'shape': atom type " + std::to_string(type) + " > ntypes " +
+                          std::to_string(ntypes));
+        Shape s;
+        if (!c.number("shape", "semi-axis a", s.a) || !c.number("shape", "semi-axis b", s.b) ||
+            !c.number("shape", "semi-axis c", s.c) || !c.number("shape", "sharpness m", s.m))
+            return false;
+        if (const std::string bad = s.validate(); !bad.empty())
+            return c.fail("keyword 'shape' (type " + std::to_string(type) + "): " + bad);
+        cfg.shapes[static_cast<int>(type)] = s;
+    }
+    return true;
+}
+
+bool parse_initial(Cursor& c, FixConfig& cfg) {
+    std::string w;
+    if (!c.word("initial_temperature", "T0 or v_name", w)) return false;
+    if (w.rfind("v_", 0) == 0 && w.size() > 2) {
+        cfg.t0_variable = w.substr(2);
+        return true;
+    }
+    if (!to_number(w, cfg.t0))
+        return c.fail("keyword 'initial_temperature': '" + w + "' is neither a number nor v_name");
+    return true;
+}
+
+bool parse_orientation(Cursor& c, FixConfig& cfg) {
+    std::string w;
+    if (!c.word("orientation", "random SEED or fixed qw qx qy qz", w)) return false;
+    if (w == "random") {
+        cfg.orientation_random = true;
+        return c.integer("orientation", "random seed", 1, cfg.seed);
+    }
+    if (w != "fixed") return c.fail("keyword 'orientation': '" + w + "' is not random|fixed");
+    cfg.orientation_random = false;
+    double norm = 0;
+    for (double& q : cfg.q_fixed) {
+        if (!c.number("orientation", "fixed qw qx qy qz", q)) return false;
+        norm += q * q;
+    }
+    if (!(norm > 0)) return c.fail("keyword 'orientation': fixed quaternion has zero length");
+    for (double& q : cfg.q_fixed) q /= std::sqrt(norm);
+    return true;
+}
+
+bool parse_patch_word(Cursor& c, const std::string& key, PatchSelector& p) {
+    std::string w;
+    if (!c.word(key, "PATCH (all|+x|-x|+y|-y|+z|-z|corners|rest)", w)) return false;
+    if (!parse_patch(w, p))
+        return c.fail("keyword '" + key + "': '" + w +
+                      "' is not a patch (all|+x|-x|+y|-y|+z|-z|corners|rest)");
+    return true;
+}
+
+bool parse_surface(Cursor& c, const std::string& key, FixConfig& cfg) {
+    PatchSelector p;
+    double v = 0;
+    if (!parse_patch_word(c, key, p)) return false;
+    if (!c.number(key, key == "surface_flux" ? "flux W/m^2 into the body" : "temperature K", v))
+        return false;
+    cfg.rules.emplace_back(p, key == "surface_flux" ? PatchBc::neumann(v) : PatchBc::dirichlet(v));
+    return true;
+}
+
+// convection h T_inf | convection property/atom HFIX TFIX: Robin on faces no earlier rule took.
+bool parse_convection(Cursor& c, FixConfig& cfg) {
+    if (c.has_value() && c.peek() == "property/atom") {
+        c.next();
+        if (!c.word("convection", "fix property/atom ID of h", cfg.h_property) ||
+            !c.word("convection", "fix property/atom ID of T_inf", cfg.tinf_property))
+            return false;
+        cfg.convection_rule = static_cast<int>(cfg.rules.size());
+        cfg.rules.emplace_back(PatchSelector::Rest, PatchBc::robin(0, 0));
+        return true;
+    }
+    double h = 0, tinf = 0;
+    if (!c.number("convection", "h W/(m^2 K)", h) || !c.number("convection", "T_inf K", tinf))
+        return false;
+    if (h < 0) return c.fail("keyword 'convection': h = " + std::to_string(h) + " must be >= 0");
+    cfg.rules.emplace_back(PatchSelector::Rest, PatchBc::robin(h, tinf));
+    return true;
+}
+
+bool parse_choice(Cursor& c, const std::string& key, const std::vector<std::string>& options,
+                  int& index) {
+    std::string w, all;
+    for (const std::string& o : options) all += (all.empty() ? "" : "|") + o;
+    if (!c.word(key, all, w)) return false;
+    for (std::size_t i = 0; i < options.size(); ++i)
+        if (w == options[i]) {
+            index = static_cast<int>(i);
+            return true;
+        }
+    return c.fail("keyword '" + key + "': '" + w + "' is not " + all);
+}
+
+bool parse_keyword(Cursor& c, const std::string& key, int ntypes, FixConfig& cfg) {
+    long v = 0;
+    int choice = 0;
+    if (key == "grid") {
+        if (!c.integer("grid", "cells per direction", 4, v)) return false;
+        cfg.grid = static_cast<int>(v);
+    } else if (key == "shape") {
+        return parse_shape(c, ntypes, cfg);
+    } else if (key == "initial_temperature") {
+        return parse_initial(c, cfg);
+    } else if (key == "every") {
+        if (!c.integer("every", "DEM steps per thermal step", 1, v)) return false;
+        cfg.every = static_cast<int>(v);
+    } else if (key == "scheme") {
+        if (!c.word("scheme", scheme_names(), cfg.scheme)) return false;
+        if (!find_scheme(cfg.scheme))
+            return c.fail("keyword 'scheme': '" + cfg.scheme + "' is not " + scheme_names());
+    } else if (key == "precision") {
+        if (!parse_choice(c, key, {"double", "float"}, choice)) return false;
+        cfg.precision = choice == 0 ? Precision::Double : Precision::Float;
+    } else if (key == "shape_units") {
+        if (!parse_choice(c, key, {"absolute", "radius"}, choice)) return false;
+        cfg.shape_units = choice == 0 ? ShapeUnits::Absolute : ShapeUnits::Radius;
+    } else if (key == "density") {
+        if (!parse_choice(c, key, {"mass", "atom"}, choice)) return false;
+        cfg.density = choice == 0 ? DensitySource::Mass : DensitySource::Atom;
+    } else if (key == "orientation") {
+        return parse_orientation(c, cfg);
+    } else if (key == "surface_temperature" || key == "surface_flux") {
+        return parse_surface(c, key, cfg);
+    } else if (key == "convection") {
+        return parse_convection(c, cfg);
+    } else if (key == "corner_width") {
+        if (!c.number("corner_width", "fraction in (0, 1]", cfg.corner_width)) return false;
+        if (!(cfg.corner_width > 0 && cfg.corner_width <= 1))
+            return c.fail("keyword 'corner_width': must be in (0, 1]");
+    } else if (key == "vtk_every") {
+        if (!c.integer("vtk_every", "steps between VTK files", 1, v)) return false;
+        cfg.vtk_every = static_cast<int>(v);
+    } else if (key == "vtk_prefix") {
+        return c.word("vtk_prefix", "path prefix", cfg.vtk_prefix);
+    }
+    return true;
+}
+
+}  // namespace
+
+std::string parse_fix_args(const std::vector<std::string>& args, int ntypes, FixConfig& cfg) {
+    Cursor c(args);
+    while (!c.done()) {
+        const std::string key = c.next();
+        if (!kKeywords.count(key)) return "unknown keyword '" + key + "'";
+        if (!parse_keyword(c, key, ntypes, cfg)) return c.error;
+    }
+    if (cfg.grid == 0) return "keyword 'grid' is required (grid N)";
+    if (cfg.shapes.empty()) return "keyword 'shape' is required (shape TYPE a b c m)";
+    if (std::find(args.begin(), args.end(), "initial_temperature") == args.end())
+        return "keyword 'initial_temperature' is required (initial_temperature T0|v_name)";
+    if ((cfg.vtk_every > 0) != !cfg.vtk_prefix.empty())
+        return "keywords 'vtk_every' and 'vtk_prefix' must be given together";
+    return "";
+}
+
+bool atom_shape(const FixConfig& cfg, int type, double radius, Shape& out) {
+    const auto it = cfg.shapes.find(type);
+    if (it == cfg.shapes.end()) return false;
+    out = cfg.shape_units == ShapeUnits::Radius ? it->second.scaled(radius) : it->second;
+    return true;
+}
+
+}  // namespace ibd::lig

@@ -1,0 +1,47 @@
+// Arguments of `fix ID group ibd/superquadric ...`, parsed without LIGGGHTS so that the parser
+// is unit-tested on its own. The fix turns a non-empty error string into error->all.
+#pragma once
+#include <array>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "ibd/boundary.hpp"
+#include "ibd/geometry.hpp"
+#include "ibd/solver.hpp"
+
+namespace ibd::lig {
+
+enum class ShapeUnits { Absolute, Radius };  // a, b, c in metres, or in units of atom radius
+enum class DensitySource { Mass, Atom };     // rho = rmass / V_superquadric, or atom->density
+
+struct FixConfig {
+    int grid = 0;
+    std::map<int, Shape> shapes;  // atom type -> shape (in ShapeUnits)
+    double t0 = 0;
+    std::string t0_variable;  // "name" of v_name, empty when t0 is a number
+    int every = 1;
+    std::string scheme = "euler";
+    Precision precision = Precision::Double;
+    ShapeUnits shape_units = ShapeUnits::Absolute;
+    DensitySource density = DensitySource::Mass;
+    bool orientation_random = false;
+    long seed = 0;
+    std::array<double, 4> q_fixed{1, 0, 0, 0};
+    std::vector<std::pair<PatchSelector, PatchBc>> rules;  // later rules override earlier ones
+    int convection_rule = -1;          // index into rules of `convection property/atom`
+    std::string h_property, tinf_property;  // fix property/atom IDs for per-atom convection
+    double corner_width = 0.25;
+    int vtk_every = 0;
+    std::string vtk_prefix;
+};
+
+// args: the words after the style name. Returns "" on success, else a message that names the
+// offending keyword and value.
+std::string parse_fix_args(const std::vector<std::string>& args, int ntypes, FixConfig& out);
+
+// Shape of an atom of `type` and `radius` in metres; false when the type has no shape.
+bool atom_shape(const FixConfig& cfg, int type, double radius, Shape& out);
+
+}  // namespace ibd::lig

@@ -1,0 +1,42 @@
+// Inserting a fix style into the private Modify::fix_map without undefined behaviour: an
+// explicit template instantiation may name a private member ([temp.explicit]/12, C++17
+// [temp.spec]/6), and a friend function defined in it hands out the member pointer.
+#include <map>
+#include <string>
+
+#include "lammps.h"
+#include "modify.h"
+#include "liggghts/fix_ibd_superquadric.h"
+#include "liggghts/ibd_liggghts.hpp"
+
+namespace {
+
+using FixCreatorFn = LAMMPS_NS::Fix* (*)(LAMMPS_NS::LAMMPS*, int, char**);
+using FixMap = std::map<std::string, FixCreatorFn>;
+
+struct FixMapTag {
+    using type = FixMap* LAMMPS_NS::Modify::*;
+    friend type member(FixMapTag);
+};
+
+template <class Tag, typename Tag::type M> struct Expose {
+    friend typename Tag::type member(Tag) { return M; }
+};
+template struct Expose<FixMapTag, &LAMMPS_NS::Modify::fix_map>;
+
+template <class T> LAMMPS_NS::Fix* create(LAMMPS_NS::LAMMPS* lmp, int narg, char** arg) {
+    return new T(lmp, narg, arg);
+}
+
+}  // namespace
+
+namespace ibd::lig {
+
+void ibd_register_styles(LAMMPS_NS::LAMMPS* lmp) {
+    FixMap* map = lmp->modify->*member(FixMapTag{});
+    (*map)["ibd/superquadric"] = &create<LAMMPS_NS::FixIbdSuperquadric>;
+}
+
+}  // namespace ibd::lig
+
+void ibd_register_styles(LAMMPS_NS::LAMMPS* lmp) { ibd::lig::ibd_register_styles(lmp); }

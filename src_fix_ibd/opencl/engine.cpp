@@ -1,0 +1,395 @@
+// The OpenCL engine: resident and swapped modes over kernels/ibd_diffusion.cl.
+#include "opencl/engine.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <iostream>
+#include <limits>
+#include <sstream>
+#include <stdexcept>
+
+#include "ibd/kernel.hpp"
+#include "opencl/ocl.hpp"
+
+#ifdef _OPENMP
+#include <omp.h>
+#endif
+
+namespace ibd::ocl {
+
+namespace {
+
+constexpr const char* kKernelFile = "ibd_diffusion.cl";
+constexpr std::size_t kDefaultPacket = 64;
+constexpr std::size_t kMaxChunk = 256;
+
+template <class Real> cl::Buffer device_buffer(const cl::Context& ctx, std::size_t count) {
+    return cl::Buffer(ctx, CL_MEM_READ_WRITE, std::max<std::size_t>(count, 1) * sizeof(Real));
+}
+
+// Copies `count` particles' fields between the pool and a staging buffer, OpenMP over
+// particles; `poison` NaN-fills the source afterwards (debug mode).
+template <class Real>
+void copy_fields(const Real* from, Real* to, std::size_t count, std::size_t cells, int threads) {
+    const long np = static_cast<long>(count);
+#pragma omp parallel for schedule(static) num_threads(threads) if (np > 1)
+    for (long i = 0; i < np; ++i)
+        std::memcpy(to + i * cells, from + i * cells, cells * sizeof(Real));
+}
+
+template <class Real> void nan_fill(Real* x, std::size_t count, int threads) {
+    const long n = static_cast<long>(count);
+    const Real nan = std::numeric_limits<Real>::quiet_NaN();
+#pragma omp parallel for schedule(static) num_threads(threads) if (n > 65536)
+    for (long i = 0; i < n; ++i) x[i] = nan;
+}
+
+}  // namespace
+
+// One staging slot of the swapped mode: a pinned host buffer mapped once, the device packet
+// buffer and the kernel scratch, on its own in-order queue.
+template <class Real> struct Slot {
+    cl::CommandQueue queue;
+    cl::Buffer pinned, fields, scratch;
+    Real* host = nullptr;
+    std::size_t capacity = 0, scratch_capacity = 0;  // values
+    cl::Event downloaded;
+    long packet = -1;  // packet held, -1 none
+    std::size_t first = 0, count = 0;
+};
+
+template <class Real> struct OpenClEngine<Real>::Impl {
+    EngineOptions opt;
+    DeviceChoice dev;
+    std::string options;
+    cl::Program program;
+    cl::Kernel kernel;
+    std::vector<Slot<Real>> slots;
+    // Shared tables (metric + patch map), uploaded once per pool geometry.
+    const Metric* metric_key = nullptr;
+    const PatchMap* map_key = nullptr;
+    cl::Buffer kface, barea, bpatch, inv_vol;
+    std::size_t fixed_bytes = 0;
+    // Per-advance tables.
+    cl::Buffer params, info, src_cell, src_watts;
+    std::size_t params_cap = 0, info_cap = 0, src_cell_cap = 0, src_watts_cap = 0;
+    // Resident mode.
+    cl::Buffer resident;
+    std::size_t resident_cap = 0;
+    std::vector<cl::Buffer> resident_scratch;
+    std::size_t packet = 0, chunk = 0, local = 0;
+    double bytes = 0;  // host <-> device this advance
+
+    void log(const std::string& s) const {
+        if (opt.verbose) std::cerr << "ibd opencl: " << s << "\n";
+    }
+    int threads() const { return opt.host_threads > 0 ? opt.host_threads : omp_threads(); }
+    static int omp_threads();
+
+    template <class T> void upload(cl::Buffer& buf, std::size_t& cap, const std::vector<T>& v) {
+        if (v.size() > cap || cap == 0) {
+            cap = std::max<std::size_t>(v.size(), 1);
+            buf = cl::Buffer(dev.context, CL_MEM_READ_ONLY, cap * sizeof(T));
+        }
+        if (!v.empty()) {
+            slots[0].queue.enqueueWriteBuffer(buf, CL_TRUE, 0, v.size() * sizeof(T), v.data());
+            bytes += static_cast<double>(v.size() * sizeof(T));
+        }
+    }
+
+    void upload_geometry(const ParticlePool<Real>& pool);
+    void size_packets(const ParticlePool<Real>& pool);
+    void launch(cl::CommandQueue& q, const ParticlePool<Real>& pool, const cl::Buffer& fields,
+                const cl::Buffer& scratch, std::size_t first, std::size_t count,
+                std::size_t field_first, long done, long steps, int pstride);
+    void run_resident(ParticlePool<Real>& pool, const PoolPlan<Real>& plan);
+    void run_swapped(ParticlePool<Real>& pool, const PoolPlan<Real>& plan);
+    void ensure_slot(Slot<Real>& s, std::size_t particles, std::size_t cells);
+    void stage(Slot<Real>& s, ParticlePool<Real>& pool);
+    void drain(Slot<Real>& s, ParticlePool<Real>& pool);
+};
+
+template <class Real> int OpenClEngine<Real>::Impl::omp_threads() {
+#ifdef _OPENMP
+    return omp_get_max_threads();
+#else
+    return 1;
+#endif
+}
+
+template <class Real> OpenClEngine<Real>::OpenClEngine(const EngineOptions& o) : impl_(new Impl) {
+    Impl& m = *impl_;
+    m.opt = o;
+    if (o.mode != "resident" && o.mode != "swapped")
+        throw std::invalid_argument("opencl mode must be resident or swapped, not '" + o.mode + "'");
+    if (o.queues < 1) throw std::invalid_argument("opencl queues must be >= 1");
+    try {
+        m.dev = select_device(o.device, &std::cerr);
+        const bool dbl = sizeof(Real) == sizeof(double);
+        if (dbl && !m.dev.has_fp64)
+            throw std::runtime_error("OpenCL device '" + m.dev.device_name +
+                                     "' has no cl_khr_fp64: use --precision float");
+        m.options = build_options(dbl, o.contract);
+        m.program = ProgramCache::global().get(m.dev, kKernelFile, m.options);
+        m.kernel = cl::Kernel(m.program, "ibd_euler_packet");
+        m.slots.resize(static_cast<std::size_t>(o.queues));
+        for (Slot<Real>& s : m.slots) s.queue = cl::CommandQueue(m.dev.context, m.dev.device);
+        m.local = o.local_size ? o.local_size : (m.dev.is_gpu ? 128 : 16);
+        m.log("device " + m.dev.platform_name + " / " + m.dev.device_name + ", options " +
+              m.options);
+    } catch (const cl::Error& e) {
+        throw std::runtime_error(describe(e));
+    }
+}
+
+template <class Real> OpenClEngine<Real>::~OpenClEngine() {
+    if (!impl_) return;
+    try {
+        for (Slot<Real>& s : impl_->slots) {
+            if (s.host) s.queue.enqueueUnmapMemObject(s.pinned, s.host);
+            s.queue.finish();
+        }
+    } catch (const cl::Error&) {
+        // nothing useful to do while destroying
+    }
+}
+
+template <class Real> EngineInfo OpenClEngine<Real>::info() const {
+    const Impl& m = *impl_;
+    EngineInfo i;
+    i.platform = m.dev.platform_name;
+    i.device = m.dev.device_name;
+    i.mode = m.opt.mode;
+    i.packet = m.packet;
+    i.chunk = m.chunk;
+    i.local_size = m.local;
+    i.queues = m.opt.queues;
+    i.residency_substeps = m.opt.residency_substeps;
+    i.build_options = m.options;
+    i.fixed_device_bytes = m.fixed_bytes;
+    if (m.opt.mode == "swapped")
+        for (const Slot<Real>& s : m.slots) i.field_device_bytes += s.capacity * sizeof(Real);
+    else
+        i.field_device_bytes = m.resident_cap * sizeof(Real);
+    return i;
+}
+
+template <class Real> void OpenClEngine<Real>::Impl::upload_geometry(const ParticlePool<Real>& pool) {
+    if (metric_key == &pool.metric() && map_key == &pool.map()) return;
+    const Metric& g = pool.metric();
+    std::vector<Real> kf = g.template kface<Real>(), ba = g.template barea<Real>(),
+                      iv = g.template inv_volume<Real>();
+    const std::vector<unsigned char>& ids = pool.map().ids();
+    std::size_t cap[4] = {0, 0, 0, 0};  // always fresh buffers
+    upload(kface, cap[0], kf);
+    upload(barea, cap[1], ba);
+    upload(inv_vol, cap[2], iv);
+    upload(bpatch, cap[3], ids);
+    fixed_bytes = (kf.size() + ba.size() + iv.size()) * sizeof(Real) + ids.size();
+    metric_key = &g;
+    map_key = &pool.map();
+}
+
+template <class Real> void OpenClEngine<Real>::Impl::size_packets(const ParticlePool<Real>& pool) {
+    const std::size_t field = pool.cells() * sizeof(Real);
+    const std::size_t q = slots.size();
+    if (opt.mode == "resident") {
+        packet = std::max<std::size_t>(pool.size(), 1);
+    } else if (opt.packet > 0) {
+        packet = opt.packet;
+        if (opt.swap_memory > 0 && packet * field * q > opt.swap_memory) {
+            std::ostringstream msg;
+            msg << "opencl swapped: packet " << packet << " x queues " << q << " x "
+                << field << " B per field exceeds swap_memory " << opt.swap_memory << " B";
+            throw std::invalid_argument(msg.str());
+        }
+    } else if (opt.swap_memory > 0) {
+        packet = opt.swap_memory / (field * q);
+        if (packet == 0) {
+            std::ostringstream msg;
+            msg << "opencl swapped: swap_memory " << opt.swap_memory << " B holds no packet: "
+                << q << " queues need at least " << field * q << " B (one field each)";
+            throw std::invalid_argument(msg.str());
+        }
+    } else {
+        packet = kDefaultPacket;
+    }
+    packet = std::min(packet, std::max<std::size_t>(pool.size(), 1));
+    chunk = opt.chunk ? std::min(opt.chunk, packet) : std::min(packet, kMaxChunk);
+}
+
+template <class Real>
+void OpenClEngine<Real>::Impl::launch(cl::CommandQueue& q, const ParticlePool<Real>& pool,
+                                      const cl::Buffer& fields, const cl::Buffer& scratch,
+                                      std::size_t first, std::size_t count,
+                                      std::size_t field_first, long done, long steps,
+                                      int pstride) {
+    // Kernel arguments are captured at enqueue time, so one kernel object serves all queues.
+    for (std::size_t c0 = 0; c0 < count; c0 += chunk) {
+        const std::size_t c = std::min(chunk, count - c0);
+        int a = 0;
+        kernel.setArg(a++, pool.n());
+        kernel.setArg(a++, static_cast<int>(done));
+        kernel.setArg(a++, static_cast<int>(steps));
+        kernel.setArg(a++, static_cast<int>(first + c0));
+        kernel.setArg(a++, fields);
+        kernel.setArg(a++, static_cast<int>(field_first + c0));
+        kernel.setArg(a++, scratch);
+        kernel.setArg(a++, kface);
+        kernel.setArg(a++, barea);
+        kernel.setArg(a++, bpatch);
+        kernel.setArg(a++, inv_vol);
+        kernel.setArg(a++, params);
+        kernel.setArg(a++, pstride);
+        kernel.setArg(a++, info);
+        kernel.setArg(a++, src_cell);
+        kernel.setArg(a++, src_watts);
+        q.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(c * local), cl::NDRange(local));
+    }
+}
+
+template <class Real>
+void OpenClEngine<Real>::Impl::run_resident(ParticlePool<Real>& pool, const PoolPlan<Real>& plan) {
+    const std::size_t cells = pool.cells(), total = pool.size() * cells;
+    if (total > resident_cap) {
+        resident = device_buffer<Real>(dev.context, total);
+        resident_cap = total;
+    }
+    resident_scratch.resize(slots.size());
+    for (cl::Buffer& b : resident_scratch)
+        if (b() == nullptr || b.getInfo<CL_MEM_SIZE>() < 4 * chunk * cells * sizeof(Real))
+            b = device_buffer<Real>(dev.context, 4 * chunk * cells);
+    slots[0].queue.enqueueWriteBuffer(resident, CL_TRUE, 0, total * sizeof(Real), pool.data());
+    if (opt.poison) nan_fill(pool.data(), total, threads());
+    // Chunks round-robin over the queues (each queue has its own scratch).
+    std::size_t k = 0;
+    for (std::size_t first = 0; first < pool.size(); first += chunk, ++k) {
+        const std::size_t count = std::min(chunk, pool.size() - first);
+        launch(slots[k % slots.size()].queue, pool, resident, resident_scratch[k % slots.size()],
+               first, count, first, 0, plan.max_substeps, plan.param_stride);
+    }
+    for (Slot<Real>& s : slots) s.queue.finish();
+    slots[0].queue.enqueueReadBuffer(resident, CL_TRUE, 0, total * sizeof(Real), pool.data());
+    bytes += 2.0 * static_cast<double>(total * sizeof(Real));
+}
+
+template <class Real>
+void OpenClEngine<Real>::Impl::ensure_slot(Slot<Real>& s, std::size_t particles, std::size_t cells) {
+    const std::size_t need = particles * cells;
+    if (s.capacity >= need && s.scratch_capacity >= 4 * chunk * cells) return;
+    if (s.host) s.queue.enqueueUnmapMemObject(s.pinned, s.host);
+    s.queue.finish();
+    s.pinned = cl::Buffer(dev.context, CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR, need * sizeof(Real));
+    s.host = static_cast<Real*>(s.queue.enqueueMapBuffer(
+        s.pinned, CL_TRUE, CL_MAP_READ | CL_MAP_WRITE, 0, need * sizeof(Real)));
+    s.fields = device_buffer<Real>(dev.context, need);
+    s.scratch = device_buffer<Real>(dev.context, 4 * chunk * cells);
+    s.capacity = need;
+    s.scratch_capacity = 4 * chunk * cells;
+}
+
+// Pool -> pinned buffer (and poison the pool copy).
+template <class Real> void OpenClEngine<Real>::Impl::stage(Slot<Real>& s, ParticlePool<Real>& pool) {
+    const std::size_t cells = pool.cells();
+    copy_fields(pool.field(s.first), s.host, s.count, cells, threads());
+    if (opt.poison) nan_fill(pool.field(s.first), s.count * cells, threads());
+}
+
+// Wait for a slot's download, pinned buffer -> pool.
+template <class Real> void OpenClEngine<Real>::Impl::drain(Slot<Real>& s, ParticlePool<Real>& pool) {
+    if (s.packet < 0) return;
+    s.downloaded.wait();
+    const std::size_t cells = pool.cells();
+    copy_fields(s.host, pool.field(s.first), s.count, cells, threads());
+    if (opt.poison) nan_fill(s.host, s.count * cells, threads());
+    s.packet = -1;
+}
+
+template <class Real>
+void OpenClEngine<Real>::Impl::run_swapped(ParticlePool<Real>& pool, const PoolPlan<Real>& plan) {
+    const std::size_t cells = pool.cells(), np = pool.size();
+    for (Slot<Real>& s : slots) ensure_slot(s, packet, cells);
+    const long k = opt.residency_substeps > 0 ? opt.residency_substeps : plan.max_substeps;
+    const long rounds = (plan.max_substeps + k - 1) / k;
+    const long packets = static_cast<long>((np + packet - 1) / packet);
+    std::size_t next = 0;
+    for (long round = 0; round < rounds; ++round) {
+        for (long pk = 0; pk < packets; ++pk) {
+            const std::size_t first = pk * packet, count = std::min(packet, np - first);
+            int need = 0;  // skip packets with no sub-step left this round
+            for (std::size_t i = first; i < first + count; ++i)
+                need = std::max(need, plan.info[i * kPoolInfoStride]);
+            if (need <= round * k) continue;
+            for (Slot<Real>& s : slots)  // the packet may still be in flight from last round
+                if (s.packet == pk) drain(s, pool);
+            Slot<Real>& s = slots[next++ % slots.size()];
+            drain(s, pool);
+            s.packet = pk;
+            s.first = first;
+            s.count = count;
+            stage(s, pool);
+            const std::size_t b = count * cells * sizeof(Real);
+            s.queue.enqueueWriteBuffer(s.fields, CL_FALSE, 0, b, s.host);
+            launch(s.queue, pool, s.fields, s.scratch, first, count, 0, round * k, k,
+                   plan.param_stride);
+            s.queue.enqueueReadBuffer(s.fields, CL_FALSE, 0, b, s.host, nullptr, &s.downloaded);
+            s.queue.flush();
+            bytes += 2.0 * static_cast<double>(b);
+        }
+        if (opt.verbose && rounds > 1)
+            log("round " + std::to_string(round + 1) + "/" + std::to_string(rounds));
+    }
+    for (Slot<Real>& s : slots) drain(s, pool);
+}
+
+template <class Real>
+PoolAdvanceReport OpenClEngine<Real>::advance(ParticlePool<Real>& pool, double dt) {
+    Impl& m = *impl_;
+    PoolAdvanceReport rep;
+    if (pool.size() == 0) return rep;
+    const PoolPlan<Real> plan = pool.plan(dt);
+    // Stored heat at the start, for the ledger (see below).
+    std::vector<double> e0(pool.size());
+    for (std::size_t i = 0; i < pool.size(); ++i) e0[i] = pool.energy(i);
+    m.bytes = 0;
+    try {
+        m.upload_geometry(pool);
+        m.upload(m.params, m.params_cap, plan.params);
+        m.upload(m.info, m.info_cap, plan.info);
+        m.upload(m.src_cell, m.src_cell_cap, plan.src_cell);
+        m.upload(m.src_watts, m.src_watts_cap, plan.src_watts);
+        m.size_packets(pool);
+        if (m.opt.mode == "resident") m.run_resident(pool, plan);
+        else m.run_swapped(pool, plan);
+    } catch (const cl::Error& e) {
+        throw std::runtime_error(describe(e));
+    }
+    for (std::size_t i = 0; i < pool.size(); ++i) {
+        const long nsub = plan.info[i * kPoolInfoStride];
+        double src = 0;
+        for (const PointSource& s : pool.sources(i)) src += s.watts;
+        Ledger& l = pool.ledger(i);
+        double source_in = 0;
+        for (long s = 0; s < nsub; ++s) source_in += plan.h[i] * src;
+        l.source_J += source_in;
+        // The operator is conservative (interior fluxes cancel, kernels/ibd_kernel.h), so the
+        // heat that came through the boundary is the change of stored heat minus the sources.
+        l.boundary_J += pool.energy(i) - e0[i] - source_in;
+        rep.particle_substeps += nsub;
+    }
+    rep.max_substeps = plan.max_substeps;
+    rep.cell_updates = static_cast<double>(rep.particle_substeps) * static_cast<double>(pool.cells());
+    rep.bytes_host_device = m.bytes;
+    rep.bad_particle = first_bad_particle(pool);
+    if (rep.bad_particle >= 0) {
+        rep.ok = false;
+        rep.message = "non-finite temperature in particle " + std::to_string(rep.bad_particle);
+    }
+    return rep;
+}
+
+template class OpenClEngine<double>;
+template class OpenClEngine<float>;
+
+}  // namespace ibd::ocl

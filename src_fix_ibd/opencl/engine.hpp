@@ -1,0 +1,91 @@
+// The OpenCL engine for a ParticlePool (core/ibd/pool.hpp): the same forward Euler sub-steps as
+// the CPU engine, run by kernels/ibd_diffusion.cl. No OpenCL header is needed to use it.
+//
+//     ibd::ocl::EngineOptions opt;
+//     opt.mode = "swapped"; opt.swap_memory = 256 << 20; opt.queues = 2;
+//     auto engine = ibd::ocl::make_engine<double>(opt);   // throws std::runtime_error
+//     engine->advance(pool, dt);
+//
+// Modes (docs/opencl.md):
+//   resident  every particle's field is on the device during an advance: one upload, all
+//             sub-steps, one download.
+//   swapped   packets of `packet` particles are staged through pinned host buffers
+//             (CL_MEM_ALLOC_HOST_PTR, mapped once) on `queues` in-order queues, so the upload of
+//             one packet, the compute of another and the download of a third overlap. Each
+//             residency runs `residency_substeps` sub-steps (0: all of the advance). Device
+//             memory for fields is bounded by `swap_memory` bytes.
+// The host pool is the master copy between advances. Ledger: source heat exactly as the CPU
+// engine; boundary heat from the energy balance (stored-heat change minus source heat, exact to
+// round-off for the conservative operator), so energy_rel_drift carries no information for this
+// engine -- check conservation with the CPU engine.
+#pragma once
+#include <cstddef>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "ibd/pool.hpp"
+
+namespace ibd::ocl {
+
+struct EngineOptions {
+    std::string mode = "resident";    // resident | swapped
+    std::string device;               // see select_device (ocl.hpp); env IBD_OPENCL_DEVICE
+    std::size_t packet = 0;           // particles per packet; 0: as many as swap_memory allows
+    int queues = 2;                   // in-order queues (>= 1; >= 2 to overlap)
+    std::size_t swap_memory = 0;      // device bytes for packet field buffers; 0: 64 per packet
+    long residency_substeps = 0;      // K sub-steps per residency; 0: the whole advance
+    std::size_t chunk = 0;            // particles per kernel launch; 0: min(packet, 256)
+    std::size_t local_size = 0;       // work-items per particle; 0: 128 on GPUs, 16 otherwise
+    bool poison = false;              // NaN-fill host copies while their data is on the device
+    bool contract = false;            // allow fused multiply-add in the kernels
+    int host_threads = 0;             // OpenMP threads for host copies; 0: default
+    bool verbose = false;             // progress and choices on stderr
+};
+
+// Settings an engine ended up with (after defaults and the memory budget).
+struct EngineInfo {
+    std::string platform, device, mode;
+    std::size_t packet = 0, chunk = 0, local_size = 0, field_device_bytes = 0,
+                fixed_device_bytes = 0;
+    int queues = 0;
+    long residency_substeps = 0;
+    std::string build_options;
+};
+
+template <class Real> class OpenClEngine final : public PoolEngine<Real> {
+public:
+    explicit OpenClEngine(const EngineOptions& options);
+    ~OpenClEngine() override;
+    std::string name() const override { return "opencl"; }
+    PoolAdvanceReport advance(ParticlePool<Real>& pool, double dt) override;
+    // Valid after the first advance (packet sizes depend on the pool).
+    EngineInfo info() const;
+
+    struct Impl;
+
+private:
+    std::unique_ptr<Impl> impl_;
+};
+
+template <class Real> std::unique_ptr<OpenClEngine<Real>> make_engine(const EngineOptions& o) {
+    return std::make_unique<OpenClEngine<Real>>(o);
+}
+
+// True when at least one OpenCL platform with a device is visible (for test skips).
+bool opencl_available(std::string* why = nullptr);
+// "P:D platform / device" lines, one per device.
+std::vector<std::string> list_devices();
+
+// Build a kernel file on the selected device for a precision ("float" | "double"); returns
+// the build options used; throws std::runtime_error with the build log on failure.
+std::string compile_kernel_file(const std::string& file, const std::string& precision,
+                                const std::string& device_spec = "");
+// Programs built / taken from the cache so far (the process-wide cache).
+std::size_t program_builds();
+std::size_t program_cache_hits();
+
+// Directory the .cl files are read from: $IBD_KERNEL_DIR, else the source tree's kernels/.
+std::string kernel_dir();
+
+}  // namespace ibd::ocl

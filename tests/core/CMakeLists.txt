@@ -1,0 +1,9 @@
+foreach(t test_geometry test_operator test_verification)
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE ibd_core GTest::gtest_main)
+  gtest_discover_tests(${t} PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
+endforeach()
+
+# ibd-solo's command line: bad arguments exit 2 naming the argument; JSON has its fields.
+add_test(NAME ibd_solo_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_solo_cli.sh $<TARGET_FILE:ibd-solo>)
+set_tests_properties(ibd_solo_cli PROPERTIES LABELS core)

@@ -1,0 +1,109 @@
+// ParticlePool and the CPU engine: bit-identical to ParticleSolver::advance, independent of
+// the thread count, and pool bookkeeping (remove, pack/unpack, stats).
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "pool_fixture.hpp"
+
+namespace {
+
+using namespace ibd_test;
+
+template <class Real> void expect_bit_identical_to_solver(ibd::Precision precision) {
+    const int n = 8;
+    const std::size_t count = 12;
+    auto pool = make_pool<Real>(n, count);
+    const ibd::Boundary b = mixed_boundary(n);
+    std::vector<std::unique_ptr<ibd::ParticleSolver>> solvers;
+    for (std::size_t i = 0; i < count; ++i) {
+        const ParticleCase c = particle_case(i, n, b);
+        auto s = ibd::ParticleSolver::create(precision, test_metric(n), c.scale, c.material,
+                                             ibd::Boundary{b.map, c.values});
+        s->set_field([&](const ibd::Vec3& x) { return initial_field(c, x); });
+        s->set_sources(c.sources);
+        solvers.push_back(std::move(s));
+    }
+    // dt needs several (and, across particles, different numbers of) sub-steps.
+    const double dt = 3.7 * pool->substep_limit(0);
+    ibd::CpuPoolEngine<Real> engine(2);
+    long substeps = 0;
+    for (int call = 0; call < 4; ++call) {
+        const ibd::PoolAdvanceReport rep = engine.advance(*pool, dt);
+        ASSERT_TRUE(rep.ok) << rep.message;
+        substeps += rep.particle_substeps;
+        for (auto& s : solvers) ASSERT_TRUE(s->advance(dt).ok);
+    }
+    EXPECT_GT(substeps, static_cast<long>(4 * 4 * count) / 2);
+    for (std::size_t i = 0; i < count; ++i) {
+        for (std::size_t c = 0; c < pool->cells(); ++c)
+            ASSERT_EQ(pool->field(i)[c], static_cast<Real>(solvers[i]->value(c)))
+                << "particle " << i << " cell " << c;
+        EXPECT_EQ(pool->ledger(i).boundary_J, solvers[i]->ledger().boundary_J);
+        EXPECT_EQ(pool->ledger(i).source_J, solvers[i]->ledger().source_J);
+        EXPECT_EQ(pool->ledger(i).initial_J, solvers[i]->ledger().initial_J);
+        const ibd::Stats a = pool->stats(i), e = solvers[i]->stats();
+        EXPECT_EQ(a.mean_T, e.mean_T);
+        EXPECT_EQ(a.center_T, e.center_T);
+        EXPECT_EQ(a.surface_T, e.surface_T);
+        EXPECT_EQ(a.heat_rate_W, e.heat_rate_W);
+        EXPECT_EQ(a.energy_J, e.energy_J);
+        EXPECT_EQ(pool->stable_dt(i), solvers[i]->stable_dt());
+    }
+    // The field really changed (the comparison is not trivially of initial data).
+    EXPECT_GT(std::fabs(pool->stats(0).heat_rate_W), 0.0);
+}
+
+TEST(Pool, CpuEngineBitIdenticalToParticleSolverDouble) {
+    expect_bit_identical_to_solver<double>(ibd::Precision::Double);
+}
+
+TEST(Pool, CpuEngineBitIdenticalToParticleSolverFloat) {
+    expect_bit_identical_to_solver<float>(ibd::Precision::Float);
+}
+
+TEST(Pool, ThreadCountDoesNotChangeResults) {
+    auto one = make_pool<double>(8, 9), two = make_pool<double>(8, 9);
+    const double dt = 5.0 * one->substep_limit(0);
+    ibd::CpuPoolEngine<double>(1).advance(*one, dt);
+    ibd::CpuPoolEngine<double>(2).advance(*two, dt);
+    EXPECT_EQ(0, std::memcmp(one->data(), two->data(), one->field_bytes()));
+}
+
+TEST(Pool, LayoutIsParticleMajorCellsContiguous) {
+    auto pool = make_pool<float>(8, 3);
+    EXPECT_EQ(pool->field(2), pool->data() + 2 * pool->cells());
+    EXPECT_EQ(pool->field_bytes(), 3 * pool->cells() * sizeof(float));
+    const ibd::PoolPlan<float> plan = pool->plan(2.0 * pool->substep_limit(0));
+    EXPECT_EQ(plan.param_stride, ibd::kPoolParamHead + 4 * 4);  // 3 rules + adiabatic
+    EXPECT_EQ(plan.info.size(), 3u * ibd::kPoolInfoStride);
+    EXPECT_EQ(plan.src_cell.size(), 9u);  // 3 sources each
+    EXPECT_EQ(plan.info[1 * 3 + 1], 3);   // particle 1's first source
+    EXPECT_EQ(plan.info[1 * 3 + 2], 6);
+    EXPECT_EQ(plan.params[1 * plan.param_stride + ibd::kPoolParamHead + 4 + 1], 360.0f);
+}
+
+TEST(Pool, RemoveMovesLastParticleAndPackRoundTrips) {
+    auto pool = make_pool<double>(8, 4);
+    std::vector<double> last(pool->state_size()), got(pool->state_size());
+    pool->pack(3, last.data());
+    const double scale3 = pool->scale(3);
+    EXPECT_EQ(pool->remove(1), 3u);
+    ASSERT_EQ(pool->size(), 3u);
+    pool->pack(1, got.data());
+    EXPECT_EQ(got, last);
+    EXPECT_EQ(pool->scale(1), scale3);
+    EXPECT_EQ(pool->sources(1).size(), 0u);  // particle 3 of the fixture has none
+    pool->fill(0, 123.0);
+    pool->unpack(0, last.data());
+    pool->pack(0, got.data());
+    EXPECT_EQ(got, last);
+}
+
+TEST(Pool, RejectsMismatchedPatchValues) {
+    auto pool = make_pool<double>(8, 1);
+    EXPECT_THROW(pool->set_patch_values(0, {ibd::PatchBc{}}), std::invalid_argument);
+    EXPECT_THROW(pool->set_sources(0, {{pool->cells(), 1.0}}), std::out_of_range);
+}
+
+}  // namespace
