@@ -2,7 +2,9 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <algorithm>
 #include <fstream>
+#include <sstream>
 #include <stdexcept>
 
 #include "apps/cli.hpp"
@@ -23,13 +25,15 @@ const char* kUsage =
     "usage: ibd-solo --shape a,b,c,m --grid N --k K --rho RHO --cp CP --init T0 --t-end T\n"
     "                [--dt DT] [--scheme NAME] [--precision double|float]\n"
     "                [--bc PATCH:dirichlet:T | PATCH:neumann:FLUX | PATCH:robin:H:TINF ...]\n"
-    "                [--corner-width W] [--reference sphere] [--vtk FILE] [--slice FILE]\n"
-    "                [--threads N] [--json]\n"
+    "                [--corner-width W] [--reference sphere] [--vtk FILE]\n"
+    "                [--slice FILE [--slice-times t1,t2,...]] [--threads N] [--json]\n"
     "  PATCH: all +x -x +y -y +z -z corners rest; later --bc rules override earlier ones,\n"
     "  'rest' takes only faces no earlier rule took; unassigned faces are adiabatic.\n"
     "  --dt: output interval; each interval is sub-cycled within the scheme's stable step.\n"
     "  --reference sphere: error against the series solution (a = b = c, m = 2, one 'all'\n"
-    "  rule, dirichlet or robin).\n";
+    "  rule, dirichlet or robin).\n"
+    "  --slice: central slice z = 0 as JSON at --t-end, or with --slice-times one file per time,\n"
+    "  FILE with '%d' replaced by the time's index (FILE_%d.json when it has no '%d').\n";
 
 struct Reference {
     bool enabled = false;
@@ -63,6 +67,27 @@ double reference_value(const Reference& ref, double r, double t, double t0, doub
     return ref.t_surface + (t0 - ref.t_surface) * theta;
 }
 
+std::vector<std::string> split_list(const std::string& s) {
+    std::vector<std::string> out;
+    std::string part;
+    std::stringstream in(s);
+    while (std::getline(in, part, ',')) out.push_back(part);
+    return out;
+}
+
+std::string slice_file(const std::string& pattern, std::size_t index) {
+    const std::size_t at = pattern.find("%d");
+    if (at == std::string::npos) return pattern + "_" + std::to_string(index) + ".json";
+    return pattern.substr(0, at) + std::to_string(index) + pattern.substr(at + 2);
+}
+
+void write_slice(const ibd::cli::Args& args, const std::string& path, const ibd::ParticleSolver& s,
+                 double time) {
+    std::ofstream f(path);
+    if (!f) args.fail("--slice", "cannot open '" + path + "' for writing");
+    f << ibd::io::central_slice_json(s, time) << "\n";
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -70,7 +95,7 @@ int main(int argc, char** argv) {
     const cli::Args args(argc, argv,
                          {"--shape", "--grid", "--k", "--rho", "--cp", "--init", "--t-end", "--dt",
                           "--scheme", "--bc", "--precision", "--reference", "--vtk", "--slice",
-                          "--corner-width", "--threads"},
+                          "--corner-width", "--threads", "--slice-times"},
                          {"--json"}, kUsage);
     for (const char* req : {"--shape", "--grid", "--init", "--t-end"})
         if (!args.has(req)) args.fail(req, "is required");
@@ -109,14 +134,36 @@ int main(int argc, char** argv) {
     solver->set_parallel_inside(n >= 24);  // below that, thread start-up costs more than it saves
     solver->fill(t0);
 
+    std::vector<double> slice_times;
+    if (args.has("--slice-times")) {
+        if (!args.has("--slice")) args.fail("--slice-times", "needs --slice FILE");
+        for (const std::string& part : split_list(args.text("--slice-times", ""))) {
+            char* end = nullptr;
+            const double v = std::strtod(part.c_str(), &end);
+            if (part.empty() || *end != '\0' || !(v >= 0) || v > t_end)
+                args.fail("--slice-times", "'" + part + "' is not a time in [0, --t-end]");
+            slice_times.push_back(v);
+        }
+        std::sort(slice_times.begin(), slice_times.end());
+    }
+    std::size_t next_slice = 0;
+    auto write_slices_due = [&](double now) {
+        while (next_slice < slice_times.size() && slice_times[next_slice] <= now) {
+            write_slice(args, slice_file(args.text("--slice", ""), next_slice), *solver, now);
+            ++next_slice;
+        }
+    };
+
     const auto start = std::chrono::steady_clock::now();
     double t = 0;
     long steps = 0, sweeps = 0;
     double dt_used = 0;
+    write_slices_due(0.0);
     long linear_iterations = 0;
     double linear_rel_residual = 0;
     while (t < t_end) {
-        const double dt = std::min(dt_out, t_end - t);
+        double dt = std::min(dt_out, t_end - t);
+        if (next_slice < slice_times.size()) dt = std::min(dt, slice_times[next_slice] - t);
         const AdvanceResult r = solver->advance(dt, scheme);
         steps += r.substeps;
         sweeps += r.sweeps;
@@ -135,7 +182,10 @@ int main(int argc, char** argv) {
                          r.message.c_str(), x[0], x[1], x[2], steps - r.substeps + r.bad_substep, t);
             return 3;
         }
-        t = (t_end - t - dt <= 1e-15 * t_end) && dt == t_end - t ? t_end : t + dt;
+        // Snap to t_end when only round-off is left (no extra tiny step, which would make an
+        // implicit scheme build a new matrix).
+        t = (dt == t_end - t || t_end - (t + dt) <= 1e-9 * dt) ? t_end : t + dt;
+        write_slices_due(t);
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -177,11 +227,8 @@ int main(int argc, char** argv) {
             return 1;
         }
     }
-    if (args.has("--slice")) {
-        std::ofstream f(args.text("--slice", ""));
-        if (!f) args.fail("--slice", "cannot open '" + args.text("--slice", "") + "' for writing");
-        f << io::central_slice_json(*solver, t_end) << "\n";
-    }
+    if (args.has("--slice") && slice_times.empty())
+        write_slice(args, args.text("--slice", ""), *solver, t_end);
     if (args.has("--json")) {
         std::printf("%s\n", out.str().c_str());
     } else {

@@ -65,6 +65,36 @@ Mat3 jacobian(const Shape& s, const Vec3& xi) {
     return F;
 }
 
+Vec3 map_from_body(const Shape& s, const Vec3& x, double* residual) {
+    // Guess: the point's direction scaled so that the guess lies on the ray from the centre at
+    // the same superquadric "radius" (exact on the axes).
+    const double level = std::pow(std::max(s.implicit(x), 1e-300), 1.0 / s.m);
+    const double semi[3] = {s.a, s.b, s.c};
+    Vec3 xi{};
+    double big = 0;
+    for (int i = 0; i < 3; ++i) big = std::max(big, std::fabs(x[i] / semi[i]));
+    for (int i = 0; i < 3; ++i) xi[i] = big > 0 ? x[i] / semi[i] / big * std::min(level, 1.0) : 0.0;
+    double err = 0;
+    for (int it = 0; it < 60; ++it) {
+        const Vec3 y = map_to_body(s, xi);
+        const Vec3 r{x[0] - y[0], x[1] - y[1], x[2] - y[2]};
+        err = std::sqrt(r[0] * r[0] + r[1] * r[1] + r[2] * r[2]);
+        if (err < 1e-14 * s.largest_semi_axis()) break;
+        Mat3 f = jacobian(s, xi);
+        if (std::fabs(det(f)) < 1e-14 * s.a * s.b * s.c) {  // at a singular corner: nudge inward
+            for (double& v : xi) v *= 0.999;
+            continue;
+        }
+        const Mat3 inv = inverse(f);
+        for (int i = 0; i < 3; ++i) {
+            double step = inv[i][0] * r[0] + inv[i][1] * r[1] + inv[i][2] * r[2];
+            xi[i] = std::clamp(xi[i] + step, -1.0, 1.0);
+        }
+    }
+    if (residual) *residual = err;
+    return xi;
+}
+
 double det(const Mat3& f) {
     return f[0][0] * (f[1][1] * f[2][2] - f[1][2] * f[2][1]) -
            f[0][1] * (f[1][0] * f[2][2] - f[1][2] * f[2][0]) +

@@ -28,6 +28,11 @@ Vec3 map_to_body(const Shape& s, const Vec3& xi);
 // F_ij = dx_i/dxi_j, differentiated analytically. Singular (rank 2) at the 8 cube corners.
 Mat3 jacobian(const Shape& s, const Vec3& xi);
 
+// Inverse of map_to_body: xi in [-1,1]^3 with map_to_body(s, xi) = x, by damped Newton from a
+// radial guess; points outside the body come back on the cube surface (clamped). `residual`
+// (optional) receives |map_to_body(xi) - x|.
+Vec3 map_from_body(const Shape& s, const Vec3& x, double* residual = nullptr);
+
 double det(const Mat3& f);
 Mat3 inverse(const Mat3& f);
 

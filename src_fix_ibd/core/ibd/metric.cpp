@@ -1,5 +1,6 @@
 #include "ibd/metric.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 #include <stdexcept>
@@ -106,6 +107,25 @@ double Metric::total_boundary_area() const {
 std::size_t Metric::bytes() const {
     return (kface_d_.size() + barea_d_.size() + vol_.size() + inv_vol_d_.size()) * sizeof(double) +
            (kface_f_.size() + barea_f_.size() + inv_vol_f_.size()) * sizeof(float);
+}
+
+SurfaceLocation locate_surface(const Metric& metric, double scale, const Vec3& body_point) {
+    const Vec3 unit_point{body_point[0] / scale, body_point[1] / scale, body_point[2] / scale};
+    SurfaceLocation loc;
+    loc.xi = map_from_body(metric.unit_shape(), unit_point);
+    for (int i = 1; i < 3; ++i)
+        if (std::fabs(loc.xi[i]) > std::fabs(loc.xi[loc.d])) loc.d = i;
+    loc.side = loc.xi[loc.d] >= 0;
+    const int n = metric.n();
+    auto index = [n](double v) { return std::clamp(static_cast<int>((v + 1.0) * 0.5 * n), 0, n - 1); };
+    loc.pe = index(loc.xi[(loc.d + 1) % 3]);
+    loc.pf = index(loc.xi[(loc.d + 2) % 3]);
+    int p[3];
+    p[loc.d] = loc.side ? n - 1 : 0;
+    p[(loc.d + 1) % 3] = loc.pe;
+    p[(loc.d + 2) % 3] = loc.pf;
+    loc.cell = static_cast<std::size_t>(cell_index(n, p[0], p[1], p[2]));
+    return loc;
 }
 
 ScaledShape normalise(const Shape& s) {

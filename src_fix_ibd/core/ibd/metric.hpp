@@ -56,6 +56,15 @@ template <> inline const std::vector<double>& Metric::inv_volume<double>() const
 template <> inline const std::vector<float>& Metric::inv_volume<float>() const { return inv_vol_f_; }
 template <> inline const std::vector<float>& Metric::barea<float>() const { return barea_f_; }
 
+// Where a body-frame point (of a particle of size `scale`) meets the grid: the boundary face of
+// the cube closest to it in computational coordinates and the cell behind that face.
+struct SurfaceLocation {
+    int d = 0, side = 0, pe = 0, pf = 0;  // boundary face (kernels/ibd_kernel.h)
+    std::size_t cell = 0;                 // the cell adjacent to it
+    Vec3 xi{};                            // computational coordinates of the point
+};
+SurfaceLocation locate_surface(const Metric& metric, double scale, const Vec3& body_point);
+
 // A particle's shape normalised to largest semi-axis 1, plus its scale L.
 struct ScaledShape {
     Shape unit;

@@ -23,16 +23,25 @@ struct StageHeat {
     double boundary = 0, source = 0;
 };
 
+// The stages are kept as increments D_j = Y_j - Y_0 (the recurrence is the same with the Y_0
+// term dropped, since mu + nu + (1 - mu - nu) = 1), so that rounding, in float above all, is
+// relative to the change of the field and not to the field itself.
 template <class Real> struct Rkl2Step {
     Stepper<Real>& s;
-    Real *y0, *m0, *rate, *buf[3];
+    Real *y0, *m0, *rate, *field, *buf[3];
 
-    void axpy_stage(Real* out, const Real* prev1, const Real* prev2, double mu, double nu,
-                    double mut, double gat, double tau) const {
-        const Real c1 = Real(mu), c2 = Real(nu), c0 = Real(1.0 - mu - nu);
-        const Real d1 = Real(mut * tau), d0 = Real(gat * tau);
+    void combine(Real* out, const Real* d1, const Real* d2, double mu, double nu, double mut,
+                 double gat, double tau) const {
+        const Real c1 = Real(mu), c2 = Real(nu), e1 = Real(mut * tau), e0 = Real(gat * tau);
         for (std::size_t c = 0; c < s.cells; ++c)
-            out[c] = c1 * prev1[c] + c2 * prev2[c] + c0 * y0[c] + d1 * rate[c] + d0 * m0[c];
+            out[c] = c1 * d1[c] + c2 * d2[c] + e1 * rate[c] + e0 * m0[c];
+    }
+
+    // rate = M(Y0 + d); returns the boundary heat rate of that field.
+    double stage_rate(const Real* d) const {
+        for (std::size_t c = 0; c < s.cells; ++c) field[c] = y0[c] + d[c];
+        s.rate(field, rate);
+        return boundary_heat_rate(s.op, field);
     }
 
     // One super-step of `stages` stages and length tau; returns the heat it let in.
@@ -42,21 +51,21 @@ template <class Real> struct Rkl2Step {
         std::memcpy(y0, s.t, s.cells * sizeof(Real));
         s.rate(y0, m0);
         const double b_y0 = boundary_heat_rate(s.op, y0);
-        // Stage 1: Y1 = Y0 + mu~_1 tau M(Y0).
+        // Stage 1: D1 = mu~_1 tau M(Y0); D0 = 0.
         const double mut1 = rkl2_b(1) * w1;
-        Real* prev2 = y0;
+        Real* prev2 = buf[2];
         Real* prev1 = buf[0];
-        for (std::size_t c = 0; c < s.cells; ++c) prev1[c] = y0[c] + Real(mut1 * tau) * m0[c];
+        std::fill(prev2, prev2 + s.cells, Real(0));
+        for (std::size_t c = 0; c < s.cells; ++c) prev1[c] = Real(mut1 * tau) * m0[c];
         StageHeat h2{}, h1{mut1 * tau * b_y0, mut1 * tau * src};
         for (int j = 2; j <= stages; ++j) {
             const double bj = rkl2_b(j), bj1 = rkl2_b(j - 1), bj2 = rkl2_b(j - 2);
             const double mu = (2.0 * j - 1.0) / j * bj / bj1;
             const double nu = -(j - 1.0) / j * bj / bj2;
             const double mut = mu * w1, gat = -(1.0 - bj1) * mut;
-            s.rate(prev1, rate);
-            const double b_prev = boundary_heat_rate(s.op, prev1);
+            const double b_prev = stage_rate(prev1);
             Real* out = buf[(j - 1) % 3];
-            axpy_stage(out, prev1, prev2, mu, nu, mut, gat, tau);
+            combine(out, prev1, prev2, mu, nu, mut, gat, tau);
             const StageHeat hj{mu * h1.boundary + nu * h2.boundary + mut * tau * b_prev + gat * tau * b_y0,
                                mu * h1.source + nu * h2.source + (mut + gat) * tau * src};
             h2 = h1;
@@ -64,7 +73,7 @@ template <class Real> struct Rkl2Step {
             prev2 = prev1;
             prev1 = out;
         }
-        std::memcpy(s.t, prev1, s.cells * sizeof(Real));
+        for (std::size_t c = 0; c < s.cells; ++c) s.t[c] = y0[c] + prev1[c];
         return h1;
     }
 };
@@ -85,8 +94,8 @@ template <class Real> AdvanceResult advance_rkl2(Stepper<Real>& s, double dt) {
     const long n = std::max(1L, static_cast<long>(std::ceil(ratio / max_ratio)));
     const double tau = dt / n;
     const int stages = rkl2_stages(tau / s.dt_stable);
-    Rkl2Step<Real> step{s, s.scratch(0), s.scratch(1), s.scratch(2),
-                        {s.scratch(3), s.scratch(4), s.scratch(5)}};
+    Rkl2Step<Real> step{s, s.scratch(0), s.scratch(1), s.scratch(2), s.scratch(3),
+                        {s.scratch(4), s.scratch(5), s.scratch(6)}};
     for (long k = 0; k < n; ++k) {
         const StageHeat heat = step.run(stages, tau);
         s.ledger->boundary_J += heat.boundary;

@@ -1,0 +1,187 @@
+#include "ibd/contact.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "ibd/kernel.hpp"
+
+namespace ibd {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}
+
+ContactPatch make_contact_patch(const ParticleSolver& body, const Vec3& body_point, double radius) {
+    const Metric& m = body.metric();
+    const int n = m.n();
+    const double scale = body.scale();
+    const SurfaceLocation hit = locate_surface(m, scale, body_point);
+    const std::vector<double>& barea = m.barea<double>();
+    ContactPatch p;
+    auto add = [&](int d, int side, int pe, int pf) {
+        int c[3];
+        c[d] = side ? n - 1 : 0;
+        c[(d + 1) % 3] = pe;
+        c[(d + 2) % 3] = pf;
+        const double a = barea[bface_index(n, d, side, pe, pf)] * scale * scale;
+        p.cells.push_back(static_cast<std::size_t>(cell_index(n, c[0], c[1], c[2])));
+        p.weights.push_back(a);
+        p.area += a;
+    };
+    const double r2 = radius * radius;
+    for (int d = 0; d < 3; ++d)
+        for (int side = 0; side < 2; ++side)
+            for (int pe = 0; pe < n; ++pe)
+                for (int pf = 0; pf < n; ++pf) {
+                    const bool own = d == hit.d && side == hit.side && pe == hit.pe && pf == hit.pf;
+                    Vec3 x = m.boundary_face_centre(d, side, pe, pf);
+                    double dist2 = 0;
+                    for (int i = 0; i < 3; ++i) dist2 += std::pow(x[i] * scale - body_point[i], 2);
+                    if (own || dist2 <= r2) add(d, side, pe, pf);
+                }
+    for (double& w : p.weights) w /= p.area;
+    p.equivalent_radius = std::sqrt(p.area / kPi);
+    return p;
+}
+
+double patch_temperature(const ParticleSolver& body, const ContactPatch& p) {
+    double t = 0;
+    for (std::size_t i = 0; i < p.cells.size(); ++i) t += p.weights[i] * body.value(p.cells[i]);
+    return t;
+}
+
+double patch_heat_capacity(const ParticleSolver& body, const ContactPatch& p) {
+    const Material& mat = body.material();
+    const double l3 = std::pow(body.scale(), 3);
+    double v = 0;
+    for (std::size_t c : p.cells) v += body.metric().volume()[c] * l3;
+    return mat.rho * mat.cp * v;
+}
+
+void add_patch_sources(const ContactPatch& p, double watts, std::vector<PointSource>& sources) {
+    for (std::size_t i = 0; i < p.cells.size(); ++i) sources.push_back({p.cells[i], watts * p.weights[i]});
+}
+
+namespace contact {
+
+double slab_shape(double xi, double tau) {
+    if (tau <= 0) return 1.0;  // profile not yet formed: the slab sits at T_s
+    if (tau < 2e-3) {
+        // Semi-infinite limit (images beyond the slab are below exp(-1/(4 tau)) < 1e-54):
+        // (T_c - T)/(T_c - T_s) = erf(x / (2 sqrt(alpha t))).
+        return std::erf(xi / (2.0 * std::sqrt(tau)));
+    }
+    double sum = 0;
+    for (int n = 1; n < 100000; ++n) {
+        const double decay = std::exp(-std::pow(n * kPi, 2) * tau);
+        sum += std::sin(n * kPi * xi) * decay / n;
+        if (decay < 1e-17) break;
+    }
+    return xi + 2.0 / kPi * sum;
+}
+
+double slab_conductance(double k, double alpha, double age, double slab_width) {
+    const double dx = std::min(0.5 * std::sqrt(alpha * std::max(age, 0.0)), slab_width);
+    if (dx <= 0) return std::numeric_limits<double>::infinity();
+    return k * slab_shape(dx / slab_width, alpha * age / (slab_width * slab_width)) / dx;
+}
+
+}  // namespace contact
+
+namespace {
+
+class NoContact final : public ContactModel {
+public:
+    ContactHeat evaluate(const ContactGeometry&, const ContactSide& s1, const ContactSide&) const override {
+        ContactHeat h;
+        h.t_contact = s1.t_near;
+        h.r1 = h.r2 = std::numeric_limits<double>::infinity();
+        return h;
+    }
+};
+
+// Exchange with a total resistance r1 + r2, bounded so that one explicit step cannot carry the
+// two patches past their common temperature (the contact is coupled explicitly per thermal step).
+ContactHeat exchange(double r1, double r2, const ContactGeometry& g, const ContactSide& s1,
+                     const ContactSide& s2) {
+    ContactHeat h;
+    double r = r1 + r2;
+    if (g.dt > 0 && s1.heat_capacity > 0 && s2.heat_capacity > 0) {
+        const double c_pair = s1.heat_capacity * s2.heat_capacity / (s1.heat_capacity + s2.heat_capacity);
+        const double r_min = g.dt / c_pair;
+        if (r < r_min) {
+            const double stretch = r_min / r;
+            r1 *= stretch;
+            r2 *= stretch;
+            r = r_min;
+        }
+    }
+    h.r1 = r1;
+    h.r2 = r2;
+    h.q1 = (s2.t_near - s1.t_near) / r;
+    h.t_contact = s1.t_near + h.q1 * r1;
+    return h;
+}
+
+// LIGGGHTS fix heat/gran/conduction: conductance 4 k1 k2 / (k1 + k2) sqrt(A) (MATH.md section 4),
+// between the two patch temperatures, split per side as 1/(4 k_i sqrt(A)).
+class LiggghtsContact final : public ContactModel {
+public:
+    ContactHeat evaluate(const ContactGeometry& g, const ContactSide& s1, const ContactSide& s2) const override {
+        const double root = std::sqrt(g.area);
+        return exchange(1.0 / (4.0 * s1.k * root), 1.0 / (4.0 * s2.k * root), g, s1, s2);
+    }
+};
+
+// The report's model with MATH.md's corrections, made conservative. Per side, the contact spot
+// (radius a) conducts into its body as the finite slab of MATH.md section 3 (width a, the depth
+// over which the one-dimensional picture holds) while that carries more than the steady
+// constriction of an isothermal disc on a half-space, 4 k a, and as that constriction after
+// (the short- and long-time limits of a disc heating a half-space). The grid resolves the
+// spreading beyond its own patch: kResolvedSpreading / (k rho) for a patch of equivalent radius
+// rho (measured for this discretisation, see tests/core/test_contact.cpp), which is taken off so
+// that it is not counted twice.
+constexpr double kResolvedSpreading = 0.16;
+
+class SlabPointSource final : public ContactModel {
+public:
+    ContactHeat evaluate(const ContactGeometry& g, const ContactSide& s1, const ContactSide& s2) const override {
+        return exchange(side_resistance(g, s1), side_resistance(g, s2), g, s1, s2);
+    }
+
+private:
+    static double side_resistance(const ContactGeometry& g, const ContactSide& s) {
+        const double a = std::sqrt(g.area / kPi);
+        const double conductance =
+            std::max(g.area * contact::slab_conductance(s.k, s.alpha, g.age, a), 4.0 * s.k * a);
+        const double resolved = kResolvedSpreading / (s.k * std::max(s.patch_radius, a));
+        return std::max(1.0 / conductance - resolved, 0.0);
+    }
+};
+
+template <class M> std::unique_ptr<ContactModel> make() { return std::make_unique<M>(); }
+
+const std::vector<ContactModelEntry> kContactModels = {
+    {"slab_pointsource", "finite slab + point source (report section 2, MATH.md section 3)", &make<SlabPointSource>},
+    {"liggghts", "conductance 4 k1 k2/(k1+k2) sqrt(A) of fix heat/gran/conduction", &make<LiggghtsContact>},
+    {"none", "no contact heat", &make<NoContact>},
+};
+
+}  // namespace
+
+const std::vector<ContactModelEntry>& contact_model_table() { return kContactModels; }
+
+std::unique_ptr<ContactModel> make_contact_model(const std::string& name) {
+    for (const ContactModelEntry& e : kContactModels)
+        if (name == e.name) return e.create();
+    return nullptr;
+}
+
+std::string contact_model_names() {
+    std::string out;
+    for (const ContactModelEntry& e : kContactModels) out += (out.empty() ? "" : "|") + std::string(e.name);
+    return out;
+}
+
+}  // namespace ibd
