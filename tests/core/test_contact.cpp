@@ -107,3 +107,82 @@ TEST(StaticContact, BatchelorOBrienWithin25Percent) {
 
 }  // namespace
 }  // namespace ibd
+
+namespace ibd {
+namespace {
+
+// Head-on impact of two equal spheres (MATH.md section 4, Sun & Chen 1988): heat exchanged
+// during one Hertz collision against Q = 0.87 dT pi a_max^2 t_c^(1/2) / (2 (rho c k)^(-1/2)).
+double impact_heat(double velocity, double* sun_chen) {
+    const double radius = 1e-3, rho = 2500, cp = 800, k = 2.0, youngs = 5e7, poisson = 0.3;
+    const double alpha = k / (rho * cp);
+    // Hertz: R* = R/2, E* = E / (2 (1 - nu^2)), m* = m/2.
+    const double r_eff = radius / 2, e_eff = youngs / (2 * (1 - poisson * poisson));
+    const double m_eff = rho * 4.0 / 3.0 * M_PI * std::pow(radius, 3) / 2;
+    const double delta_max = std::pow(15 * m_eff * velocity * velocity / (16 * e_eff * std::sqrt(r_eff)), 0.4);
+    const double t_c = 2.94 * delta_max / velocity;
+    const double a_max = std::sqrt(r_eff * delta_max);
+    *sun_chen = 0.87 * 1.0 * M_PI * a_max * a_max * std::sqrt(t_c) / (2.0 / std::sqrt(rho * cp * k));
+
+    const int n = 8;
+    const Material mat{k, rho, cp};
+    auto b1 = make_solver({radius, radius, radius, 2}, n, mat, Boundary::adiabatic(n));
+    auto b2 = make_solver({radius, radius, radius, 2}, n, mat, Boundary::adiabatic(n));
+    b1->fill(1.0);
+    b2->fill(0.0);
+    const ContactPatch p1 = make_contact_patch(*b1, {radius, 0, 0}, a_max);
+    const ContactPatch p2 = make_contact_patch(*b2, {-radius, 0, 0}, a_max);
+    auto model = make_contact_model("slab_pointsource");
+    const int steps = 400;
+    const double dt = t_c / steps;
+    double exchanged = 0;
+    ContactHistory history;
+    for (int s = 0; s < steps; ++s) {
+        const double t_mid = (s + 0.5) * dt;
+        // Hertz overlap history, close to a half sine: delta = delta_max sin(pi t / t_c).
+        history.update(s * dt, M_PI * r_eff * delta_max * std::sin(M_PI * t_mid / t_c));
+        const double area = history.area();
+        const ContactSide s1{k, alpha, patch_temperature(*b1, p1), p1.equivalent_radius, patch_heat_capacity(*b1, p1)};
+        const ContactSide s2{k, alpha, patch_temperature(*b2, p2), p2.equivalent_radius, patch_heat_capacity(*b2, p2)};
+        const ContactHeat h = model->evaluate({area, history.effective_age(t_mid), dt}, s1, s2);
+        std::vector<PointSource> src1, src2;
+        add_patch_sources(p1, h.q1, src1);
+        add_patch_sources(p2, -h.q1, src2);
+        b1->set_sources(src1);
+        b2->set_sources(src2);
+        EXPECT_TRUE(b1->advance(dt).ok);
+        EXPECT_TRUE(b2->advance(dt).ok);
+        exchanged -= h.q1 * dt;
+    }
+    return exchanged;
+}
+
+TEST(ContactHistory, EffectiveAgeWeightsAnnuliByTheirOwnAge) {
+    ContactHistory h;
+    h.update(0.0, 1.0);
+    EXPECT_NEAR(h.effective_age(4.0), 4.0, 1e-12);  // one annulus: its own age
+    h.update(3.0, 2.0);                              // a second, younger one
+    // 2 / sqrt(t_eff) = 1/sqrt(4) + 1/sqrt(1)
+    EXPECT_NEAR(h.effective_age(4.0), std::pow(2.0 / 1.5, 2), 1e-12);
+    h.update(3.5, 1.0);  // shrink: the young annulus leaves first
+    EXPECT_NEAR(h.effective_age(4.0), 4.0, 1e-12);
+    for (int i = 0; i < 40; ++i) h.update(4.0 + i, 1.0 + 0.1 * (i + 1));  // bounded memory
+    EXPECT_NEAR(h.area(), 5.0, 1e-12);
+    double packed[ContactHistory::kPackedSize];
+    h.pack(packed);
+    ContactHistory copy;
+    copy.unpack(packed);
+    EXPECT_EQ(copy.effective_age(50.0), h.effective_age(50.0));
+}
+
+TEST(ImpactContact, SunChenWithin30Percent) {
+    for (double v : {0.5, 2.0}) {
+        double expected = 0;
+        const double q = impact_heat(v, &expected);
+        std::printf("impact %.1f m/s: exchanged %.4e J, Sun & Chen %.4e J, ratio %.3f\n", v, q, expected, q / expected);
+        EXPECT_NEAR(q / expected, 1.0, 0.3);
+    }
+}
+
+}  // namespace
+}  // namespace ibd

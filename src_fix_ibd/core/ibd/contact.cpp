@@ -63,6 +63,65 @@ void add_patch_sources(const ContactPatch& p, double watts, std::vector<PointSou
     for (std::size_t i = 0; i < p.cells.size(); ++i) sources.push_back({p.cells[i], watts * p.weights[i]});
 }
 
+void ContactHistory::update(double start, double area) {
+    double shrink = this->area() - area;
+    while (shrink > 0 && used_ > 0) {  // youngest first
+        const double take = std::min(shrink, da_[used_ - 1]);
+        da_[used_ - 1] -= take;
+        shrink -= take;
+        if (da_[used_ - 1] <= 0) --used_;
+    }
+    if (shrink >= 0) return;
+    if (used_ == kSlots) {
+        // Merge the neighbours with the closest start times, keeping their total area.
+        int best = 0;
+        for (int i = 1; i + 1 < used_; ++i)
+            if (t0_[i + 1] - t0_[i] < t0_[best + 1] - t0_[best]) best = i;
+        const double a = da_[best] + da_[best + 1];
+        t0_[best] = (da_[best] * t0_[best] + da_[best + 1] * t0_[best + 1]) / a;
+        da_[best] = a;
+        for (int i = best + 1; i + 1 < used_; ++i) {
+            da_[i] = da_[i + 1];
+            t0_[i] = t0_[i + 1];
+        }
+        --used_;
+    }
+    da_[used_] = -shrink;
+    t0_[used_] = start;
+    ++used_;
+}
+
+double ContactHistory::area() const {
+    double a = 0;
+    for (int i = 0; i < used_; ++i) a += da_[i];
+    return a;
+}
+
+double ContactHistory::effective_age(double now) const {
+    double a = 0, weighted = 0;
+    for (int i = 0; i < used_; ++i) {
+        a += da_[i];
+        weighted += da_[i] / std::sqrt(std::max(now - t0_[i], 1e-300));
+    }
+    return weighted > 0 ? std::pow(a / weighted, 2) : 0.0;
+}
+
+void ContactHistory::pack(double* out) const {
+    out[0] = used_;
+    for (int i = 0; i < kSlots; ++i) {
+        out[1 + i] = da_[i];
+        out[1 + kSlots + i] = t0_[i];
+    }
+}
+
+void ContactHistory::unpack(const double* in) {
+    used_ = static_cast<int>(in[0]);
+    for (int i = 0; i < kSlots; ++i) {
+        da_[i] = in[1 + i];
+        t0_[i] = in[1 + kSlots + i];
+    }
+}
+
 namespace contact {
 
 double slab_shape(double xi, double tau) {
@@ -139,9 +198,11 @@ public:
 // over which the one-dimensional picture holds) while that carries more than the steady
 // constriction of an isothermal disc on a half-space, 4 k a, and as that constriction after
 // (the short- and long-time limits of a disc heating a half-space). The grid resolves the
-// spreading beyond its own patch: kResolvedSpreading / (k rho) for a patch of equivalent radius
-// rho (measured for this discretisation, see tests/core/test_contact.cpp), which is taken off so
-// that it is not counted twice.
+// spreading beyond its own patch once heat has had time to spread there (t >~ rho^2 / alpha):
+// kResolvedSpreading / (k rho) for a patch of equivalent radius rho (measured for this
+// discretisation, see tests/core/test_contact.cpp), taken off so that it is not counted twice.
+// Before that (an impact lasts far less than rho^2 / alpha) the patch cells barely warm and the
+// whole resistance is sub-grid; 1 - exp(-alpha t / rho^2) blends the two.
 constexpr double kResolvedSpreading = 0.16;
 
 class SlabPointSource final : public ContactModel {
@@ -155,7 +216,9 @@ private:
         const double a = std::sqrt(g.area / kPi);
         const double conductance =
             std::max(g.area * contact::slab_conductance(s.k, s.alpha, g.age, a), 4.0 * s.k * a);
-        const double resolved = kResolvedSpreading / (s.k * std::max(s.patch_radius, a));
+        const double rho = std::max(s.patch_radius, a);
+        const double established = 1.0 - std::exp(-s.alpha * g.age / (rho * rho));
+        const double resolved = established * kResolvedSpreading / (s.k * rho);
         return std::max(1.0 / conductance - resolved, 0.0);
     }
 };

@@ -67,6 +67,30 @@ const std::vector<ContactModelEntry>& contact_model_table();
 std::unique_ptr<ContactModel> make_contact_model(const std::string& name);  // null if unknown
 std::string contact_model_names();
 
+// A contact's area history in a few annuli, each with the time it came into contact, so that a
+// growing contact (an impact) is not treated as if all of it had touched from the start. The
+// effective age t_eff satisfies A / sqrt(t_eff) = sum_i dA_i / sqrt(t - t_i): the weighting of
+// the semi-infinite surface flux k / sqrt(pi alpha t) (MATH.md section 3). Shrinking removes the
+// youngest annuli first (the outer rim leaves first on Hertzian unloading). Memory is bounded:
+// beyond kSlots annuli the two with the closest start times are merged (flux-preserving).
+class ContactHistory {
+public:
+    static constexpr int kSlots = 8;
+    // Sets the contact's area from time `start` on (start >= every earlier call's start).
+    void update(double start, double area);
+    double area() const;
+    double effective_age(double now) const;
+    // Fixed-size state for migration and restart: 2 * kSlots + 1 doubles.
+    static constexpr int kPackedSize = 2 * kSlots + 1;
+    void pack(double* out) const;
+    void unpack(const double* in);
+
+private:
+    double da_[kSlots] = {};
+    double t0_[kSlots] = {};
+    int used_ = 0;
+};
+
 namespace contact {
 // Finite-slab shape function S(xi, tau) = xi + (2/pi) sum_n (1/n) sin(n pi xi) exp(-(n pi)^2 tau)
 // of MATH.md section 3 (slab profile (T_c - T)/(T_c - T_s) at x = xi dS, time tau = alpha t / dS^2).
