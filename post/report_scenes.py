@@ -48,7 +48,7 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--solo", default="build/src_fix_ibd/ibd-solo")
     ap.add_argument("--grid", type=int, default=16)
-    ap.add_argument("--scheme", default="euler")
+    ap.add_argument("--scheme", default="euler-fct")
     ap.add_argument("--out", default="out/scenes")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)

@@ -138,3 +138,41 @@ INSTANTIATE_TEST_SUITE_P(
 
 }  // namespace
 }  // namespace ibd
+
+namespace ibd {
+namespace {
+
+// The report's corner scene at grid 16: the linear scheme's cross terms undershoot on the
+// skewed cube-edge cells; euler-fct keeps every value in [0, 1] and conserves heat exactly.
+double worst_undershoot(const std::string& scheme, double* drift, double* mean) {
+    const int n = 16;
+    auto s = make_solver({2, 2, 1, 4}, n, {1, 1, 1},
+                         Boundary::from_rules(n, {{PatchSelector::Corners, PatchBc::dirichlet(1)}}));
+    s->fill(0.0);
+    const double dt = 0.5 * s->stable_dt();
+    double lo = 0;
+    for (int step = 0; step < 400; ++step) {  // the undershoot peaks near step 300
+        EXPECT_TRUE(s->advance(dt, scheme).ok);
+        const Stats st = s->stats();
+        lo = std::min(lo, st.min_T);
+        EXPECT_LE(st.max_T, 1.0 + 1e-9);
+    }
+    *drift = s->energy_rel_drift();
+    *mean = s->stats().mean_T;
+    return lo;
+}
+
+TEST(MaximumPrinciple, FluxCorrectedEulerKeepsTheCornerSceneInRange) {
+    double drift_linear = 0, drift_fct = 0, mean_linear = 0, mean_fct = 0;
+    const double linear = worst_undershoot("euler", &drift_linear, &mean_linear);
+    const double limited = worst_undershoot("euler-fct", &drift_fct, &mean_fct);
+    std::printf("corner scene grid 16: min T euler %.3e, euler-fct %.3e; mean %.6f vs %.6f\n", linear,
+                limited, mean_linear, mean_fct);
+    EXPECT_LT(linear, -1e-5);  // the case really exercises the limiter
+    EXPECT_GE(limited, -1e-9);
+    EXPECT_LE(std::fabs(drift_fct), 1e-12);
+    EXPECT_NEAR(mean_fct, mean_linear, 1e-3);  // limiting is local
+}
+
+}  // namespace
+}  // namespace ibd

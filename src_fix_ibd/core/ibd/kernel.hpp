@@ -20,6 +20,7 @@ template <class Real> struct Kernel;
 #define IBD_KERNEL_TABLE(NS)                                                   \
     static constexpr auto cell_residual = &NS::ibd_cell_residual;              \
     static constexpr auto cell_gradients = &NS::ibd_cell_gradients;            \
+    static constexpr auto face_flux_at = &NS::ibd_face_flux_at;                \
     static constexpr auto cell_boundary_flux = &NS::ibd_cell_boundary_flux;    \
     static constexpr auto boundary_flux = &NS::ibd_boundary_flux;              \
     static constexpr auto tangent_gradient = &NS::ibd_tangent_gradient;
