@@ -42,6 +42,7 @@ vtkSmartPointer<vtkStructuredGrid> make_grid(const FieldBlock& b) {
     auto grid = vtkSmartPointer<vtkStructuredGrid>::New();
     grid->SetDimensions(n + 1, n + 1, n + 1);
     vtkNew<vtkPoints> points;
+    points->SetDataTypeToDouble();  // float32 would misplace small particles by ~1e-5 radii
     points->SetNumberOfPoints(static_cast<vtkIdType>(n + 1) * (n + 1) * (n + 1));
     // VTK orders points x fastest; our cells are x slowest, so i is the VTK z-like index.
     vtkIdType id = 0;
@@ -77,7 +78,8 @@ bool write_fields(const std::string& path, const std::vector<FieldBlock>& blocks
         w->SetFileName(path.c_str());
         w->SetInputData(make_grid(blocks[0]));
         w->SetDataModeToBinary();
-        if (w->Write() != 1) {
+        // Write() returns 1 even when the file cannot be opened; the error code tells.
+        if (w->Write() != 1 || w->GetErrorCode() != 0) {
             error = "cannot write VTK file " + path;
             return false;
         }
@@ -90,7 +92,7 @@ bool write_fields(const std::string& path, const std::vector<FieldBlock>& blocks
     w->SetFileName(path.c_str());
     w->SetInputData(mb);
     w->SetDataModeToBinary();
-    if (w->Write() != 1) {
+    if (w->Write() != 1 || w->GetErrorCode() != 0) {
         error = "cannot write VTK file " + path;
         return false;
     }
