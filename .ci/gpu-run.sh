@@ -7,6 +7,7 @@
 #   .ci/gpu-run.sh                 # full sweep (about 5-8 minutes on one H100)
 #   QUICK=1 .ci/gpu-run.sh         # tests + a few benchmark points (about 2 minutes)
 #   IBD_OPENCL_DEVICE=NVIDIA .ci/gpu-run.sh   # device by name substring or "P:D"
+#   QUICK=1 N=50 STEPS=2 BUILD=build-opencl .ci/gpu-run.sh   # smoke test on a CPU with pocl
 set -u
 cd "$(dirname "$0")/.."
 RESULTS=${RESULTS:-${OUT:-$PWD/results-gpu}}
@@ -43,14 +44,16 @@ run() {  # run NAME ARGS...: one JSON line into bench.jsonl
 }
 : > "$RESULTS/bench.jsonl"
 T=$(nproc)
+N=${N:-2000}
+STEPS=${STEPS:-20}
 if [ -n "${QUICK:-}" ]; then
-  C="--particles 2000 --grid 32 --steps 20 --precision float --threads $T"
+  C="--particles $N --grid 32 --steps $STEPS --precision float --threads $T"
   run cpu_f32 $C --backend cpu
   run res_f32 $C --backend opencl --mode resident
   run swp_f32 $C --backend opencl --mode swapped --packet 250 --queues 3
 else
   for prec in float double; do
-    C="--particles 2000 --grid 32 --steps 20 --precision $prec --threads $T"
+    C="--particles $N --grid 32 --steps $STEPS --precision $prec --threads $T"
     run cpu_${prec} $C --backend cpu
     for L in 64 128 256; do
       run res_${prec}_L$L $C --backend opencl --mode resident --local $L
@@ -61,15 +64,16 @@ else
       done
     done
     run swp_${prec}_K5 $C --backend opencl --mode swapped --packet 250 --queues 3 --residency 5
-    run swp_${prec}_budget10 $C --backend opencl --swap-memory $((2000*32768*4/10)) --queues 2
+    bytes=4; [ "$prec" = double ] && bytes=8
+    run swp_${prec}_budget10 $C --backend opencl --swap-memory $((N*32768*bytes/10)) --queues 2
   done
   for G in 16 24 48; do
-    run res_float_G$G --particles 2000 --grid $G --steps 20 --precision float --threads $T \
+    run res_float_G$G --particles $N --grid $G --steps $STEPS --precision float --threads $T \
         --backend opencl --mode resident
   done
-  run res_float_N8000 --particles 8000 --grid 32 --steps 20 --precision float --threads $T \
+  run res_float_N4x --particles $((4*N)) --grid 32 --steps $STEPS --precision float --threads $T \
       --backend opencl --mode resident
-  run swp_float_N8000 --particles 8000 --grid 32 --steps 20 --precision float --threads $T \
+  run swp_float_N4x --particles $((4*N)) --grid 32 --steps $STEPS --precision float --threads $T \
       --backend opencl --mode swapped --packet 500 --queues 3
 fi
 
@@ -87,5 +91,5 @@ for r in rows:
         r.get("packet", "-"), r.get("queues", "-"), r["particles"], r["node_updates_per_s"],
         r["ns_per_particle_step"], r["copy_GBps"], r["roofline_fraction"]))
 PYEOF
-tail -n 3 "$RESULTS/ctest.txt" >> "$RESULTS/summary.txt"
+grep -E "tests passed|tests failed|ctest exit" "$RESULTS/ctest.txt" >> "$RESULTS/summary.txt"
 cat "$RESULTS/summary.txt"

@@ -35,7 +35,7 @@ std::vector<std::string> split(const std::string& s, char sep) {
 struct Row {
     int n;
     double m, a, b, c;
-    double gershgorin_ratio = 0, power_ratio = NAN, asym = 0, power_res = NAN, max_imag = NAN;
+    double gershgorin_ratio = 0, power_ratio = NAN, asym = NAN, power_res = NAN, max_imag = NAN;
 };
 
 // Largest |lambda| of M^-1 A by power iteration with Rayleigh quotient; returns lambda and

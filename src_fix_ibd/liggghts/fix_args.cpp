@@ -1,11 +1,13 @@
 #include "liggghts/fix_args.hpp"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdlib>
 #include <set>
 #include <sstream>
 
+#include "ibd/contact.hpp"
 #include "ibd/integrator.hpp"
 
 namespace ibd::lig {
@@ -15,7 +17,7 @@ namespace {
 const std::set<std::string> kKeywords = {
     "grid", "shape", "initial_temperature", "every", "scheme", "precision", "shape_units",
     "orientation", "surface_temperature", "surface_flux", "convection", "vtk_every",
-    "vtk_prefix", "density", "corner_width"};
+    "vtk_prefix", "density", "corner_width", "contact_model", "contact_area"};
 
 bool to_number(const std::string& s, double& out) {
     if (s.empty()) return false;
@@ -122,22 +124,39 @@ bool parse_orientation(Cursor& c, FixConfig& cfg) {
     return true;
 }
 
-bool parse_patch_word(Cursor& c, const std::string& key, PatchSelector& p) {
+bool is_identifier(const std::string& w) {
+    return !w.empty() && std::all_of(w.begin(), w.end(), [](char ch) {
+        return std::isalnum(static_cast<unsigned char>(ch)) || ch == '_';
+    });
+}
+
+// PATCH (body-frame face set) or the ID of a LIGGGHTS region (checked by the fix).
+bool parse_where(Cursor& c, const std::string& key, PatchSelector& p, std::string& region) {
     std::string w;
-    if (!c.word(key, "PATCH (all|+x|-x|+y|-y|+z|-z|corners|rest)", w)) return false;
-    if (!parse_patch(w, p))
+    if (!c.word(key, "PATCH (all|+x|-x|+y|-y|+z|-z|corners|rest) or region ID", w)) return false;
+    region.clear();
+    if (parse_patch(w, p)) return true;
+    if (!is_identifier(w))
         return c.fail("keyword '" + key + "': '" + w +
-                      "' is not a patch (all|+x|-x|+y|-y|+z|-z|corners|rest)");
+                      "' is neither a patch (all|+x|-x|+y|-y|+z|-z|corners|rest) nor a region ID");
+    p = PatchSelector::All;
+    region = w;
     return true;
+}
+
+void add_rule(FixConfig& cfg, PatchSelector p, const PatchBc& bc, const std::string& region = "") {
+    cfg.rules.emplace_back(p, bc);
+    cfg.rule_regions.push_back(region);
 }
 
 bool parse_surface(Cursor& c, const std::string& key, FixConfig& cfg) {
     PatchSelector p;
+    std::string region;
     double v = 0;
-    if (!parse_patch_word(c, key, p)) return false;
+    if (!parse_where(c, key, p, region)) return false;
     if (!c.number(key, key == "surface_flux" ? "flux W/m^2 into the body" : "temperature K", v))
         return false;
-    cfg.rules.emplace_back(p, key == "surface_flux" ? PatchBc::neumann(v) : PatchBc::dirichlet(v));
+    add_rule(cfg, p, key == "surface_flux" ? PatchBc::neumann(v) : PatchBc::dirichlet(v), region);
     return true;
 }
 
@@ -145,18 +164,18 @@ bool parse_surface(Cursor& c, const std::string& key, FixConfig& cfg) {
 bool parse_convection(Cursor& c, FixConfig& cfg) {
     if (c.has_value() && c.peek() == "property/atom") {
         c.next();
-        if (!c.word("convection", "fix property/atom ID of h", cfg.h_property) ||
-            !c.word("convection", "fix property/atom ID of T_inf", cfg.tinf_property))
+        if (!c.word("convection", "fix property/atom name of h", cfg.h_property) ||
+            !c.word("convection", "fix property/atom name of T_inf", cfg.tinf_property))
             return false;
         cfg.convection_rule = static_cast<int>(cfg.rules.size());
-        cfg.rules.emplace_back(PatchSelector::Rest, PatchBc::robin(0, 0));
+        add_rule(cfg, PatchSelector::Rest, PatchBc::robin(0, 0));
         return true;
     }
     double h = 0, tinf = 0;
     if (!c.number("convection", "h W/(m^2 K)", h) || !c.number("convection", "T_inf K", tinf))
         return false;
     if (h < 0) return c.fail("keyword 'convection': h = " + std::to_string(h) + " must be >= 0");
-    cfg.rules.emplace_back(PatchSelector::Rest, PatchBc::robin(h, tinf));
+    add_rule(cfg, PatchSelector::Rest, PatchBc::robin(h, tinf));
     return true;
 }
 
@@ -214,6 +233,13 @@ bool parse_keyword(Cursor& c, const std::string& key, int ntypes, FixConfig& cfg
         cfg.vtk_every = static_cast<int>(v);
     } else if (key == "vtk_prefix") {
         return c.word("vtk_prefix", "path prefix", cfg.vtk_prefix);
+    } else if (key == "contact_model") {
+        if (!c.word("contact_model", contact_model_names(), cfg.contact_model)) return false;
+        if (!make_contact_model(cfg.contact_model))
+            return c.fail("keyword 'contact_model': '" + cfg.contact_model + "' is not " + contact_model_names());
+    } else if (key == "contact_area") {
+        if (!parse_choice(c, key, {"hertz", "overlap"}, choice)) return false;
+        cfg.contact_area = choice == 0 ? ContactArea::Hertz : ContactArea::Overlap;
     }
     return true;
 }

@@ -15,6 +15,9 @@ namespace ibd::lig {
 
 enum class ShapeUnits { Absolute, Radius };  // a, b, c in metres, or in units of atom radius
 enum class DensitySource { Mass, Atom };     // rho = rmass / V_superquadric, or atom->density
+// Contact area of two touching spheres (docs/contacts.md): Hertz a^2 = R* delta, or the area of
+// the circle where the two spheres' surfaces intersect (fix heat/gran's default, "overlap").
+enum class ContactArea { Hertz, Overlap };
 
 struct FixConfig {
     int grid = 0;
@@ -30,11 +33,16 @@ struct FixConfig {
     long seed = 0;
     std::array<double, 4> q_fixed{1, 0, 0, 0};
     std::vector<std::pair<PatchSelector, PatchBc>> rules;  // later rules override earlier ones
+    // Per rule: a LIGGGHTS region ID, or "" for a body-frame patch. A region rule holds on the
+    // whole surface of the particles whose centre is inside the region (checked per thermal step).
+    std::vector<std::string> rule_regions;
     int convection_rule = -1;          // index into rules of `convection property/atom`
-    std::string h_property, tinf_property;  // fix property/atom IDs for per-atom convection
+    std::string h_property, tinf_property;  // fix property/atom variable names for per-atom convection
     double corner_width = 0.25;
     int vtk_every = 0;
     std::string vtk_prefix;
+    std::string contact_model = "none";  // a name of ibd::contact_model_table(); none = no contact heat
+    ContactArea contact_area = ContactArea::Hertz;
 };
 
 // args: the words after the style name. Returns "" on success, else a message that names the

@@ -13,15 +13,21 @@
 
 #include "atom.h"
 #include "comm.h"
+#include "domain.h"
 #include "error.h"
 #include "fix_property_atom.h"
 #include "fix_property_global.h"
 #include "input.h"
 #include "memory.h"
 #include "modify.h"
+#include "neigh_list.h"
+#include "neigh_request.h"
+#include "neighbor.h"
+#include "region.h"
 #include "update.h"
 #include "variable.h"
 #include "io/vtk_writer.hpp"
+#include "liggghts/contact_pairs.hpp"
 
 using namespace LAMMPS_NS;
 
@@ -73,22 +79,25 @@ FixIbdSuperquadric::FixIbdSuperquadric(LAMMPS* lammps, int narg, char** arg) : F
     const std::vector<std::string> words(arg + 3, arg + narg);
     if (const std::string bad = ibd::lig::parse_fix_args(words, atom->ntypes, cfg_); !bad.empty())
         fail(bad);
+    if (cfg_.contact_model != "none") model_ = ibd::make_contact_model(cfg_.contact_model);
     if (cfg_.density == ibd::lig::DensitySource::Atom && !atom->density_flag)
         fail("keyword 'density atom' needs per-atom density (atom_style granular)");
-    boundary_ = ibd::Boundary::from_rules(cfg_.grid, cfg_.rules, cfg_.corner_width);
+    resolve_regions();
     fetch_material();
 
     scalar_flag = vector_flag = 1;
     size_vector = kLedger;
     global_freq = 1;
     extscalar = 1;
-    extvector = 1;
+    extvector = -1;  // per component: energies are extensive, the relative imbalance is not
+    extlist = new int[kLedger]{1, 1, 1, 1, 1, 0};
     peratom_flag = 1;
     size_peratom_cols = kColumns;
     peratom_freq = 1;
     restart_global = restart_peratom = 1;
     create_attribute = 1;
     nevery = 1;
+    comm_forward = kColumns + (model_ ? kSlotColumns : 0);  // per-atom columns (+ contact slots)
 
     grow_arrays(atom->nmax);
     atom->add_callback(0);
@@ -101,6 +110,8 @@ FixIbdSuperquadric::~FixIbdSuperquadric() {
     atom->delete_callback(id, 1);
     comm->maxexchange_fix -= state_doubles();
     memory->destroy(stats_);
+    memory->destroy(slots_);
+    delete[] extlist;
 }
 
 void FixIbdSuperquadric::fail(const std::string& msg) {
@@ -113,7 +124,7 @@ void FixIbdSuperquadric::fail(const std::string& msg) {
 int FixIbdSuperquadric::setmask() { return FixConst::END_OF_STEP; }
 
 int FixIbdSuperquadric::state_doubles() const {
-    return kHeader + cfg_.grid * cfg_.grid * cfg_.grid + 3;
+    return kHeader + cfg_.grid * cfg_.grid * cfg_.grid + 3 + contact_doubles();
 }
 
 // One value per atom type from `fix property/global NAME peratomtype ...` (as fix heat/gran).
@@ -140,6 +151,14 @@ void FixIbdSuperquadric::fetch_material() {
 }
 
 void FixIbdSuperquadric::init() {
+    resolve_regions();
+    if (model_) {  // a full list: each owner sees all its partners, local or ghost
+        const int irequest = neighbor->request(this);
+        neighbor->requests[irequest]->pair = 0;
+        neighbor->requests[irequest]->fix = 1;
+        neighbor->requests[irequest]->half = 0;
+        neighbor->requests[irequest]->full = 1;
+    }
     int bad = 0;
     MPI_Allreduce(&bad_restart_, &bad, 1, MPI_INT, MPI_MAX, world);
     if (bad)
@@ -152,13 +171,14 @@ void FixIbdSuperquadric::init() {
             fail("keyword 'initial_temperature': variable '" + cfg_.t0_variable +
                  "' is neither equal- nor atom-style");
     }
+    check_vtk_prefix();
     if (cfg_.convection_rule >= 0) {
         fix_h_ = static_cast<FixPropertyAtom*>(modify->find_fix_property(
             cfg_.h_property.c_str(), "property/atom", "scalar", 0, 0, style, false));
         fix_tinf_ = static_cast<FixPropertyAtom*>(modify->find_fix_property(
             cfg_.tinf_property.c_str(), "property/atom", "scalar", 0, 0, style, false));
         if (!fix_h_ || !fix_tinf_)
-            fail("keyword 'convection property/atom': no scalar 'fix property/atom' with ID '" +
+            fail("keyword 'convection property/atom': no scalar 'fix property/atom' named '" +
                  (fix_h_ ? cfg_.tinf_property : cfg_.h_property) + "'");
     }
 }
@@ -167,6 +187,7 @@ void FixIbdSuperquadric::setup(int) {
     fold_tallies();
     create_missing();
     for (int i = 0; i < atom->nlocal; ++i) refresh_stats(i);
+    comm->forward_comm_fix(this);
     write_vtk();
 }
 
@@ -195,7 +216,8 @@ std::unique_ptr<ibd::ParticleSolver> FixIbdSuperquadric::build_solver(int i) {
     ibd::Shape shape;
     if (!ibd::lig::atom_shape(cfg_, atom->type[i], atom->radius[i], shape)) return nullptr;
     try {
-        return ibd::make_solver(shape, cfg_.grid, material_of(i, shape), boundary_, cfg_.precision);
+        return ibd::make_solver(shape, cfg_.grid, material_of(i, shape),
+                                boundary_for(region_mask(i)).boundary, cfg_.precision);
     } catch (const std::exception& e) {
         error_text_ = "fix ibd/superquadric: atom " + std::to_string(atom->tag[i]) + ": " + e.what();
         error->one(FLERR, error_text_.c_str());
@@ -210,7 +232,7 @@ std::array<double, 4> FixIbdSuperquadric::initial_orientation(int i) const {
 // Start solvers for owned group atoms that have none (create_atoms, fix insert/*, read_data).
 void FixIbdSuperquadric::create_missing() {
     for (std::size_t j = atom->nlocal; j < solvers_.size(); ++j) retire(static_cast<int>(j));
-    int counts[2] = {0, 0}, global[2];  // new atoms, smallest type without a shape (as -type)
+    int counts[2] = {0, 0}, global[2];  // any new atom, largest atom type without a shape
     for (int i = 0; i < atom->nlocal; ++i) {
         if (!(atom->mask[i] & groupbit) || solvers_[i]) continue;
         ++counts[0];
@@ -221,13 +243,13 @@ void FixIbdSuperquadric::create_missing() {
         fail("keyword 'shape': no shape given for atom type " + std::to_string(global[1]) +
              " (an atom of that type is in the fix group)");
     if (!global[0]) return;
-    const std::vector<double> t0 = initial_temperatures(counts[0]);
+    const std::vector<double> t0 = initial_temperatures();
     for (int i = 0; i < atom->nlocal; ++i)
         if ((atom->mask[i] & groupbit) && !solvers_[i]) create_for(i, t0.empty() ? cfg_.t0 : t0[i]);
 }
 
 // Initial temperatures per local atom when initial_temperature names a variable (collective).
-std::vector<double> FixIbdSuperquadric::initial_temperatures(int) {
+std::vector<double> FixIbdSuperquadric::initial_temperatures() {
     if (cfg_.t0_variable.empty()) return {};
     Variable* v = input->variable;
     const int iv = v->find(const_cast<char*>(cfg_.t0_variable.c_str()));
@@ -264,7 +286,7 @@ void FixIbdSuperquadric::fold_tallies() {
 
 void FixIbdSuperquadric::thermal_step() {
     const double dt = cfg_.every * update->dt;
-    apply_per_atom_convection();
+    apply_boundaries();
     gather_sources();
     const int n = atom->nlocal;
     std::vector<long> bad_cell(n, -1);
@@ -276,25 +298,182 @@ void FixIbdSuperquadric::thermal_step() {
     }
     check_finite(bad_cell);
     for (int i = 0; i < n; ++i) refresh_stats(i);
+    comm->forward_comm_fix(this);
 }
 
-// Robin coefficients per atom from fix property/atom (convection property/atom HFIX TFIX).
-void FixIbdSuperquadric::apply_per_atom_convection() {
-    if (cfg_.convection_rule < 0) return;
-    const double *h = fix_h_->vector_atom, *tinf = fix_tinf_->vector_atom;
-    for (int i = 0; i < atom->nlocal; ++i) {
-        if (!solvers_[i]) continue;
-        ibd::Boundary b = solvers_[i]->boundary();
-        const ibd::PatchBc bc = ibd::PatchBc::robin(h[i], tinf[i]);
-        if (b.values[cfg_.convection_rule + 1] == bc) continue;
-        b.values[cfg_.convection_rule + 1] = bc;
-        solvers_[i]->set_boundary(b);
+// ---------------------------------------------------------------- boundaries
+
+// Region IDs of surface_temperature / surface_flux rules (the parser took them as IDs).
+void FixIbdSuperquadric::resolve_regions() {
+    rule_region_.assign(cfg_.rules.size(), -1);
+    for (std::size_t r = 0; r < cfg_.rules.size(); ++r) {
+        if (cfg_.rule_regions[r].empty()) continue;
+        const char* key = cfg_.rules[r].second.type == IBD_BC_NEUMANN ? "surface_flux" : "surface_temperature";
+        rule_region_[r] = domain->find_region(cfg_.rule_regions[r].c_str());
+        if (rule_region_[r] < 0)
+            fail(std::string("keyword '") + key + "': '" + cfg_.rule_regions[r] +
+                 "' is neither a patch (all|+x|-x|+y|-y|+z|-z|corners|rest) nor a region ID");
+        if (r >= 64) fail(std::string("keyword '") + key + "': at most 64 boundary rules with regions");
     }
 }
 
-// Boundary sources per particle (ParticleSolver::set_sources): the seam for contact heat, which
-// a later issue fills from the neighbour list. Nothing adds heat this way yet.
-void FixIbdSuperquadric::gather_sources() {}
+// Bit r set when rule r is bound to a region that contains the centre of atom i.
+std::uint64_t FixIbdSuperquadric::region_mask(int i) const {
+    std::uint64_t mask = 0;
+    const double* x = atom->x[i];
+    for (std::size_t r = 0; r < rule_region_.size(); ++r)
+        if (rule_region_[r] >= 0 && domain->regions[rule_region_[r]]->match(x[0], x[1], x[2]))
+            mask |= std::uint64_t(1) << r;
+    return mask;
+}
+
+const FixIbdSuperquadric::BoundaryChoice& FixIbdSuperquadric::boundary_for(std::uint64_t mask) {
+    auto it = boundaries_.find(mask);
+    if (it != boundaries_.end()) return it->second;
+    BoundaryChoice choice;
+    std::vector<std::pair<ibd::PatchSelector, ibd::PatchBc>> active;
+    for (std::size_t r = 0; r < cfg_.rules.size(); ++r) {
+        if (rule_region_[r] >= 0 && !(mask >> r & 1)) continue;
+        if (static_cast<int>(r) == cfg_.convection_rule) choice.convection_slot = static_cast<int>(active.size()) + 1;
+        active.push_back(cfg_.rules[r]);
+    }
+    choice.boundary = ibd::Boundary::from_rules(cfg_.grid, active, cfg_.corner_width);
+    return boundaries_.emplace(mask, std::move(choice)).first->second;
+}
+
+// Before each thermal step: region rules follow the particle centres, and Robin coefficients
+// come from fix property/atom (convection property/atom HNAME TNAME).
+void FixIbdSuperquadric::apply_boundaries() {
+    const bool regions = std::any_of(rule_region_.begin(), rule_region_.end(), [](int r) { return r >= 0; });
+    if (!regions && cfg_.convection_rule < 0) return;
+    for (int r : rule_region_)
+        if (r >= 0) domain->regions[r]->prematch();
+    for (int i = 0; i < atom->nlocal; ++i) {
+        if (!solvers_[i]) continue;
+        const BoundaryChoice& choice = boundary_for(region_mask(i));
+        ibd::Boundary b = choice.boundary;
+        if (choice.convection_slot > 0)
+            b.values[choice.convection_slot] =
+                ibd::PatchBc::robin(fix_h_->vector_atom[i], fix_tinf_->vector_atom[i]);
+        const ibd::Boundary& now = solvers_[i]->boundary();
+        if (now.map != b.map || now.values != b.values) solvers_[i]->set_boundary(b);
+    }
+}
+
+void FixIbdSuperquadric::init_list(int, NeighList* list) { list_ = list; }
+
+// Contact heat as boundary sources per particle (ParticleSolver::set_sources); docs/contacts.md.
+// With contact_model none nothing is touched (the behaviour without contacts, bit for bit).
+void FixIbdSuperquadric::gather_sources() {
+    if (!model_) return;
+    const double dt = cfg_.every * update->dt;
+    const double now = update->atime + (update->ntimestep - update->atimestep) * update->dt;
+    find_contacts(now, dt);
+    comm->forward_comm_fix(this);
+    evaluate_contacts(dt);
+}
+
+// Phase 1 (owner): touching partners of each owned particle from the full list, sorted by tag
+// (the order of sources, hence results, does not depend on the decomposition); each contact's
+// history (found by partner tag) gets this step's area; the slots describe this side.
+void FixIbdSuperquadric::find_contacts(double now, double dt) {
+    const int nlocal = atom->nlocal;
+    double** x = atom->x;
+    const double* r = atom->radius;
+    std::vector<std::vector<std::pair<long, int>>> touching(nlocal);
+    for (int ii = 0; ii < list_->inum; ++ii) {
+        const int i = list_->ilist[ii];
+        if (i >= nlocal || !solvers_[i]) continue;
+        for (int jj = 0; jj < list_->numneigh[i]; ++jj) {
+            const int j = list_->firstneigh[i][jj] & NEIGHMASK;
+            if (!(atom->mask[j] & groupbit) || atom->tag[j] == atom->tag[i]) continue;
+            const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
+            const double sum = r[i] + r[j];
+            if (dx * dx + dy * dy + dz * dz < sum * sum) touching[i].emplace_back(atom->tag[j], j);
+        }
+    }
+    for (int i = 0; i < nlocal; ++i) {
+        slots_[i][0] = 0;
+        std::sort(touching[i].begin(), touching[i].end());
+        // One contact per partner: a second periodic image of the same partner is left out.
+        touching[i].erase(std::unique(touching[i].begin(), touching[i].end(),
+                                      [](const auto& a, const auto& b) { return a.first == b.first; }),
+                          touching[i].end());
+        if (touching[i].size() > static_cast<std::size_t>(kMaxContacts)) {
+            error_text_ = "fix ibd/superquadric: atom " + std::to_string(atom->tag[i]) + " has " +
+                          std::to_string(touching[i].size()) + " contacts (at most " +
+                          std::to_string(kMaxContacts) + ")";
+            error->one(FLERR, error_text_.c_str());
+        }
+        std::vector<Contact> next;
+        patches_[i].clear();
+        partner_index_[i].clear();
+        for (const auto& [tag, j] : touching[i]) {
+            Contact c;
+            c.partner = tag;
+            for (const Contact& old : contacts_[i])
+                if (old.partner == tag) c.history = old.history;
+            const long low = std::min<long>(tag, atom->tag[i]);
+            const int i1 = low == atom->tag[i] ? i : j, i2 = i1 == i ? j : i;
+            const double dx = x[i2][0] - x[i1][0], dy = x[i2][1] - x[i1][1], dz = x[i2][2] - x[i1][2];
+            const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
+            const double area = ibd::lig::contact_area(cfg_.contact_area, r[i1], r[i2], d);
+            c.history.update(now, area);
+            next.push_back(c);
+            partner_index_[i].push_back(j);
+            fill_slot(i, static_cast<int>(next.size()) - 1, j, area, c.history.effective_age(now + 0.5 * dt));
+        }
+        contacts_[i] = std::move(next);
+    }
+}
+
+// Slot c of owned atom i for partner j: this side's patch around the contact point.
+void FixIbdSuperquadric::fill_slot(int i, int c, int j, double area, double age) {
+    double** x = atom->x;
+    const double* r = atom->radius;
+    const double n0[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
+    const double d = std::sqrt(n0[0] * n0[0] + n0[1] * n0[1] + n0[2] * n0[2]);
+    const double n[3] = {n0[0] / d, n0[1] / d, n0[2] / d};
+    const std::array<double, 3> p = ibd::lig::to_body(quat_[i], ibd::lig::contact_offset(n, r[i], r[i] + r[j] - d));
+    const ibd::ParticleSolver& body = *solvers_[i];
+    patches_[i].push_back(ibd::make_contact_patch(body, {p[0], p[1], p[2]}, std::sqrt(area / ibd::lig::kPairPi)));
+    const ibd::ContactPatch& patch = patches_[i].back();
+    double* s = slots_[i] + 1 + c * kSlotDoubles;
+    const double v[kSlotDoubles] = {static_cast<double>(atom->tag[j]), ibd::patch_temperature(body, patch),
+                                    body.material().k, body.material().diffusivity(),
+                                    patch.equivalent_radius, ibd::patch_heat_capacity(body, patch), area, age};
+    std::copy(v, v + kSlotDoubles, s);
+    slots_[i][0] = c + 1;
+}
+
+// The slot of atom j (local or ghost) that describes its contact with `tag`, or null.
+const double* FixIbdSuperquadric::partner_slot(int j, long tag) const {
+    for (int c = 0; c < static_cast<int>(slots_[j][0]); ++c)
+        if (static_cast<long>(slots_[j][1 + c * kSlotDoubles]) == tag) return slots_[j] + 1 + c * kSlotDoubles;
+    return nullptr;
+}
+
+// Phase 3 (owner): both owners of a pair evaluate the model on the same two slots in the same
+// order (side 1 = lower tag, geometry from side 1), so the heat into one is bitwise the heat
+// out of the other. A pair counts only when each side lists the other.
+void FixIbdSuperquadric::evaluate_contacts(double dt) {
+    auto side = [](const double* s) { return ibd::ContactSide{s[2], s[3], s[1], s[4], s[5]}; };
+    for (int i = 0; i < atom->nlocal; ++i) {
+        if (!solvers_[i]) continue;
+        std::vector<ibd::PointSource> sources;
+        for (std::size_t c = 0; c < contacts_[i].size(); ++c) {
+            const double* own = slots_[i] + 1 + c * kSlotDoubles;
+            const double* other = partner_slot(partner_index_[i][c], atom->tag[i]);
+            if (!other) continue;
+            const bool first = atom->tag[i] < contacts_[i][c].partner;
+            const double* s1 = first ? own : other;
+            const double* s2 = first ? other : own;
+            const ibd::ContactHeat h = model_->evaluate({s1[6], s1[7], dt}, side(s1), side(s2));
+            ibd::add_patch_sources(patches_[i][c], first ? h.q1 : -h.q1, sources);
+        }
+        solvers_[i]->set_sources(std::move(sources));
+    }
+}
 
 void FixIbdSuperquadric::check_finite(const std::vector<long>& bad_cell) {
     long local = 0, global = 0;
@@ -383,6 +562,20 @@ void FixIbdSuperquadric::write_vtk() {
     if (comm->me != 0) return;
     for (int r = 0; r < comm->nprocs; ++r)
         if (counts[r]) vtk_series_.emplace_back(step, r), vtk_blocks_.push_back(counts[r]);
+    write_pvd();
+}
+
+// The VTK writer does not report a missing directory, so probe PREFIX.pvd once per run.
+void FixIbdSuperquadric::check_vtk_prefix() {
+    if (cfg_.vtk_every <= 0) return;
+    int ok = 1;
+    if (comm->me == 0) ok = std::ofstream(cfg_.vtk_prefix + ".pvd", std::ios::app) ? 1 : 0;
+    MPI_Bcast(&ok, 1, MPI_INT, 0, world);
+    if (!ok) fail("keyword 'vtk_prefix': cannot write '" + cfg_.vtk_prefix + ".pvd' (does the directory exist?)");
+}
+
+// PREFIX.pvd: every file written so far, by time and rank (rank 0 only).
+void FixIbdSuperquadric::write_pvd() const {
     std::ofstream pvd(cfg_.vtk_prefix + ".pvd");
     pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
     const std::string base = cfg_.vtk_prefix.substr(cfg_.vtk_prefix.find_last_of('/') + 1);
@@ -400,6 +593,11 @@ void FixIbdSuperquadric::grow_arrays(int nmax) {
     solvers_.resize(std::max(nmax, old));
     quat_.resize(solvers_.size(), cfg_.q_fixed);
     memory->grow(stats_, static_cast<int>(solvers_.size()), kColumns, "ibd/superquadric:stats");
+    contacts_.resize(solvers_.size());
+    patches_.resize(solvers_.size());
+    partner_index_.resize(solvers_.size());
+    memory->grow(slots_, static_cast<int>(solvers_.size()), kSlotColumns, "ibd/superquadric:slots");
+    for (int i = old; i < static_cast<int>(solvers_.size()); ++i) slots_[i][0] = 0;
     for (int i = old; i < static_cast<int>(solvers_.size()); ++i)
         std::fill(stats_[i], stats_[i] + kColumns, 0.0);
     array_atom = stats_;
@@ -416,6 +614,25 @@ void FixIbdSuperquadric::copy_arrays(int i, int j, int delflag) {
     solvers_[j] = std::move(solvers_[i]);
     quat_[j] = quat_[i];
     std::copy(stats_[i], stats_[i] + kColumns, stats_[j]);
+    contacts_[j] = std::move(contacts_[i]);
+    contacts_[i].clear();
+}
+
+int FixIbdSuperquadric::pack_comm(int n, int* list, double* buf, int, int*) {
+    const int m = comm_forward;
+    for (int k = 0; k < n; ++k) {
+        std::copy(stats_[list[k]], stats_[list[k]] + kColumns, buf + k * m);
+        if (model_) std::copy(slots_[list[k]], slots_[list[k]] + kSlotColumns, buf + k * m + kColumns);
+    }
+    return m;  // LIGGGHTS 3.8 Comm::forward_comm_fix wants datums per atom
+}
+
+void FixIbdSuperquadric::unpack_comm(int n, int first, double* buf) {
+    const int m = comm_forward;
+    for (int k = 0; k < n; ++k) {
+        std::copy(buf + k * m, buf + k * m + kColumns, stats_[first + k]);
+        if (model_) std::copy(buf + k * m + kColumns, buf + (k + 1) * m, slots_[first + k]);
+    }
 }
 
 int FixIbdSuperquadric::pack_state(int i, double* buf) const {
@@ -423,7 +640,17 @@ int FixIbdSuperquadric::pack_state(int i, double* buf) const {
     buf[1] = s ? 1 : 0;
     std::copy(quat_[i].begin(), quat_[i].end(), buf + 2);
     if (s) s->pack(buf + kHeader);
-    const int n = kHeader + (s ? static_cast<int>(s->state_size()) : 0);
+    int n = kHeader + (s ? static_cast<int>(s->state_size()) : 0);
+    if (s && model_) {  // contact records: partner tag + area history, kMaxContacts of them
+        double* b = buf + n;
+        std::fill(b, b + kContactBlock, 0.0);
+        b[0] = static_cast<double>(contacts_[i].size());
+        for (std::size_t c = 0; c < contacts_[i].size(); ++c) {
+            b[1 + c * kContactRecord] = static_cast<double>(contacts_[i][c].partner);
+            contacts_[i][c].history.pack(b + 2 + c * kContactRecord);
+        }
+        n += kContactBlock;
+    }
     buf[0] = n;
     return n;
 }
@@ -431,6 +658,7 @@ int FixIbdSuperquadric::pack_state(int i, double* buf) const {
 void FixIbdSuperquadric::unpack_state(int i, const double* buf) {
     std::copy(buf + 2, buf + kHeader, quat_[i].begin());
     solvers_[i].reset();
+    contacts_[i].clear();
     if (buf[1] == 0) return;
     if (static_cast<int>(buf[0]) != state_doubles()) {
         bad_restart_ = 1;
@@ -438,6 +666,16 @@ void FixIbdSuperquadric::unpack_state(int i, const double* buf) {
     }
     solvers_[i] = build_solver(i);
     if (solvers_[i]) solvers_[i]->unpack(buf + kHeader);
+    contacts_[i].clear();
+    if (model_) {
+        const double* b = buf + kHeader + (solvers_[i] ? solvers_[i]->state_size() : 0);
+        for (int c = 0; c < static_cast<int>(b[0]); ++c) {
+            Contact k;
+            k.partner = static_cast<long>(b[1 + c * kContactRecord]);
+            k.history.unpack(b + 2 + c * kContactRecord);
+            contacts_[i].push_back(k);
+        }
+    }
     refresh_stats(i);
 }
 
@@ -445,6 +683,7 @@ int FixIbdSuperquadric::pack_exchange(int i, double* buf) {
     const int n = pack_state(i, buf);
     if (solvers_[i]) pending_.add(*solvers_[i], +1);  // leaves this rank; -1 where it arrives
     solvers_[i].reset();
+    contacts_[i].clear();
     return n;
 }
 
@@ -464,7 +703,7 @@ void FixIbdSuperquadric::unpack_restart(int nlocal, int nth) {
 }
 
 int FixIbdSuperquadric::size_restart(int i) {
-    return kHeader + (solvers_[i] ? static_cast<int>(solvers_[i]->state_size()) : 0);
+    return kHeader + (solvers_[i] ? static_cast<int>(solvers_[i]->state_size()) + contact_doubles() : 0);
 }
 
 int FixIbdSuperquadric::maxsize_restart() { return state_doubles(); }

@@ -4,11 +4,14 @@
 // (exchange, sort, restart) and reports per-atom statistics and the group's energy ledger.
 #pragma once
 #include <array>
+#include <cstdint>
+#include <map>
 #include <memory>
 #include <string>
 #include <vector>
 
 #include "fix.h"
+#include "ibd/contact.hpp"
 #include "ibd/solver.hpp"
 #include "liggghts/fix_args.hpp"
 
@@ -20,6 +23,7 @@ public:
     ~FixIbdSuperquadric() override;
     int setmask() override;
     void init() override;
+    void init_list(int id, class NeighList* list) override;
     void setup(int vflag) override;
     void end_of_step() override;
     void post_run() override;
@@ -31,6 +35,8 @@ public:
     void copy_arrays(int i, int j, int delflag) override;
     int pack_exchange(int i, double* buf) override;
     int unpack_exchange(int nlocal, double* buf) override;
+    int pack_comm(int n, int* list, double* buf, int pbc_flag, int* pbc) override;
+    void unpack_comm(int n, int first, double* buf) override;
     int pack_restart(int i, double* buf) override;
     void unpack_restart(int nlocal, int nth) override;
     int size_restart(int i) override;
@@ -41,6 +47,14 @@ public:
 
     static constexpr int kColumns = 6;  // f_ID[1..6], see docs/liggghts.md
     static constexpr int kLedger = 6;   // f_ID[1..6] of the global vector
+    // Contacts (docs/contacts.md): at most kMaxContacts per particle. A slot is what a partner's
+    // owner needs of this side: partner tag, patch T, k, alpha, patch radius, patch heat
+    // capacity, contact area, effective age. Slots travel to ghosts by forward communication.
+    static constexpr int kMaxContacts = 16;
+    static constexpr int kSlotDoubles = 8;
+    static constexpr int kSlotColumns = 1 + kMaxContacts * kSlotDoubles;  // count, slots
+    static constexpr int kContactRecord = 1 + ibd::ContactHistory::kPackedSize;  // tag, history
+    static constexpr int kContactBlock = 1 + kMaxContacts * kContactRecord;    // count, records
 
 private:
     // Heat that left the group with deleted or lost particles (or arrived with imported ones).
@@ -55,16 +69,38 @@ private:
     std::unique_ptr<ibd::ParticleSolver> build_solver(int i);
     void create_missing();
     void create_for(int i, double t0);
-    std::vector<double> initial_temperatures(int nnew);
+    std::vector<double> initial_temperatures();
     void thermal_step();
-    void apply_per_atom_convection();
+    // Boundary of a particle: the rules that hold for it (patch rules always, region rules when
+    // its centre is inside the region), one shared PatchMap per combination.
+    struct BoundaryChoice {
+        ibd::Boundary boundary;
+        int convection_slot = -1;  // index into Boundary::values of `convection property/atom`
+    };
+    void resolve_regions();
+    std::uint64_t region_mask(int i) const;
+    const BoundaryChoice& boundary_for(std::uint64_t mask);
+    void apply_boundaries();
     void gather_sources();
+    // Contact heat, three phases per thermal step: each owner finds its touching partners and
+    // fills its slots, ghosts receive them, each owner evaluates its pairs (side 1 = lower tag).
+    struct Contact {
+        long partner = 0;
+        ibd::ContactHistory history;
+    };
+    void find_contacts(double now, double dt);
+    void fill_slot(int i, int c, int j, double area, double age);
+    void evaluate_contacts(double dt);
+    const double* partner_slot(int j, long tag) const;
+    int contact_doubles() const { return model_ ? kContactBlock : 0; }
     void check_finite(const std::vector<long>& bad_cell);
     void rotate_orientations();
     void refresh_stats(int i);
     void fold_tallies();
     void retire(int j);
     void write_vtk();
+    void write_pvd() const;
+    void check_vtk_prefix();
     int state_doubles() const;
     int pack_state(int i, double* buf) const;
     void unpack_state(int i, const double* buf);
@@ -73,7 +109,8 @@ private:
 
     std::string error_text_;  // the message handed to error->all / error->one
     ibd::lig::FixConfig cfg_;
-    ibd::Boundary boundary_;
+    std::vector<int> rule_region_;                     // per rule: domain region index or -1
+    std::map<std::uint64_t, BoundaryChoice> boundaries_;  // by mask of active region rules
     std::vector<double> conductivity_, capacity_;  // per atom type (index type - 1)
     class FixPropertyAtom *fix_h_ = nullptr, *fix_tinf_ = nullptr;
     std::vector<std::unique_ptr<ibd::ParticleSolver>> solvers_;
@@ -83,6 +120,12 @@ private:
     Tally removed_;       // all ranks, summed (identical on every rank)
     int bad_restart_ = 0; // restart records with the wrong length
     bigint last_vtk_step_ = -1;
+    std::unique_ptr<ibd::ContactModel> model_;      // null for contact_model none
+    class NeighList* list_ = nullptr;                // full list of the fix (contacts only)
+    std::vector<std::vector<Contact>> contacts_;     // per owned atom, sorted by partner tag
+    std::vector<std::vector<ibd::ContactPatch>> patches_;  // this step's patches, as contacts_
+    std::vector<std::vector<int>> partner_index_;    // this step's partner index (local/ghost)
+    double** slots_ = nullptr;                       // per atom incl. ghosts: kSlotColumns
     std::vector<std::pair<bigint, int>> vtk_series_;  // (step, rank) on rank 0
     std::vector<int> vtk_blocks_;                       // blocks per entry on rank 0
 };

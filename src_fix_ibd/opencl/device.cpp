@@ -29,9 +29,17 @@ std::string lower(std::string s) {
     return s;
 }
 
+// Known-bad platforms, plus the comma-separated names in $IBD_OPENCL_SKIP.
 const char* bad_reason(const std::string& platform_name) {
     for (const BadPlatform& b : kBadPlatforms)
         if (platform_name.find(b.name) != std::string::npos) return b.why;
+    if (const char* env = std::getenv("IBD_OPENCL_SKIP")) {
+        std::istringstream in(env);
+        std::string name;
+        while (std::getline(in, name, ','))
+            if (!name.empty() && platform_name.find(name) != std::string::npos)
+                return "listed in IBD_OPENCL_SKIP";
+    }
     return nullptr;
 }
 
@@ -131,7 +139,8 @@ DeviceChoice select_device(const std::string& spec_in, std::ostream* log) {
     if (needle.empty() && first_p >= 0)
         return make_choice(plats[first_p], first_p, devices_of(plats[first_p])[first_d], first_d);
     std::ostringstream msg;
-    msg << "no OpenCL device matches '" << spec << "'; devices:";
+    if (needle.empty()) msg << "no usable OpenCL device (all platforms skipped or empty); devices:";
+    else msg << "no OpenCL device matches '" << spec << "'; devices:";
     for (const std::string& line : list_devices()) msg << "\n  " << line;
     throw std::runtime_error(msg.str());
 }

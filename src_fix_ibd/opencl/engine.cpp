@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <iostream>
 #include <limits>
@@ -64,7 +65,7 @@ template <class Real> struct OpenClEngine<Real>::Impl {
     DeviceChoice dev;
     std::string options;
     cl::Program program;
-    cl::Kernel kernel;
+    cl::Kernel kernel, fill_nan;
     std::vector<Slot<Real>> slots;
     // Shared tables (metric + patch map), uploaded once per pool geometry.
     const Metric* metric_key = nullptr;
@@ -133,9 +134,11 @@ template <class Real> OpenClEngine<Real>::OpenClEngine(const EngineOptions& o) :
         m.options = build_options(dbl, o.contract);
         m.program = ProgramCache::global().get(m.dev, kKernelFile, m.options);
         m.kernel = cl::Kernel(m.program, "ibd_euler_packet");
+        m.fill_nan = cl::Kernel(m.program, "ibd_fill_nan");
         m.slots.resize(static_cast<std::size_t>(o.queues));
         for (Slot<Real>& s : m.slots) s.queue = cl::CommandQueue(m.dev.context, m.dev.device);
-        m.local = o.local_size ? o.local_size : (m.dev.is_gpu ? 128 : 16);
+        // CPU devices (pocl): one work-item per particle measured fastest (docs/opencl.md).
+        m.local = o.local_size ? o.local_size : (m.dev.is_gpu ? 128 : 1);
         m.log("device " + m.dev.platform_name + " / " + m.dev.device_name + ", options " +
               m.options);
     } catch (const cl::Error& e) {
@@ -226,6 +229,12 @@ void OpenClEngine<Real>::Impl::launch(cl::CommandQueue& q, const ParticlePool<Re
                                       std::size_t field_first, long done, long steps,
                                       int pstride) {
     // Kernel arguments are captured at enqueue time, so one kernel object serves all queues.
+    if (opt.poison) {  // stale scratch must never be read: start every packet from NaN
+        const std::size_t values = 4 * chunk * pool.cells();
+        fill_nan.setArg(0, scratch);
+        fill_nan.setArg(1, static_cast<int>(values));
+        q.enqueueNDRangeKernel(fill_nan, cl::NullRange, cl::NDRange(values), cl::NullRange);
+    }
     for (std::size_t c0 = 0; c0 < count; c0 += chunk) {
         const std::size_t c = std::min(chunk, count - c0);
         int a = 0;
@@ -262,6 +271,7 @@ void OpenClEngine<Real>::Impl::run_resident(ParticlePool<Real>& pool, const Pool
             b = device_buffer<Real>(dev.context, 4 * chunk * cells);
     slots[0].queue.enqueueWriteBuffer(resident, CL_TRUE, 0, total * sizeof(Real), pool.data());
     if (opt.poison) nan_fill(pool.data(), total, threads());
+    if (opt.on_device) opt.on_device(0, pool.size());
     // Chunks round-robin over the queues (each queue has its own scratch).
     std::size_t k = 0;
     for (std::size_t first = 0; first < pool.size(); first += chunk, ++k) {
@@ -336,6 +346,7 @@ void OpenClEngine<Real>::Impl::run_swapped(ParticlePool<Real>& pool, const PoolP
             s.queue.enqueueReadBuffer(s.fields, CL_FALSE, 0, b, s.host, nullptr, &s.downloaded);
             s.queue.flush();
             bytes += 2.0 * static_cast<double>(b);
+            if (opt.on_device) opt.on_device(first, count);
         }
         if (opt.verbose && rounds > 1)
             log("round " + std::to_string(round + 1) + "/" + std::to_string(rounds));
@@ -391,5 +402,62 @@ PoolAdvanceReport OpenClEngine<Real>::advance(ParticlePool<Real>& pool, double d
 
 template class OpenClEngine<double>;
 template class OpenClEngine<float>;
+
+}  // namespace ibd::ocl
+
+namespace ibd::ocl {
+
+const char* const kOptionKeywords =
+    "mode resident|swapped, device SPEC, packet P, queues Q, swap_memory BYTES, residency K, "
+    "chunk C, local L, poison yes|no, contract yes|no, threads T, verbose yes|no";
+
+namespace {
+
+double number_or_throw(const std::string& key, const std::string& v, double min_value) {
+    char* end = nullptr;
+    const double x = std::strtod(v.c_str(), &end);
+    if (v.empty() || *end != '\0' || !(x >= min_value) || !std::isfinite(x))
+        throw std::invalid_argument("opencl keyword " + key + ": '" + v + "' must be a number >= " +
+                                    std::to_string(static_cast<long>(min_value)));
+    return x;
+}
+
+bool yes_no(const std::string& key, const std::string& v) {
+    if (v == "yes" || v == "on" || v == "1") return true;
+    if (v == "no" || v == "off" || v == "0") return false;
+    throw std::invalid_argument("opencl keyword " + key + ": '" + v + "' must be yes or no");
+}
+
+template <class Real> std::unique_ptr<PoolEngine<Real>> make_from_keywords(const EngineKeywords& kw) {
+    EngineOptions o;
+    for (const auto& [key, value] : kw) set_option(o, key, value);
+    return make_engine<Real>(o);
+}
+
+}  // namespace
+
+void set_option(EngineOptions& o, const std::string& key, const std::string& v) {
+    if (key == "mode") {
+        if (v != "resident" && v != "swapped")
+            throw std::invalid_argument("opencl keyword mode: '" + v + "' must be resident or swapped");
+        o.mode = v;
+    } else if (key == "device") o.device = v;
+    else if (key == "packet") o.packet = static_cast<std::size_t>(number_or_throw(key, v, 1));
+    else if (key == "queues") o.queues = static_cast<int>(number_or_throw(key, v, 1));
+    else if (key == "swap_memory") o.swap_memory = static_cast<std::size_t>(number_or_throw(key, v, 0));
+    else if (key == "residency") o.residency_substeps = static_cast<long>(number_or_throw(key, v, 0));
+    else if (key == "chunk") o.chunk = static_cast<std::size_t>(number_or_throw(key, v, 0));
+    else if (key == "local") o.local_size = static_cast<std::size_t>(number_or_throw(key, v, 0));
+    else if (key == "threads") o.host_threads = static_cast<int>(number_or_throw(key, v, 0));
+    else if (key == "poison") o.poison = yes_no(key, v);
+    else if (key == "contract") o.contract = yes_no(key, v);
+    else if (key == "verbose") o.verbose = yes_no(key, v);
+    else throw std::invalid_argument("opencl: unknown keyword '" + key + "' (" + kOptionKeywords + ")");
+}
+
+void register_backend() {
+    register_pool_backend({"opencl", kOptionKeywords, &make_from_keywords<double>,
+                           &make_from_keywords<float>});
+}
 
 }  // namespace ibd::ocl

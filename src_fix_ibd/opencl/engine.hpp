@@ -20,6 +20,7 @@
 // engine -- check conservation with the CPU engine.
 #pragma once
 #include <cstddef>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -36,11 +37,15 @@ struct EngineOptions {
     std::size_t swap_memory = 0;      // device bytes for packet field buffers; 0: 64 per packet
     long residency_substeps = 0;      // K sub-steps per residency; 0: the whole advance
     std::size_t chunk = 0;            // particles per kernel launch; 0: min(packet, 256)
-    std::size_t local_size = 0;       // work-items per particle; 0: 128 on GPUs, 16 otherwise
-    bool poison = false;              // NaN-fill host copies while their data is on the device
+    std::size_t local_size = 0;       // work-items per particle; 0: 128 on GPUs, 1 otherwise
+    bool poison = false;              // NaN-fill host copies while their data is on the device,
+                                      // and the device scratch before each packet
     bool contract = false;            // allow fused multiply-add in the kernels
     int host_threads = 0;             // OpenMP threads for host copies; 0: default
     bool verbose = false;             // progress and choices on stderr
+    // Debug/test hook: called after particles [first, first + count) were handed to the
+    // device (staged and, with poison, NaN-filled in the pool) and before they come back.
+    std::function<void(std::size_t first, std::size_t count)> on_device;
 };
 
 // Settings an engine ended up with (after defaults and the memory budget).
@@ -71,6 +76,14 @@ private:
 template <class Real> std::unique_ptr<OpenClEngine<Real>> make_engine(const EngineOptions& o) {
     return std::make_unique<OpenClEngine<Real>>(o);
 }
+
+// Sets one option from a keyword (mode, device, packet, queues, swap_memory, residency, chunk,
+// local, poison, contract, threads, verbose: values as text, yes/no for switches). Throws
+// std::invalid_argument naming the keyword and the accepted ones.
+void set_option(EngineOptions& o, const std::string& key, const std::string& value);
+extern const char* const kOptionKeywords;
+// Adds "opencl" to the core backend table (ibd/pool.hpp make_pool_engine).
+void register_backend();
 
 // True when at least one OpenCL platform with a device is visible (for test skips).
 bool opencl_available(std::string* why = nullptr);

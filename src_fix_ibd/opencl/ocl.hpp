@@ -31,7 +31,8 @@ struct DeviceChoice {
 
 // spec: "" (first GPU, else first device, of the first platform not known to be bad), "P" or
 // "P:D" (indices), or a case-insensitive substring of "platform / device". Known-bad platforms
-// are skipped with a message on `log` unless named explicitly by index. Throws
+// (and names listed in $IBD_OPENCL_SKIP, comma-separated) are skipped with a message on `log`
+// unless named explicitly by index. Throws
 // std::runtime_error with a clear message when nothing matches or no platform exists.
 DeviceChoice select_device(const std::string& spec, std::ostream* log);
 

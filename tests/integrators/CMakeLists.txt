@@ -1,6 +1,21 @@
 # Integrator tests (label: integrators). Each executable is one ctest group via gtest discovery.
-foreach(t test_schemes)
+foreach(t test_schemes test_order test_extremes)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE ibd_core GTest::gtest_main)
   gtest_discover_tests(${t} PROPERTIES LABELS integrators DISCOVERY_TIMEOUT 60)
 endforeach()
+
+# ibd-stiffness smoke test: one row of the stiffness table in CSV.
+add_test(NAME ibd_stiffness_smoke
+         COMMAND ibd-stiffness --grids 8 --m 2 --axes 1:1:1 --power-max 8 --iterations 2000 --csv)
+set_tests_properties(ibd_stiffness_smoke PROPERTIES LABELS integrators
+                     PASS_REGULAR_EXPRESSION "8,2,1:1:1,0\\.0[0-9]+,0\\.0[0-9]+,")
+
+# post/error_vs_time.py --quick: every scheme through ibd-solo --json, CSV + PNG written.
+if(EXISTS /usr/bin/python3)
+  add_test(NAME error_vs_time_quick
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/post/error_vs_time.py --quick
+                   --solo $<TARGET_FILE:ibd-solo> --out ${CMAKE_CURRENT_BINARY_DIR}/error_vs_time)
+  set_tests_properties(error_vs_time_quick PROPERTIES LABELS integrators TIMEOUT 120
+                       PASS_REGULAR_EXPRESSION "wrote .*error_vs_time_quick.csv")
+endif()

@@ -6,6 +6,7 @@
 #include <tuple>
 
 #include "helpers.hpp"
+#include "ibd/operator.hpp"
 #include "ibd/schemes.hpp"
 
 namespace ibd {
@@ -17,7 +18,8 @@ const std::vector<std::string> kSchemes = {"euler",       "rkl2",   "implicit",
 TEST(Schemes, TableListsEveryScheme) {
     for (const std::string& name : kSchemes) EXPECT_NE(find_scheme(name), nullptr) << name;
     EXPECT_EQ(find_scheme("nope"), nullptr);
-    EXPECT_EQ(scheme_names(), "euler|rkl2|implicit|implicit-be|trbdf2|auto");
+    for (const std::string& name : kSchemes)
+        EXPECT_NE(("|" + scheme_names() + "|").find("|" + name + "|"), std::string::npos) << name;
 }
 
 TEST(Schemes, Rkl2StageCountCoversTheStep) {
@@ -65,11 +67,21 @@ TEST_P(Ledger, EnergyBalanceHoldsToRoundOff) {
     if (bc != Bc::Adiabatic) EXPECT_GT(std::fabs(s->ledger().boundary_J + s->ledger().source_J), 0);
 }
 
+std::string ledger_name(const ::testing::TestParamInfo<Ledger::ParamType>& info) {
+    static const char* bc[] = {"adiabatic", "dirichlet", "robin", "flux_source"};
+    std::string n = std::get<0>(info.param) + "_" + bc[int(std::get<1>(info.param))] +
+                    (std::get<2>(info.param) == Precision::Double ? "_double" : "_float");
+    for (char& ch : n)
+        if (ch == '-') ch = '_';
+    return n;
+}
+
 INSTANTIATE_TEST_SUITE_P(
     AllSchemes, Ledger,
     ::testing::Combine(::testing::ValuesIn(kSchemes),
                        ::testing::Values(Bc::Adiabatic, Bc::Dirichlet, Bc::Robin, Bc::FluxAndSource),
-                       ::testing::Values(Precision::Double, Precision::Float)));
+                       ::testing::Values(Precision::Double, Precision::Float)),
+    ledger_name);
 
 TEST(Schemes, ImplicitSweepsAreMatrixVectorProducts) {
     auto s = make_solver(Shape{1, 1, 1, 2}, 8, Material{}, test::dirichlet_all(8, 0));
@@ -92,8 +104,71 @@ TEST(Schemes, AutoFollowsItsRule) {
     EXPECT_EQ(s->advance(0.5 * s->stable_dt() * 0.5, "auto").message, "auto: euler");
     // z = pi^2 dt: z^2/12 <= 1e-3 needs dt <= 0.011; a larger step goes to backward Euler.
     EXPECT_EQ(s->advance(0.05, "auto").message, "auto: implicit-be");
-    const std::string mid = s->advance(0.005, "auto").message;
-    EXPECT_TRUE(mid == "auto: rkl2" || mid == "auto: trbdf2") << mid;
+    // In between: rkl2 while it needs <= 50 stages (30 dt_FE: 11 stages), TR-BDF2 beyond
+    // (grid 16, 1000 dt_FE = 2.3e-3 s: 63 stages, z^2/12 = 4.4e-5).
+    EXPECT_EQ(s->advance(30 * s->stable_dt(), "auto").message, "auto: rkl2");
+    auto fine = make_solver(Shape{1, 1, 1, 2}, 16, Material{}, test::dirichlet_all(16, 0));
+    fine->fill(1);
+    EXPECT_EQ(fine->advance(1000 * fine->stable_dt(), "auto").message, "auto: trbdf2");
+}
+
+// The fix advances particles in an OpenMP loop: the shared matrix/ILUT cache and the scratch
+// arrays must give the serial answer bit for bit.
+TEST(Schemes, ParallelParticlesMatchSerial) {
+    auto make = [](int p) {
+        auto s = make_solver(Shape{1e-3, 1e-3 * (1 + p % 2), 1e-3, 4}, 8, Material{1, 1000, 1000},
+                             test::dirichlet_all(8, 300.0 + p));
+        s->fill(350);
+        return s;
+    };
+    for (const std::string scheme : {"rkl2", "implicit", "implicit-be", "trbdf2"}) {
+        std::vector<std::unique_ptr<ParticleSolver>> ps;
+        std::vector<std::vector<double>> serial;
+        const double dt = 200 * make(0)->stable_dt();
+        for (int p = 0; p < 6; ++p) {
+            ps.push_back(make(p));
+            auto q = make(p);
+            for (int k = 0; k < 3; ++k) ASSERT_TRUE(q->advance(dt, scheme).ok);
+            serial.push_back(test::field(*q));
+        }
+#pragma omp parallel for schedule(dynamic)
+        for (int p = 0; p < 6; ++p)
+            for (int k = 0; k < 3; ++k) ps[p]->advance(dt, scheme);
+        for (int p = 0; p < 6; ++p)
+            EXPECT_EQ(test::max_diff(test::field(*ps[p]), serial[p]), 0.0) << scheme << " " << p;
+    }
+}
+
+// The Gershgorin step the explicit schemes (and RKL2's stage count) rely on must not exceed
+// the true forward-Euler limit 2 / |lambda_max(M^-1 A)| (power iteration), and should not be far
+// below it (docs/integrators.md, stiffness table: 0.75-0.95).
+TEST(Schemes, GershgorinStepIsSafeAndTight) {
+    for (double m : {2.0, 20.0}) {
+        const int n = 8;
+        auto s = make_solver(Shape{1, 1, 1, m}, n, Material{}, test::dirichlet_all(n, 0));
+        const std::vector<double> patch = s->boundary().packed<double>();
+        const SparseOperator a =
+            assemble(make_view<double>(s->metric(), *s->boundary().map, patch.data(), 1.0, 1.0));
+        const std::vector<double>& inv_vol = s->metric().inv_volume<double>();
+        std::vector<double> x(a.rows), y(a.rows);
+        for (int i = 0; i < a.rows; ++i) x[i] = std::sin(1.0 + 7.3 * i);
+        double lambda = 0;
+        for (int it = 0; it < 5000; ++it) {
+            a.multiply(x.data(), y.data());
+            double xy = 0, xx = 0, yy = 0;
+            for (int i = 0; i < a.rows; ++i) {
+                y[i] *= inv_vol[i];
+                xy += x[i] * y[i];
+                xx += x[i] * x[i];
+                yy += y[i] * y[i];
+            }
+            lambda = xy / xx;
+            for (int i = 0; i < a.rows; ++i) x[i] = y[i] / std::sqrt(yy);
+        }
+        const double ratio = s->stable_dt() / (2.0 / std::fabs(lambda));
+        EXPECT_LE(ratio, 1.0 + 1e-9) << "m = " << m;
+        EXPECT_GE(ratio, 0.7) << "m = " << m;
+    }
 }
 
 class ClearErrors : public ::testing::TestWithParam<std::string> {};
@@ -122,7 +197,13 @@ TEST_P(ClearErrors, BadStepIsRejectedWithoutTouchingTheField) {
     for (std::size_t c = 0; c < s->cells(); ++c) ASSERT_EQ(s->value(c), 1.0);
 }
 
-INSTANTIATE_TEST_SUITE_P(AllSchemes, ClearErrors, ::testing::ValuesIn(kSchemes));
+INSTANTIATE_TEST_SUITE_P(AllSchemes, ClearErrors, ::testing::ValuesIn(kSchemes),
+                         [](const auto& info) {
+                             std::string n = info.param;
+                             for (char& ch : n)
+                                 if (ch == '-') ch = '_';
+                             return n;
+                         });
 
 TEST(Schemes, InvalidInputsThrowClearErrors) {
     EXPECT_THROW(make_solver(Shape{1, 1, 1, 1.5}, 8, Material{}, Boundary::adiabatic(8)),

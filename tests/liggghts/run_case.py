@@ -1,11 +1,14 @@
 #!/usr/bin/python3
 """Runs liggghts-ibd decks for the ctests of tests/liggghts and checks their numbers.
 
-  run_case.py solo     --exe E --solo S --deck D --work W
+  run_case.py solo     --exe E --solo S --deck D --work W [--bc PATCH:TYPE:VALUES]
   run_case.py ranks    --exe E --deck D --work W --np 1 2 4 [--data F] [--ref R] [--regenerate]
-  run_case.py ledger   --exe E --deck D --work W --np N [--tol 1e-10]
-  run_case.py restart  --exe E --deck D --work W [--data F]
+  run_case.py ledger   --exe E --deck D --work W --np N [--tol 1e-10] [--dump F --ref R [--regenerate]]
+  run_case.py restart  --exe E --deck D --work W [--data F] [--np N (ranks writing the restart)]
   run_case.py bad      --exe E --deck D --work W --common DIR
+  run_case.py vtk      --exe E --deck D --work W --data F --np N
+  run_case.py float    --exe E --solo S --deck D --work W
+  run_case.py schemes  --exe E --solo S --deck D --work W
 Every deck runs with -log (errors are read from the log file, LIGGGHTS.md) and OMP_NUM_THREADS=1.
 """
 import argparse
@@ -25,7 +28,7 @@ def run_deck(exe, deck, work, tag, np_=1, variables=(), check=True):
     os.makedirs(work, exist_ok=True)
     log = os.path.join(work, "log." + tag)
     cmd = []
-    if np_ > 1 or os.environ.get("IBD_TEST_MPIRUN"):
+    if np_ > 1:
         cmd = ["mpirun", "-np", str(np_)]
         if os.geteuid() == 0:
             cmd.append("--allow-run-as-root")
@@ -58,10 +61,10 @@ def thermo_rows(log):
 
 
 def case_solo(a):
-    run_deck(a.exe, a.deck, a.work, "single")
+    run_deck(a.exe, a.deck, a.work, "single", 1, [v.split("=", 1) for v in a.var])
     solo = [a.solo, "--shape", "1e-3,0.8e-3,0.6e-3,4", "--grid", "8", "--k", "2", "--rho", "2500",
             "--cp", "1000", "--init", "400", "--t-end", "0.2", "--dt", "1e-3",
-            "--bc", "all:dirichlet:300", "--json", "--threads", "1"]
+            "--json", "--threads", "1"] + (["--bc", a.bc] if a.bc != "none" else [])
     ref = json.loads(subprocess.check_output(solo, env=ENV))
     snap = dumpcompare.read_dump(os.path.join(a.work, "single.dump"))[-1]
     step, cols, rows = snap
@@ -126,13 +129,19 @@ def case_ledger(a):
         print("FAIL: ledger not closed to %g, or the run had no insertions/removals" % a.tol)
         return 1
     print("PASS: energy ledger closed to %.3g (<= %g)" % (worst, a.tol))
+    if a.ref:
+        dump = os.path.join(a.work, a.dump)
+        if a.regenerate:
+            return dumpcompare.main([dump, a.ref, "--regenerate"])
+        return dumpcompare.main([dump, a.ref, "--default-tol", "1e-10", "--tol", "z=1e-8:1e-12",
+                                 "--tol", "f_heat[6]=1e-8:1e-12"])
     return 0
 
 
 def case_restart(a):
     common = [("datafile", a.data)]
     run_deck(a.exe, a.deck, a.work, "full", 1, common + [("phase", "full")])
-    run_deck(a.exe, a.deck, a.work, "first", 1, common + [("phase", "first")])
+    run_deck(a.exe, a.deck, a.work, "first", a.np[0], common + [("phase", "first")])
     run_deck(a.exe, a.deck, a.work, "second", 1, common + [("phase", "second")])
     full = dumpcompare.read_dump(os.path.join(a.work, "restart_full.dump"))
     second = dumpcompare.read_dump(os.path.join(a.work, "restart_second.dump"))
@@ -145,7 +154,116 @@ def case_restart(a):
         return 1
     print("PASS: run N + restart + run N equals run 2N bit for bit (%d values)" % (
         len(full[-1][2]) * len(full[-1][1])))
+    # The same restart file read by a fix with another grid must stop with an error.
+    rc, log = run_deck(a.exe, a.deck, a.work, "wronggrid", 1, common + [("phase", "second"), ("grid", "8")],
+                       check=False)
+    errors = [l for l in open(log, errors="replace") if l.startswith("ERROR")]
+    print("grid 8 on a grid 6 restart: rc %d, %s" % (rc, errors[0].strip() if errors else "no ERROR"))
+    if rc <= 0 or rc > 128 or not errors or "restart data does not match grid 8" not in errors[0]:
+        print("FAIL: a grid mismatch after read_restart must give an ERROR")
+        return 1
     return 0
+
+
+def case_vtk(a):
+    run_deck(a.exe, a.deck, a.work, "vtk", a.np[0], [("datafile", a.data)])
+    pvd = open(os.path.join(a.work, "fields.pvd")).read()
+    files = re.findall(r'file="([^"]+)"', pvd)
+    steps = sorted(set(re.findall(r'timestep="([^"]+)"', pvd)))
+    missing = [f for f in files if not os.path.getsize(os.path.join(a.work, f))]
+    blocks = 0
+    for f in files:
+        if f.endswith(".vtm"):
+            blocks += len(re.findall(r"<DataSet ", open(os.path.join(a.work, f), errors="replace").read()))
+        else:
+            blocks += 1
+    print("fields.pvd: %d files at %d times, %d particle grids" % (len(files), len(steps), blocks))
+    if missing or len(steps) != 3 or blocks != 3 * 8:
+        print("FAIL: expected 3 times x 8 particles, all files present")
+        return 1
+    return check_vtk_placement(a.work, files)
+
+
+def check_vtk_placement(work, files):
+    """Each grid sits on its particle: centroid at the atom position (points are float32, so to
+    1e-4 radii), inside 2 radii, with the
+    particle's temperature range (needs VTK's python module; skipped without it)."""
+    try:
+        import vtk
+        from vtk.util.numpy_support import vtk_to_numpy
+    except ImportError:
+        print("PASS (python vtk missing: placement not checked)")
+        return 0
+    snaps = {s[0]: s for s in dumpcompare.read_dump(os.path.join(work, "vtk.dump"))}
+    worst = 0.0
+    for f in files:
+        step = int(f.split("_")[1])
+        _, cols, rows = snaps[step]
+        reader = vtk.vtkXMLGenericDataObjectReader()
+        reader.SetFileName(os.path.join(work, f))
+        reader.Update()
+        data = reader.GetOutput()
+        grids = [data.GetBlock(i) for i in range(data.GetNumberOfBlocks())] if f.endswith(".vtm") else [data]
+        for g in grids:
+            pts = vtk_to_numpy(g.GetPoints().GetData())
+            t = vtk_to_numpy(g.GetCellData().GetArray("temperature"))
+            centre = pts.mean(axis=0)
+            r = min(rows, key=lambda r: sum((r[1 + k] - centre[k]) ** 2 for k in range(3)))
+            off = sum((r[1 + k] - centre[k]) ** 2 for k in range(3)) ** 0.5 / r[4]
+            reach = max(((p - r[1:4]) ** 2).sum() ** 0.5 for p in pts) / r[4]
+            worst = max(worst, off)
+            if off > 1e-4 or reach > 2.0 or t.min() < r[5] - 1e-9 or t.max() > r[6] + 1e-9:
+                print("FAIL: %s: grid off its particle by %.3g radii, reach %.3g radii, T %g..%g vs %g..%g"
+                      % (f, off, reach, t.min(), t.max(), r[5], r[6]))
+                return 1
+    print("PASS: every grid is centred on its particle (worst offset %.2g radii)" % worst)
+    return 0
+
+
+def case_float(a):
+    results = {}
+    for prec in ("double", "float"):
+        run_deck(a.exe, a.deck, a.work, prec, 1, [("precision", prec)])
+        step, cols, rows = dumpcompare.read_dump(os.path.join(a.work, "single.dump"))[-1]
+        results[prec] = rows[0][cols.index("f_heat[4]")]
+    solo = subprocess.check_output([a.solo, "--shape", "1e-3,0.8e-3,0.6e-3,4", "--grid", "8", "--k", "2",
+                                    "--rho", "2500", "--cp", "1000", "--init", "400", "--t-end", "0.2",
+                                    "--dt", "1e-3", "--bc", "all:dirichlet:300", "--json",
+                                    "--threads", "1", "--precision", "float"], env=ENV)
+    ref = json.loads(solo)["center_T"]
+    d_solo = abs(results["float"] - ref) / ref
+    d_double = abs(results["float"] - results["double"]) / results["double"]
+    print("centre T: float %.9g, ibd-solo float %.9g (rel %.3g), double %.12g (rel %.3g)" % (
+        results["float"], ref, d_solo, results["double"], d_double))
+    if d_solo > 1e-6 or d_double > 1e-4:
+        print("FAIL")
+        return 1
+    print("PASS")
+    return 0
+
+
+def case_schemes(a):
+    """Every scheme of the core table (as ibd-solo lists it) runs in the fix with the numbers of
+    ibd-solo --scheme NAME on the single-particle case."""
+    out = subprocess.run([a.solo, "--shape", "1,1,1,2", "--grid", "4", "--init", "1", "--t-end", "1",
+                          "--scheme", "?"], capture_output=True, text=True, env=ENV)
+    names = re.search(r"is not one of ([\w|-]+)", out.stdout + out.stderr).group(1).split("|")
+    status = 0
+    for name in names:
+        run_deck(a.exe, a.deck, os.path.join(a.work, name), "single", 1, [("scheme", name)])
+        ref = json.loads(subprocess.check_output(
+            [a.solo, "--shape", "1e-3,0.8e-3,0.6e-3,4", "--grid", "8", "--k", "2", "--rho", "2500",
+             "--cp", "1000", "--init", "400", "--t-end", "0.2", "--dt", "1e-3", "--bc", "all:dirichlet:300",
+             "--json", "--threads", "1", "--scheme", name], env=ENV))
+        _, cols, rows = dumpcompare.read_dump(os.path.join(a.work, name, "single.dump"))[-1]
+        got = [rows[0][cols.index("f_heat[%d]" % k)] for k in (1, 4)]
+        want = [ref["mean_T"], ref["center_T"]]
+        rel = max(abs(g - w) / abs(w) for g, w in zip(got, want))
+        print("%-12s mean %.12g centre %.12g  vs ibd-solo rel %.3g" % (name, got[0], got[1], rel))
+        if rel > 1e-10:
+            status = 1
+    print("PASS: %d schemes" % len(names) if status == 0 else "FAIL")
+    return status
 
 
 def case_bad(a):
@@ -168,7 +286,7 @@ def case_bad(a):
 
 def main():
     p = argparse.ArgumentParser()
-    p.add_argument("case", choices=["solo", "ranks", "ledger", "restart", "bad"])
+    p.add_argument("case", choices=["solo", "ranks", "ledger", "restart", "bad", "vtk", "float", "schemes"])
     p.add_argument("--exe", required=True)
     p.add_argument("--solo")
     p.add_argument("--deck", required=True)
@@ -178,12 +296,14 @@ def main():
     p.add_argument("--ref")
     p.add_argument("--regenerate", action="store_true")
     p.add_argument("--common")
+    p.add_argument("--bc", default="all:dirichlet:300", help="ibd-solo --bc of the solo case (none: adiabatic)")
+    p.add_argument("--var", action="append", default=[], help="NAME=VALUE passed to the deck as -var")
     p.add_argument("--np", type=int, nargs="+", default=[1])
     p.add_argument("--tol", type=float, default=1e-10)
     a = p.parse_args()
     a.work = os.path.abspath(a.work)
     return {"solo": case_solo, "ranks": case_ranks, "ledger": case_ledger, "restart": case_restart,
-            "bad": case_bad}[a.case](a)
+            "bad": case_bad, "vtk": case_vtk, "float": case_float, "schemes": case_schemes}[a.case](a)
 
 
 if __name__ == "__main__":

@@ -4,6 +4,11 @@
 #include <gtest/gtest.h>
 
 #include <dirent.h>
+#include <unistd.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
 
 #include "opencl/engine.hpp"
 #include "pool_fixture.hpp"
@@ -50,7 +55,8 @@ template <class Real> void expect_backends_agree(double tol, bool poison) {
 
     ibd::ocl::EngineOptions ro;
     ro.poison = poison;
-    ro.chunk = 7;  // chunks that do not divide the pool
+    ro.chunk = 7;       // chunks that do not divide the pool
+    ro.local_size = 8;  // several work-items per particle: the barriers matter
     ibd::ocl::OpenClEngine<Real> res_engine(ro);
     run(res_engine, *resident);
 
@@ -62,6 +68,9 @@ template <class Real> void expect_backends_agree(double tol, bool poison) {
     EXPECT_EQ(info.packet, 2u);
     EXPECT_LE(info.field_device_bytes, swapped->field_bytes() / 10);
 
+    std::printf("max rel diff: resident-cpu %.3g swapped-cpu %.3g swapped-resident %.3g\n",
+                max_rel_diff(*resident, *cpu), max_rel_diff(*swapped, *cpu),
+                max_rel_diff(*swapped, *resident));
     EXPECT_LT(max_rel_diff(*resident, *cpu), tol);
     EXPECT_LT(max_rel_diff(*swapped, *cpu), tol);
     EXPECT_LT(max_rel_diff(*swapped, *resident), tol);
@@ -98,6 +107,30 @@ TEST(OpenClEngine, PoisonedHostCopiesStillAgreeFloat) {
     expect_backends_agree<float>(1e-5, true);
 }
 
+// With fused multiply-add allowed (GPU compilers contract by default) the fields stay within
+// the same tolerances.
+template <class Real> void expect_contracted_within(double tol) {
+    auto cpu = make_pool<Real>(kGrid, kParticles), ocl = make_pool<Real>(kGrid, kParticles);
+    ibd::CpuPoolEngine<Real> c(2);
+    run(c, *cpu);
+    ibd::ocl::EngineOptions o;
+    o.contract = true;
+    ibd::ocl::OpenClEngine<Real> e(o);
+    run(e, *ocl);
+    std::printf("contract: max rel diff %.3g\n", max_rel_diff(*ocl, *cpu));
+    EXPECT_LT(max_rel_diff(*ocl, *cpu), tol);
+}
+
+TEST(OpenClEngine, ContractedKernelsWithinToleranceDouble) {
+    SKIP_WITHOUT_OPENCL();
+    expect_contracted_within<double>(1e-12);
+}
+
+TEST(OpenClEngine, ContractedKernelsWithinToleranceFloat) {
+    SKIP_WITHOUT_OPENCL();
+    expect_contracted_within<float>(1e-5);
+}
+
 TEST(OpenClEngine, SwappedWithOneQueueAndOnePacketPerRound) {
     SKIP_WITHOUT_OPENCL();
     // Packets cycle again within one advance while the previous residency may be in flight.
@@ -114,6 +147,51 @@ TEST(OpenClEngine, SwappedWithOneQueueAndOnePacketPerRound) {
     c.advance(*cpu, dt);
     ASSERT_TRUE(e.advance(*swapped, dt).ok);
     EXPECT_LT(max_rel_diff(*swapped, *cpu), 1e-12);
+}
+
+// While a packet is on the device its host copy is NaN in poison mode (and intact without it).
+TEST(OpenClEngine, PoisonModeInvalidatesHostCopiesWhileOnDevice) {
+    SKIP_WITHOUT_OPENCL();
+    for (const char* mode : {"resident", "swapped"}) {
+        for (bool poison : {true, false}) {
+            SCOPED_TRACE(std::string(mode) + (poison ? " poison" : " plain"));
+            auto pool = make_pool<double>(kGrid, 6);
+            ibd::ocl::EngineOptions o;
+            o.mode = mode;
+            o.packet = 2;
+            o.poison = poison;
+            long calls = 0, nan_seen = 0, finite_seen = 0;
+            o.on_device = [&](std::size_t first, std::size_t count) {
+                ++calls;
+                for (std::size_t i = first; i < first + count; ++i) {
+                    const double v = pool->field(i)[pool->cells() / 2];
+                    (std::isnan(v) ? nan_seen : finite_seen) += 1;
+                }
+            };
+            ibd::ocl::OpenClEngine<double> e(o);
+            ASSERT_TRUE(e.advance(*pool, 3.0 * pool->substep_limit(0)).ok);
+            EXPECT_EQ(calls, std::string(mode) == "swapped" ? 3 : 1);
+            EXPECT_EQ(nan_seen, poison ? 6 : 0);
+            EXPECT_EQ(finite_seen, poison ? 0 : 6);
+            EXPECT_LT(ibd::first_bad_particle(*pool), 0);  // all restored afterwards
+        }
+    }
+}
+
+TEST(OpenClEngine, RegisteredInTheBackendTableWithKeywords) {
+    SKIP_WITHOUT_OPENCL();
+    ibd::ocl::register_backend();
+    auto engine = ibd::make_pool_engine<double>(
+        "opencl", {{"mode", "swapped"}, {"packet", "3"}, {"queues", "2"}, {"poison", "yes"}});
+    EXPECT_EQ(engine->name(), "opencl");
+    auto cpu = make_pool<double>(kGrid, 7), ocl = make_pool<double>(kGrid, 7);
+    const double dt = 6.0 * cpu->substep_limit(0);
+    ibd::CpuPoolEngine<double>(1).advance(*cpu, dt);
+    ASSERT_TRUE(engine->advance(*ocl, dt).ok);
+    EXPECT_LT(max_rel_diff(*ocl, *cpu), 1e-12);
+    EXPECT_EQ(static_cast<ibd::ocl::OpenClEngine<double>&>(*engine).info().packet, 3u);
+    EXPECT_THROW(ibd::make_pool_engine<double>("opencl", {{"packets", "3"}}), std::invalid_argument);
+    EXPECT_THROW(ibd::make_pool_engine<double>("opencl", {{"mode", "fast"}}), std::invalid_argument);
 }
 
 TEST(OpenClEngine, SwapMemoryTooSmallIsAClearError) {
@@ -144,6 +222,35 @@ TEST(OpenClEngine, UnknownDeviceNameIsAClearError) {
     }
 }
 
+// Skipping a platform by name (here: every platform present, via IBD_OPENCL_SKIP) prints a
+// message naming it and leaves a clear error; an explicit index still selects it.
+TEST(OpenClEngine, PlatformsAreSkippedByNameWithAMessage) {
+    SKIP_WITHOUT_OPENCL();
+    const std::vector<std::string> devices = ibd::ocl::list_devices();
+    ASSERT_FALSE(devices.empty());
+    std::string all;
+    for (const std::string& d : devices) {  // "P:D platform / device"
+        const std::size_t a = d.find(' ') + 1, b = d.find(" / ");
+        all += (all.empty() ? "" : ",") + d.substr(a, b - a);
+    }
+    setenv("IBD_OPENCL_SKIP", all.c_str(), 1);
+    testing::internal::CaptureStderr();
+    std::string what;
+    try {
+        ibd::ocl::OpenClEngine<float> e(ibd::ocl::EngineOptions{});
+    } catch (const std::runtime_error& err) {
+        what = err.what();
+    }
+    const std::string log = testing::internal::GetCapturedStderr();
+    ibd::ocl::EngineOptions by_index;
+    by_index.device = "0:0";
+    EXPECT_NO_THROW(ibd::ocl::OpenClEngine<float> e(by_index));
+    unsetenv("IBD_OPENCL_SKIP");
+    EXPECT_NE(log.find("skipping platform"), std::string::npos) << log;
+    EXPECT_NE(log.find("IBD_OPENCL_SKIP"), std::string::npos) << log;
+    EXPECT_NE(what.find("no usable OpenCL device"), std::string::npos) << what;
+}
+
 TEST(OpenClEngine, ProgramsAreCachedBySourceAndOptions) {
     SKIP_WITHOUT_OPENCL();
     ibd::ocl::EngineOptions o;
@@ -171,16 +278,49 @@ TEST(OpenClKernels, EveryClFileCompilesOnItsOwn) {
     EXPECT_GE(files, 1);
 }
 
-TEST(OpenClKernels, BuildFailureNamesFileOptionsAndLog) {
+TEST(OpenClKernels, MissingFileIsNamed) {
     SKIP_WITHOUT_OPENCL();
-    // ibd_kernel.h alone is no program with kernels, but it compiles; a missing file must fail
-    // with the path in the message.
     try {
         ibd::ocl::compile_kernel_file("does_not_exist.cl", "float");
         FAIL() << "expected std::runtime_error";
     } catch (const std::runtime_error& err) {
         EXPECT_NE(std::string(err.what()).find("does_not_exist.cl"), std::string::npos);
     }
+}
+
+// A kernel directory (IBD_KERNEL_DIR) with a broken .cl file: the error names the file, the
+// options and carries the compiler's CL_PROGRAM_BUILD_LOG.
+TEST(OpenClKernels, BuildFailureNamesFileOptionsAndLog) {
+    SKIP_WITHOUT_OPENCL();
+    char tmpl[] = "/tmp/ibd_cl_XXXXXX";
+    ASSERT_NE(mkdtemp(tmpl), nullptr);
+    const std::string dir = tmpl;
+    {
+        std::ifstream header(ibd::ocl::kernel_dir() + "/ibd_kernel.h");
+        std::ofstream copy(dir + "/ibd_kernel.h");
+        copy << header.rdbuf();
+        std::ofstream bad(dir + "/broken.cl");
+        bad << "#include \"ibd_kernel.h\"\n__kernel void k(__global float* x) { x[0] = y; }\n";
+    }
+    const char* old = std::getenv("IBD_KERNEL_DIR");
+    const std::string saved = old ? old : "";
+    setenv("IBD_KERNEL_DIR", dir.c_str(), 1);
+    std::string what;
+    try {
+        ibd::ocl::compile_kernel_file("broken.cl", "float");
+    } catch (const std::runtime_error& err) {
+        what = err.what();
+    }
+    if (old) setenv("IBD_KERNEL_DIR", saved.c_str(), 1);
+    else unsetenv("IBD_KERNEL_DIR");
+    std::remove((dir + "/ibd_kernel.h").c_str());
+    std::remove((dir + "/broken.cl").c_str());
+    rmdir(dir.c_str());
+    EXPECT_NE(what.find(dir + "/broken.cl"), std::string::npos) << what;
+    EXPECT_NE(what.find("options: -cl-std=CL1.2"), std::string::npos) << what;
+    EXPECT_NE(what.find("CL_PROGRAM_BUILD_LOG"), std::string::npos) << what;
+    const std::size_t log = what.find("CL_PROGRAM_BUILD_LOG:\n");
+    EXPECT_GT(what.size(), log + 30) << "empty build log: " << what;  // the compiler's words
 }
 
 }  // namespace

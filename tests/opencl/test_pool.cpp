@@ -106,4 +106,22 @@ TEST(Pool, RejectsMismatchedPatchValues) {
     EXPECT_THROW(pool->set_sources(0, {{pool->cells(), 1.0}}), std::out_of_range);
 }
 
+TEST(Pool, BackendTableMakesTheCpuEngineAndNamesBadInput) {
+    auto a = make_pool<double>(8, 3), b = make_pool<double>(8, 3);
+    auto engine = ibd::make_pool_engine<double>("cpu", {{"threads", "1"}});
+    EXPECT_EQ(engine->name(), "cpu");
+    const double dt = 2.5 * a->substep_limit(0);
+    engine->advance(*a, dt);
+    ibd::CpuPoolEngine<double>(2).advance(*b, dt);
+    EXPECT_EQ(0, std::memcmp(a->data(), b->data(), a->field_bytes()));
+    try {
+        ibd::make_pool_engine<float>("gpu-magic");
+        FAIL();
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("unknown backend 'gpu-magic'"), std::string::npos);
+    }
+    EXPECT_THROW(ibd::make_pool_engine<float>("cpu", {{"thread", "2"}}), std::invalid_argument);
+    EXPECT_THROW(ibd::make_pool_engine<float>("cpu", {{"threads", "two"}}), std::invalid_argument);
+}
+
 }  // namespace

@@ -3,12 +3,13 @@
 // With the residual r(T) = A T + b + S (operator.hpp; b and the sources S are constant over a
 // step) the theta scheme for the increment d = T^{n+1} - T^n is
 //     (M/dt - theta A) d = r(T^n),          M = rho c_p L^3 vol (cell heat capacities),
+// solved as (M/tau - A) d = r(T^n) / theta with tau = theta dt,
 // so the right-hand side is one sweep of the shared kernel and only A is assembled. A is not
 // symmetric (the cross-derivative terms of Khat, MATH.md section 2, are discretised with
 // one-sided tangential gradients next to the boundary), so the system is solved with BiCGSTAB
 // preconditioned by an incomplete LU factorisation (Eigen's IncompleteLUT), in double precision
 // for both field precisions. The matrix and its ILUT are cached per (metric, patch map, patch
-// types and Robin coefficients, material and size scales, dt, theta).
+// types and Robin coefficients, material and size scales, theta dt).
 //
 // Ledger: the exact update conserves  sum M d = dt [(1 - theta) B(T^n) + theta B(T^{n+1}) + S],
 // B the boundary heat rate (interior fluxes cancel pairwise). A Krylov solution misses that by
@@ -39,9 +40,8 @@ using Vec = Eigen::VectorXd;
 
 constexpr double kLinearTolerance = 1e-10;  // relative residual ||r|| / ||rhs|| of each solve
 constexpr int kMaxIterations = 2000;
-constexpr std::size_t kCacheEntries = 32;
+constexpr std::size_t kCacheEntries = 16;  // ~30 MB each at grid 32 (ILUT fill 4)
 
-thread_local long t_last_matvecs = 40;  // a guess until the first solve
 
 // The operator in double precision, whatever the field precision (copies for float fields).
 struct DoubleOperator {
@@ -76,29 +76,29 @@ template <class Real> void to_double(const OperatorView<Real>& op, DoubleOperato
 }
 
 struct LinearSystem {
-    SpMat lhs;                  // M/dt - theta A
+    SpMat lhs;                  // M/tau - A, tau = theta dt
     Eigen::IncompleteLUT<double> ilu;
     double q1 = 0;              // 1^T A 1, W/K
     std::vector<double> mass;   // M, J/K
 };
 
 using Key = std::tuple<const void*, const unsigned char*, std::vector<double>, double, double,
-                       double, double, double>;
+                       double, double>;
 
 template <class Real> Key make_key(const Stepper<Real>& s, const std::vector<double>& patch,
-                                   double dt, double theta) {
+                                   double tau) {
     std::vector<double> lin;  // the parts of the patch table that enter A: type and h
     for (std::size_t p = 0; p * IBD_PATCH_STRIDE < patch.size(); ++p) {
         lin.push_back(patch[p * IBD_PATCH_STRIDE]);
         lin.push_back(patch[p * IBD_PATCH_STRIDE + 2]);
     }
     return Key{s.op.kface, s.op.bpatch, lin, double(s.op.flux_scale), double(s.op.area_scale),
-               s.inv_mass_scale, dt, theta};
+               s.inv_mass_scale, tau};
 }
 
 template <class Real>
 std::shared_ptr<const LinearSystem> build_system(const Stepper<Real>& s, const DoubleOperator& d,
-                                                 double dt, double theta) {
+                                                 double tau) {
     auto sys = std::make_shared<LinearSystem>();
     const SparseOperator a = assemble(d.view);
     sys->mass.resize(s.cells);
@@ -107,9 +107,9 @@ std::shared_ptr<const LinearSystem> build_system(const Stepper<Real>& s, const D
     std::vector<Eigen::Triplet<double>> trip;
     trip.reserve(a.val.size() + s.cells);
     for (int r = 0; r < a.rows; ++r) {
-        trip.emplace_back(r, r, sys->mass[r] / dt);
+        trip.emplace_back(r, r, sys->mass[r] / tau);
         for (int p = a.row_ptr[r]; p < a.row_ptr[r + 1]; ++p) {
-            trip.emplace_back(r, a.col[p], -theta * a.val[p]);
+            trip.emplace_back(r, a.col[p], -a.val[p]);
             sys->q1 += a.val[p];
         }
     }
@@ -123,17 +123,17 @@ std::shared_ptr<const LinearSystem> build_system(const Stepper<Real>& s, const D
 
 template <class Real>
 std::shared_ptr<const LinearSystem> cached_system(const Stepper<Real>& s, const DoubleOperator& d,
-                                                  double dt, double theta) {
+                                                  double tau) {
     static std::mutex mutex;
     static std::map<Key, std::shared_ptr<const LinearSystem>> cache;
     static std::deque<Key> order;
-    const Key key = make_key(s, d.patch, dt, theta);
+    const Key key = make_key(s, d.patch, tau);
     {
         std::lock_guard<std::mutex> lock(mutex);
         auto it = cache.find(key);
         if (it != cache.end()) return it->second;
     }
-    auto sys = build_system(s, d, dt, theta);
+    auto sys = build_system(s, d, tau);
     std::lock_guard<std::mutex> lock(mutex);
     if (cache.emplace(key, sys).second) order.push_back(key);
     while (order.size() > kCacheEntries) {
@@ -202,7 +202,6 @@ double balance_shift(const LinearSystem& sys, const OperatorView<double>& op, co
 
 }  // namespace
 
-long last_implicit_matvecs() { return t_last_matvecs; }
 
 namespace {
 
@@ -215,13 +214,16 @@ struct StepHeat {
 template <class Real>
 KrylovResult theta_step(const Stepper<Real>& s, const DoubleOperator& d, Vec& t, double dt,
                         double theta, StepHeat& heat) {
-    const auto sys = cached_system(s, d, dt, theta);
+    // M/dt - theta A = theta (M/tau - A), tau = theta dt: one matrix serves every (dt, theta)
+    // with the same tau (TR-BDF2's two stages, CN at dt and BE at dt/2).
+    const auto sys = cached_system(s, d, theta * dt);
     const Eigen::Index cells = t.size();
     Vec rhs(cells), grad(3 * cells), delta(cells);
     apply_residual(d.view, t.data(), grad.data(), rhs.data(), s.parallel);
     const double src = s.source_rate();
     for (const PointSource& p : *s.sources) rhs[p.cell] += p.watts;
     const double b0 = boundary_heat_rate(d.view, t.data());
+    rhs /= theta;
     const KrylovResult kr = bicgstab(*sys, rhs, delta);
     delta.array() += balance_shift(*sys, d.view, t, delta, b0, src, dt, theta);
     t += delta;
@@ -233,7 +235,6 @@ KrylovResult theta_step(const Stepper<Real>& s, const DoubleOperator& d, Vec& t,
 
 // Books one solve in res; false (with a message) when it did not converge.
 bool record_solve(const KrylovResult& kr, AdvanceResult& res) {
-    t_last_matvecs = kr.matvecs;
     res.sweeps += 1 + kr.matvecs;  // the kernel sweep for r(T^n), then the Krylov products
     res.linear_iterations += kr.iterations;
     res.linear_rel_residual = std::max(res.linear_rel_residual, kr.rel_residual);
@@ -285,7 +286,9 @@ template <class Real> AdvanceResult advance_trbdf2(Stepper<Real>& s, double dt) 
     AdvanceResult res;
     if (!check_step(dt, res)) return res;
     const double g = 2.0 - std::sqrt(2.0);
-    const double c1 = 1.0 / (g * (2.0 - g)), c2 = c1 - 1.0, c3 = (1.0 - g) / (2.0 - g);
+    // c3 = (1 - g) / (2 - g) = g / 2 for this gamma; written as g / 2 so that both stages have
+    // exactly the same tau = theta dt and share one cached matrix and ILUT.
+    const double c1 = 1.0 / (g * (2.0 - g)), c2 = c1 - 1.0, c3 = 0.5 * g;
     if (!check_finite(s, 0, res)) return res;
     DoubleOperator d;
     to_double(s.op, d);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "ibd/fct.hpp"
 #include "ibd/integrator.hpp"
 #include "ibd/schemes.hpp"
 
@@ -86,22 +87,22 @@ template <class Real> AdvanceResult advance_be(Stepper<Real>& s, double dt) {
 // upper bound). The local error of a second-order scheme on that mode is ~ z^3 / 12 per step,
 // i.e. a relative error ~ z^2 / 12 per unit of z. Rule:
 //   1. dt <= min(dt_stable, dt_positive): euler (one sweep, convex update);
-//   2. z^2 / 12 <= tol: a second-order scheme, rkl2 when its stage count is at most the
-//      matrix-vector products of the last implicit solve times two (TR-BDF2 solves twice per
-//      step; kImplicitWeight per product), else trbdf2. Crank-Nicolson is never picked: it does
-//      not damp the stiff corner modes (R(-inf) = -1), see docs/integrators.md;
+//   2. z^2 / 12 <= tol: a second-order scheme: rkl2 when it needs at most kRkl2MaxStages
+//      sweeps (about the cost of one TR-BDF2 step: two solves of ~16 ILUT-preconditioned
+//      products plus the set-up share; measured 30-60 kernel sweeps per step at grid 32), else
+//      trbdf2. Crank-Nicolson is never picked: it does not damp the stiff corner modes
+//      (R(-inf) = -1), see docs/integrators.md;
 //   3. otherwise no scheme meets tol at this dt: implicit-be (L-stable, damps every mode,
 //      bounded), and the accuracy is limited by dt.
+// The rule depends only on dt and the particle, never on earlier calls.
 constexpr double kAutoTolerance = 1e-3;
-constexpr double kImplicitWeight = 1.0;
+constexpr int kRkl2MaxStages = 50;
 
 const char* auto_choice(double dt, double dt_explicit, double dt_stable, double rate) {
     if (dt <= dt_explicit) return "euler";
     const double z = M_PI * M_PI * rate * dt;
     if (z * z / 12.0 > kAutoTolerance) return "implicit-be";
-    const double rkl2_cost = rkl2_stages(dt / dt_stable);
-    const double implicit_cost = kImplicitWeight * 2.0 * (1.0 + last_implicit_matvecs());
-    return rkl2_cost <= implicit_cost ? "rkl2" : "trbdf2";
+    return rkl2_stages(dt / dt_stable) <= kRkl2MaxStages ? "rkl2" : "trbdf2";
 }
 
 template <class Real> AdvanceResult advance_auto(Stepper<Real>& s, double dt) {
@@ -119,6 +120,8 @@ template <class Real> AdvanceResult advance_auto(Stepper<Real>& s, double dt) {
 const std::vector<SchemeEntry> kSchemes = {
     {"euler", "forward Euler at the computed stable step (the report's scheme)",
      &advance_euler<double>, &advance_euler<float>},
+    {"euler-fct", "forward Euler with flux-corrected cross terms: discrete maximum principle (fct.cpp)",
+     &advance_euler_fct<double>, &advance_euler_fct<float>},
     {"rkl2", "RKL2 super-time-stepping (Meyer et al. 2014), s stages from dt / dt_stable",
      &advance_rkl2<double>, &advance_rkl2<float>},
     {"implicit", "Crank-Nicolson, BiCGSTAB + ILUT on the assembled matrix, one step of dt",

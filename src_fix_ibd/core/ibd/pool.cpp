@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <limits>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -32,6 +34,10 @@ std::size_t ParticlePool<Real>::add(double scale, const Material& material,
     const std::string bad = material.validate();
     if (!bad.empty()) throw std::invalid_argument(bad);
     if (!(scale > 0)) throw std::invalid_argument("particle scale must be > 0");
+    if (values.size() != patch_count())
+        throw std::invalid_argument("pool: " + std::to_string(values.size()) +
+                                    " patch values given, the map has " +
+                                    std::to_string(patch_count()) + " (adiabatic + one per rule)");
     const std::size_t i = size();
     field_.resize((i + 1) * cells_, Real(0));
     patch_.resize((i + 1) * patch_count() * IBD_PATCH_STRIDE, Real(0));
@@ -158,46 +164,14 @@ template <class Real> void ParticlePool<Real>::restart_ledger(std::size_t i) {
 }
 
 template <class Real> double ParticlePool<Real>::energy(std::size_t i) const {
-    const std::vector<double>& vol = metric_->volume();
-    const Real* t = field(i);
-    double sum = 0;
-    for (std::size_t c = 0; c < cells_; ++c) sum += vol[c] * t[c];
-    return sum * mass_scale(i);
+    return field_energy(*metric_, field(i), mass_scale(i));
 }
 
-// Mirrors ParticleSolverT::stats() (solver.cpp) so a pool particle reports what a solver does.
+// The same statistics as ParticleSolver::stats() (one function serves both).
 template <class Real> Stats ParticlePool<Real>::stats(std::size_t i) const {
-    Stats st;
-    const std::vector<double>& vol = metric_->volume();
-    const Real* t = field(i);
-    double weighted = 0, total = 0;
-    st.min_T = std::numeric_limits<double>::infinity();
-    st.max_T = -st.min_T;
-    for (std::size_t c = 0; c < cells_; ++c) {
-        const double v = t[c];
-        weighted += vol[c] * v;
-        total += vol[c];
-        st.min_T = std::min(st.min_T, v);
-        st.max_T = std::max(st.max_T, v);
-    }
-    st.mean_T = weighted / total;
-    const int n = metric_->n();
-    if (n % 2 == 1) {
-        st.center_T = t[cell_index(n, n / 2, n / 2, n / 2)];
-    } else {
-        double sum = 0;
-        for (int a = n / 2 - 1; a <= n / 2; ++a)
-            for (int b = n / 2 - 1; b <= n / 2; ++b)
-                for (int c = n / 2 - 1; c <= n / 2; ++c) sum += t[cell_index(n, a, b, c)];
-        st.center_T = sum / 8.0;
-    }
-    const OperatorView<Real> op = view(i);
-    st.surface_T = surface_mean_temperature(op, t);
     double src = 0;
     for (const PointSource& p : sources_[i]) src += p.watts;
-    st.heat_rate_W = boundary_heat_rate(op, t) + src;
-    st.energy_J = energy(i);
-    return st;
+    return field_stats(*metric_, view(i), field(i), src, mass_scale(i));
 }
 
 template <class Real> void ParticlePool<Real>::pack(std::size_t i, double* out) const {
@@ -320,6 +294,81 @@ PoolAdvanceReport CpuPoolEngine<Real>::advance(ParticlePool<Real>& pool, double 
     }
     return rep;
 }
+
+namespace {
+
+long keyword_integer(const std::string& key, const std::string& value, long min_value) {
+    char* end = nullptr;
+    const long v = std::strtol(value.c_str(), &end, 10);
+    if (value.empty() || *end != '\0' || v < min_value)
+        throw std::invalid_argument("backend keyword " + key + ": '" + value +
+                                    "' must be an integer >= " + std::to_string(min_value));
+    return v;
+}
+
+template <class Real> std::unique_ptr<PoolEngine<Real>> make_cpu(const EngineKeywords& kw) {
+    int threads = 0;
+    for (const auto& [key, value] : kw) {
+        if (key == "threads") threads = static_cast<int>(keyword_integer(key, value, 0));
+        else throw std::invalid_argument("backend cpu: unknown keyword '" + key + "' (threads N)");
+    }
+    return std::make_unique<CpuPoolEngine<Real>>(threads);
+}
+
+std::mutex& backend_mutex() {
+    static std::mutex m;
+    return m;
+}
+std::vector<PoolBackendEntry>& backend_table() {
+    static std::vector<PoolBackendEntry> table = {
+        {"cpu", "threads N", &make_cpu<double>, &make_cpu<float>},
+    };
+    return table;
+}
+
+}  // namespace
+
+void register_pool_backend(const PoolBackendEntry& entry) {
+    std::lock_guard<std::mutex> lock(backend_mutex());
+    for (PoolBackendEntry& e : backend_table())
+        if (e.name == entry.name) {
+            e = entry;
+            return;
+        }
+    backend_table().push_back(entry);
+}
+
+const PoolBackendEntry* find_pool_backend(const std::string& name) {
+    std::lock_guard<std::mutex> lock(backend_mutex());
+    for (const PoolBackendEntry& e : backend_table())
+        if (e.name == name) return &e;
+    return nullptr;
+}
+
+std::string pool_backend_names() {
+    std::lock_guard<std::mutex> lock(backend_mutex());
+    std::string out;
+    for (const PoolBackendEntry& e : backend_table()) out += (out.empty() ? "" : "|") + e.name;
+    return out;
+}
+
+template <class Real>
+std::unique_ptr<PoolEngine<Real>> make_pool_engine(const std::string& backend,
+                                                   const EngineKeywords& keywords) {
+    const PoolBackendEntry* e = find_pool_backend(backend);
+    if (!e)
+        throw std::invalid_argument("unknown backend '" + backend + "' (" + pool_backend_names() +
+                                    (backend == "opencl" ? "; this build has no OpenCL, or ibd::ocl::register_backend() "
+                                                           "was not called"
+                                                         : "") + ")");
+    if constexpr (sizeof(Real) == sizeof(double)) return e->make_double(keywords);
+    else return e->make_float(keywords);
+}
+
+template std::unique_ptr<PoolEngine<double>> make_pool_engine<double>(const std::string&,
+                                                                      const EngineKeywords&);
+template std::unique_ptr<PoolEngine<float>> make_pool_engine<float>(const std::string&,
+                                                                    const EngineKeywords&);
 
 template class ParticlePool<double>;
 template class ParticlePool<float>;

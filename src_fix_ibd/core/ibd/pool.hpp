@@ -22,6 +22,7 @@
 #include <functional>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "ibd/boundary.hpp"
@@ -160,6 +161,26 @@ public:
 private:
     int threads_;
 };
+
+// Backends by keyword (STYLE.md item 3): "cpu" is built in; the OpenCL library adds "opencl"
+// when ibd::ocl::register_backend() is called (opencl/engine.hpp). An adapter parses
+// `backend NAME key value ...` into a name and keyword list and calls make_pool_engine.
+using EngineKeywords = std::vector<std::pair<std::string, std::string>>;
+template <class Real>
+using EngineCreator = std::unique_ptr<PoolEngine<Real>> (*)(const EngineKeywords&);
+struct PoolBackendEntry {
+    std::string name;
+    std::string keywords;  // for messages, e.g. "threads N"
+    EngineCreator<double> make_double;
+    EngineCreator<float> make_float;
+};
+void register_pool_backend(const PoolBackendEntry& entry);  // replaces one of the same name
+const PoolBackendEntry* find_pool_backend(const std::string& name);
+std::string pool_backend_names();  // "cpu|opencl"
+// Throws std::invalid_argument naming an unknown backend or keyword.
+template <class Real>
+std::unique_ptr<PoolEngine<Real>> make_pool_engine(const std::string& backend,
+                                                   const EngineKeywords& keywords = {});
 
 // Index of the first particle with a non-finite value, or -1.
 template <class Real> long first_bad_particle(const ParticlePool<Real>& pool);

@@ -24,7 +24,5 @@ template <class Real> AdvanceResult advance_rkl2(Stepper<Real>& s, double dt);
 template <class Real> AdvanceResult advance_theta(Stepper<Real>& s, double dt, double theta);
 // TR-BDF2, gamma = 2 - sqrt(2): L-stable, second order, implicit.cpp.
 template <class Real> AdvanceResult advance_trbdf2(Stepper<Real>& s, double dt);
-// Matrix-vector products the last theta solve of this thread needed (for scheme "auto").
-long last_implicit_matvecs();
 
 }  // namespace ibd::schemes

@@ -46,6 +46,53 @@ double ParticleSolver::energy_rel_drift() const {
 }
 
 namespace {
+// Temperature at xi = 0: the central cell (odd n) or the mean of the 8 central cells.
+template <class Real> double centre_value(int n, const Real* t) {
+    if (n % 2 == 1) return t[cell_index(n, n / 2, n / 2, n / 2)];
+    double sum = 0;
+    for (int i = n / 2 - 1; i <= n / 2; ++i)
+        for (int j = n / 2 - 1; j <= n / 2; ++j)
+            for (int k = n / 2 - 1; k <= n / 2; ++k) sum += t[cell_index(n, i, j, k)];
+    return sum / 8.0;
+}
+}  // namespace
+
+template <class Real>
+Stats field_stats(const Metric& metric, const OperatorView<Real>& op, const Real* t,
+                  double source_watts, double mass_scale) {
+    Stats st;
+    const std::vector<double>& vol = metric.volume();
+    double weighted = 0, total = 0;
+    st.min_T = std::numeric_limits<double>::infinity();
+    st.max_T = -st.min_T;
+    for (std::size_t c = 0; c < metric.cells(); ++c) {
+        const double v = t[c];
+        weighted += vol[c] * v;
+        total += vol[c];
+        st.min_T = std::min(st.min_T, v);
+        st.max_T = std::max(st.max_T, v);
+    }
+    st.mean_T = weighted / total;
+    st.center_T = centre_value(metric.n(), t);
+    st.surface_T = surface_mean_temperature(op, t);
+    st.heat_rate_W = boundary_heat_rate(op, t) + source_watts;
+    st.energy_J = field_energy(metric, t, mass_scale);
+    return st;
+}
+
+template <class Real> double field_energy(const Metric& metric, const Real* t, double mass_scale) {
+    const std::vector<double>& vol = metric.volume();
+    double sum = 0;
+    for (std::size_t c = 0; c < metric.cells(); ++c) sum += vol[c] * t[c];
+    return sum * mass_scale;
+}
+
+template Stats field_stats<double>(const Metric&, const OperatorView<double>&, const double*, double, double);
+template Stats field_stats<float>(const Metric&, const OperatorView<float>&, const float*, double, double);
+template double field_energy<double>(const Metric&, const double*, double);
+template double field_energy<float>(const Metric&, const float*, double);
+
+namespace {
 
 template <class Real> class ParticleSolverT final : public ParticleSolver {
 public:
@@ -89,35 +136,12 @@ public:
     }
 
     Stats stats() const override {
-        Stats st;
-        const std::vector<double>& vol = metric_->volume();
-        double weighted = 0, total = 0;
-        st.min_T = std::numeric_limits<double>::infinity();
-        st.max_T = -st.min_T;
-        for (std::size_t c = 0; c < field_.size(); ++c) {
-            const double v = field_[c];
-            weighted += vol[c] * v;
-            total += vol[c];
-            st.min_T = std::min(st.min_T, v);
-            st.max_T = std::max(st.max_T, v);
-        }
-        st.mean_T = weighted / total;
-        st.center_T = centre_value();
-        const OperatorView<Real> op = view();
-        st.surface_T = surface_mean_temperature(op, field_.data());
         double src = 0;
         for (const PointSource& p : sources_) src += p.watts;
-        st.heat_rate_W = boundary_heat_rate(op, field_.data()) + src;
-        st.energy_J = energy();
-        return st;
+        return field_stats(*metric_, view(), field_.data(), src, mass_scale());
     }
 
-    double energy() const override {
-        const std::vector<double>& vol = metric_->volume();
-        double sum = 0;
-        for (std::size_t c = 0; c < field_.size(); ++c) sum += vol[c] * field_[c];
-        return sum * mass_scale();
-    }
+    double energy() const override { return field_energy(*metric_, field_.data(), mass_scale()); }
 
     void pack(double* out) const override {
         for (std::size_t c = 0; c < field_.size(); ++c) out[c] = field_[c];
@@ -169,17 +193,6 @@ private:
         s.dt_positive = lim.positive;
         s.parallel = parallel_inside_;
         return s;
-    }
-
-    // Temperature at xi = 0: the central cell (odd n) or the mean of the 8 central cells.
-    double centre_value() const {
-        const int n = metric_->n();
-        if (n % 2 == 1) return field_[cell_index(n, n / 2, n / 2, n / 2)];
-        double sum = 0;
-        for (int i = n / 2 - 1; i <= n / 2; ++i)
-            for (int j = n / 2 - 1; j <= n / 2; ++j)
-                for (int k = n / 2 - 1; k <= n / 2; ++k) sum += field_[cell_index(n, i, j, k)];
-        return sum / 8.0;
     }
 
     std::vector<Real> field_;

@@ -118,6 +118,14 @@ protected:
     bool parallel_inside_ = false;
 };
 
+// Statistics and stored heat of one particle's field (shared by ParticleSolver and the pool).
+// `source_watts` is the particle's total point-source rate, `mass_scale` = rho c_p L^3.
+template <class Real> struct OperatorView;
+template <class Real>
+Stats field_stats(const Metric& metric, const OperatorView<Real>& op, const Real* t,
+                  double source_watts, double mass_scale);
+template <class Real> double field_energy(const Metric& metric, const Real* t, double mass_scale);
+
 // Solver for a shape (any size): finds or builds the shared metric.
 std::unique_ptr<ParticleSolver> make_solver(const Shape& shape, int n, const Material& material,
                                             const Boundary& boundary,

@@ -1,0 +1,42 @@
+// Geometry of a touching pair of spheres for contact heat (docs/contacts.md), without LIGGGHTS.
+// Every function takes the pair in a fixed order (side 1 = the lower atom tag) so that both
+// owners of a pair evaluate the identical floating-point expression.
+#pragma once
+#include <array>
+#include <cmath>
+
+#include "liggghts/fix_args.hpp"
+
+namespace ibd::lig {
+
+constexpr double kPairPi = 3.14159265358979323846;
+
+// Contact area A (m^2) of spheres r1, r2 whose centres are d apart (overlap delta = r1 + r2 - d):
+//  Hertz:   a^2 = R* delta, R* = r1 r2 / (r1 + r2) (Johnson, Contact Mechanics, eq. 4.23);
+//  Overlap: the circle where the two surfaces intersect, as LIGGGHTS fix heat/gran/conduction
+//           computes it (its default area mode, no area_correction):
+//           A = -pi/4 (d - r1 - r2)(d + r1 - r2)(d - r1 + r2)(d + r1 + r2) / d^2  (~ 2 x Hertz).
+inline double contact_area(ContactArea mode, double r1, double r2, double d) {
+    if (mode == ContactArea::Hertz) return kPairPi * (r1 * r2 / (r1 + r2)) * ((r1 + r2) - d);
+    return -kPairPi / 4 * ((d - r1 - r2) * (d + r1 - r2) * (d - r1 + r2) * (d + r1 + r2)) / (d * d);
+}
+
+// Contact point seen from a sphere of radius r: the middle of the overlap along the centre line,
+// offset (world frame) from its centre, for unit normal n towards the partner and overlap delta.
+inline std::array<double, 3> contact_offset(const double* n, double r, double delta) {
+    const double s = r - 0.5 * delta;
+    return {s * n[0], s * n[1], s * n[2]};
+}
+
+// v_body = R(q)^T v_world for the body-to-world quaternion q = (w, x, y, z) of the fix.
+inline std::array<double, 3> to_body(const std::array<double, 4>& q, const std::array<double, 3>& v) {
+    const double w = q[0], x = q[1], y = q[2], z = q[3];
+    const double r[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
+                            {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
+                            {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}};
+    return {r[0][0] * v[0] + r[1][0] * v[1] + r[2][0] * v[2],
+            r[0][1] * v[0] + r[1][1] * v[1] + r[2][1] * v[2],
+            r[0][2] * v[0] + r[1][2] * v[1] + r[2][2] * v[2]};
+}
+
+}  // namespace ibd::lig
