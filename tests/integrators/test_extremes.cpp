@@ -26,6 +26,7 @@ struct Case {
 // these cases with a margin (docs/integrators.md, "Boundedness").
 double bound(const std::string& scheme) {
     if (scheme == "implicit-be") return 1e-9;  // measured bounded in every case
+    if (scheme == "euler-fct") return 1e-9;    // discrete maximum principle by construction
     if (scheme == "euler") return 3e-3;        // convex only where the stencil weights are >= 0
     if (scheme == "trbdf2" || scheme == "auto") return 0.02;
     if (scheme == "rkl2") return 0.2;
@@ -75,7 +76,8 @@ std::vector<Case> shape_cases() {
                 for (double f : {1e-9, 1.0, 1e3}) out.push_back({m, axes, 8, 1.0, 1e-3, f, scheme, 3});
     for (double m : {2.0, 50.0})  // forward Euler sub-cycles: 1e3 x the bound is 1000+ steps
         for (Vec3 axes : {Vec3{10, 1, 1}, Vec3{1, 1, 0.1}})
-            out.push_back({m, axes, 8, 1.0, 1e-3, 1e3, "euler", 1});
+            for (const char* scheme : {"euler", "euler-fct"})
+                out.push_back({m, axes, 8, 1.0, 1e-3, 1e3, scheme, 1});
     return out;
 }
 
@@ -83,9 +85,9 @@ std::vector<Case> material_cases() {
     std::vector<Case> out;
     for (double k : {1e-3, 1e3})
         for (double size : {1e-5, 0.1})
-            for (const char* scheme : {"euler", "rkl2", "implicit", "implicit-be", "trbdf2", "auto"})
+            for (const char* scheme : {"euler", "euler-fct", "rkl2", "implicit", "implicit-be", "trbdf2", "auto"})
                 for (double f : {1e-9, 1e3}) {
-                    if (std::string(scheme) == "euler" && f > 1) continue;  // covered above
+                    if (std::string(scheme).rfind("euler", 0) == 0 && f > 1) continue;  // covered above
                     out.push_back({2.0, {1, 1, 1}, 8, k, size, f, scheme, 2});
                     out.push_back({50.0, {1, 1, 0.1}, 8, k, size, f, scheme, 2});
                 }
