@@ -58,8 +58,24 @@ endif()
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/liggghts/CMakeLists.txt AND IBD_WITH_LIGGGHTS)
   add_subdirectory(liggghts)
 endif()
+# liggghts-ibd-sq: the same adapter against a superquadric-enabled LIGGGHTS built from Debian's
+# source package (hosts/liggghts-sq/); off unless that host has been built.
+option(IBD_WITH_SQ_HOST "Build liggghts-ibd-sq against the superquadric LIGGGHTS host" OFF)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/liggghts_sq/CMakeLists.txt AND IBD_WITH_SQ_HOST)
+  add_subdirectory(liggghts_sq)
+endif()
 
-install(TARGETS ibd-solo RUNTIME DESTINATION bin)
+foreach(tool ibd-solo ibd-bench ibd-stiffness)
+  if(TARGET ${tool})
+    install(TARGETS ${tool} RUNTIME DESTINATION bin)
+  endif()
+endforeach()
+# For other LIGGGHTS drivers: link these archives (and libliggghts, MPI, VTK, OpenMP) and call
+# ibd::lig::ibd_register_styles(lmp) from liggghts/ibd_liggghts.hpp before reading the input.
+if(TARGET ibd_liggghts)
+  install(TARGETS ibd_liggghts ibd_liggghts_args ibd_io ibd_core ARCHIVE DESTINATION lib)
+  install(FILES liggghts/ibd_liggghts.hpp DESTINATION include/liggghts-ibd/liggghts)
+endif()
 
 # BEGIN pool block
 # Multi-particle pool and the OpenMP CPU engine (core; used by ibd-bench, the OpenCL engine
