@@ -42,6 +42,9 @@ endforeach()
 add_test(NAME liggghts.restart_bitwise
          COMMAND ${run} restart ${exe} --deck ${decks}/in.restart --data ${decks}/data.ballistic
                  --work ${work}/restart)
+add_test(NAME liggghts.restart_static_bed
+         COMMAND ${run} restart ${exe} --deck ${decks}/in.restart --data ${decks}/data.static_bed
+                 --work ${work}/restart_static)
 add_test(NAME liggghts.restart_np2_then_np1
          COMMAND ${run} restart ${exe} --deck ${decks}/in.restart --data ${decks}/data.ballistic
                  --work ${work}/restart_np2 --np 2)
@@ -61,7 +64,7 @@ foreach(deck ${bad_decks})
 endforeach()
 
 set_tests_properties(liggghts.single_vs_ibd_solo liggghts.ballistic_np124 liggghts.poured_ledger_np1
-                     liggghts.poured_ledger_np2 liggghts.poured_ledger_np4 liggghts.restart_bitwise liggghts.restart_np2_then_np1
+                     liggghts.poured_ledger_np2 liggghts.poured_ledger_np4 liggghts.restart_bitwise liggghts.restart_static_bed liggghts.restart_np2_then_np1
                      liggghts.vtk_series liggghts.float_precision ${bad_tests}
                      PROPERTIES LABELS liggghts TIMEOUT 120)
 # Each test has its own work folder (the bad decks share one, with logs named by deck), so
