@@ -19,24 +19,8 @@ except ImportError:  # the python3 on PATH may lack them; Debian's has both
         os.execv("/usr/bin/python3", ["/usr/bin/python3"] + sys.argv)
     raise
 
-
-def read_dump(path):
-    """LIGGGHTS text dump -> list of (step, {column: array})."""
-    frames = []
-    with open(path) as f:
-        lines = f.read().splitlines()
-    i = 0
-    while i < len(lines):
-        if lines[i].startswith("ITEM: TIMESTEP"):
-            step = int(lines[i + 1])
-            count = int(lines[i + 3])
-            cols = lines[i + 8].split()[2:]
-            rows = np.array([list(map(float, l.split())) for l in lines[i + 9:i + 9 + count]]).reshape(count, len(cols))
-            frames.append((step, {c: rows[:, k] for k, c in enumerate(cols)}))
-            i += 9 + count
-        else:
-            i += 1
-    return frames
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from lammps_dump import read_dump, snapshot_columns  # noqa: E402
 
 
 def main():
@@ -45,7 +29,7 @@ def main():
     ap.add_argument("--timestep", type=float, default=2e-5)
     ap.add_argument("--band", default="0.035,0.07", help="z range of the hot band, m")
     a = ap.parse_args()
-    frames = read_dump(os.path.join(a.dir, "demo.dump"))
+    frames = [(snap[0], snapshot_columns(snap)) for snap in read_dump(os.path.join(a.dir, "demo.dump"))]
     if not frames:
         sys.exit(f"ERROR: no frames in {a.dir}/demo.dump")
     t = np.array([s for s, _ in frames]) * a.timestep

@@ -10,32 +10,14 @@ keys. --regenerate copies NEW over REF (for committed reference dumps) and exits
 Exit status 0 = match, 1 = mismatch (each failure printed), 2 = unreadable input.
 """
 import argparse
+import os
 import shutil
 import sys
 
 import numpy as np
 
-
-def read_dump(path):
-    """List of (timestep, columns, {key: row}) per snapshot; rows are numpy float arrays."""
-    snaps = []
-    with open(path) as f:
-        lines = f.read().splitlines()
-    i = 0
-    while i < len(lines):
-        if lines[i].startswith("ITEM: TIMESTEP"):
-            step = int(lines[i + 1])
-            natoms = int(lines[i + 3])
-            j = i + 4
-            while not lines[j].startswith("ITEM: ATOMS"):
-                j += 1
-            cols = lines[j].split()[2:]
-            rows = [np.array([float(v) for v in lines[j + 1 + k].split()]) for k in range(natoms)]
-            snaps.append((step, cols, rows))
-            i = j + 1 + natoms
-        else:
-            i += 1
-    return snaps
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "post"))
+from lammps_dump import read_dump  # noqa: E402  (shared with the post/ plots)
 
 
 def parse_tol(text):
