@@ -218,3 +218,29 @@ TEST(Boundary, ParseErrorsNameTheBadPart) {
 
 }  // namespace
 }  // namespace ibd
+
+namespace ibd {
+namespace {
+
+TEST(Quiescence, UniformAdiabaticParticlesAreNotSteppedAndResumeWhenHeated) {
+    auto s = make_solver({2, 1, 1, 4}, 8, {1, 1, 1}, Boundary::adiabatic(8));
+    s->fill(300.0);
+    AdvanceResult r = s->advance(1.0);
+    EXPECT_EQ(r.sweeps, 0);  // nothing to do: every flux is exactly zero
+    EXPECT_EQ(s->stats().max_T, 300.0);
+    s->set_sources({{5, 2.0}});  // a contact reaches it
+    r = s->advance(0.01);
+    EXPECT_GT(r.sweeps, 0);
+    EXPECT_GT(s->stats().max_T, 300.0);
+    EXPECT_LE(std::fabs(s->energy_rel_drift()), 1e-12);
+    // Matching Dirichlet data is as still as adiabatic; different data is not.
+    auto d = make_solver({1, 1, 1, 2}, 8, {1, 1, 1},
+                         Boundary::from_rules(8, {{PatchSelector::All, PatchBc::dirichlet(300.0)}}));
+    d->fill(300.0);
+    EXPECT_EQ(d->advance(1.0).sweeps, 0);
+    d->set_boundary(Boundary::from_rules(8, {{PatchSelector::PlusX, PatchBc::dirichlet(310.0)}}));
+    EXPECT_GT(d->advance(1e-3).sweeps, 0);
+}
+
+}  // namespace
+}  // namespace ibd

@@ -125,6 +125,10 @@ PatchMap::PatchMap(int n, const std::vector<PatchSelector>& rules, double corner
                         if (selects(rules[r], n, d, side, pe, pf, corner_width))
                             id = static_cast<unsigned char>(r + 1);
                     }
+    std::vector<bool> seen(rules.size() + 1, false);
+    for (unsigned char id : ids_) seen[id] = true;
+    for (std::size_t id = 0; id < seen.size(); ++id)
+        if (seen[id]) used_.push_back(static_cast<unsigned char>(id));
 }
 
 Boundary Boundary::adiabatic(int n) {
@@ -164,6 +168,17 @@ std::vector<double> Boundary::packed_for_bound(double h_scale) const {
         if (values[p].type == IBD_BC_ROBIN && values[p].h > 0)
             out[p * IBD_PATCH_STRIDE + 2] = std::exp2(std::ceil(std::log2(values[p].h * h_scale)));
     return out;
+}
+
+bool Boundary::holds_uniform(double t) const {
+    for (unsigned char id : map->used_ids()) {
+        const PatchBc& v = values[id];
+        const bool still = (v.type == IBD_BC_NEUMANN && v.value == 0) ||
+                           (v.type == IBD_BC_DIRICHLET && v.value == t) ||
+                           (v.type == IBD_BC_ROBIN && (v.h == 0 || v.t_inf == t));
+        if (!still) return false;
+    }
+    return true;
 }
 
 bool Boundary::has_type(int type) const {

@@ -44,6 +44,8 @@ public:
     std::size_t rule_count() const { return rules_.size(); }
     const std::vector<PatchSelector>& rules() const { return rules_; }
     const std::vector<unsigned char>& ids() const { return ids_; }
+    // Patch ids that own at least one face (ascending).
+    const std::vector<unsigned char>& used_ids() const { return used_; }
     double corner_width() const { return corner_width_; }
 
 private:
@@ -51,6 +53,7 @@ private:
     std::vector<PatchSelector> rules_;
     double corner_width_;
     std::vector<unsigned char> ids_;
+    std::vector<unsigned char> used_;
 };
 
 // A particle's boundary: the shared map plus one condition per rule (index 0: adiabatic).
@@ -69,6 +72,8 @@ struct Boundary {
     // next power of two (a stiffer face bounds the real one, and the bound's cache stays small).
     std::vector<double> packed_for_bound(double h_scale) const;
     bool has_type(int type) const;
+    // True when a field uniformly at temperature t exchanges no heat through any face.
+    bool holds_uniform(double t) const;
 };
 
 }  // namespace ibd

@@ -130,6 +130,11 @@ public:
     AdvanceResult advance(double dt, const std::string& scheme) override {
         const SchemeEntry* entry = find_scheme(scheme);
         if (!entry) throw std::invalid_argument("unknown scheme '" + scheme + "'");
+        if (std::isfinite(dt) && dt > 0 && quiescent()) {
+            AdvanceResult skipped;  // every scheme would leave the field exactly as it is
+            skipped.message = "quiescent";
+            return skipped;
+        }
         Stepper<Real> s = stepper();
         if constexpr (sizeof(Real) == sizeof(double)) return entry->run_double(s, dt);
         else return entry->run_float(s, dt);
@@ -165,6 +170,17 @@ public:
     Real* data() { return field_.data(); }
 
 private:
+    // A uniform field with no sources whose boundary exchanges nothing stays exactly as it is
+    // (every flux is zero to the bit), so there is no work to do.
+    bool quiescent() const {
+        for (const PointSource& p : sources_)
+            if (p.watts != 0) return false;
+        const Real t0 = field_.front();
+        for (const Real v : field_)
+            if (v != t0) return false;
+        return boundary_.holds_uniform(t0);
+    }
+
     double mass_scale() const {
         return material_.rho * material_.cp * scale_ * scale_ * scale_;
     }
