@@ -17,6 +17,8 @@ target_link_libraries(ibd_liggghts_args PUBLIC ibd_core PRIVATE ibd_warnings)
 add_library(ibd_liggghts STATIC fix_ibd_superquadric.cpp register.cpp)
 target_include_directories(ibd_liggghts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_include_directories(ibd_liggghts SYSTEM PUBLIC ${LIGGGHTS_INCLUDE_DIR})
+# Generated style_*.h headers that fix_wall_gran.h includes but the Debian package lacks.
+target_include_directories(ibd_liggghts PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/stubs)
 target_link_libraries(ibd_liggghts PUBLIC ibd_liggghts_args ibd_core ibd_io ${LIGGGHTS_LIBRARY}
                       MPI::MPI_CXX PRIVATE ibd_warnings)
 

@@ -21,6 +21,13 @@ inline double contact_area(ContactArea mode, double r1, double r2, double d) {
     return -kPairPi / 4 * ((d - r1 - r2) * (d + r1 - r2) * (d - r1 + r2) * (d + r1 + r2)) / (d * d);
 }
 
+// Contact area of a sphere r overlapping a plane by delta: Hertz with R* = r, pi r delta; or the
+// circle where the sphere's surface cuts the plane, pi (2 r delta - delta^2) ("overlap").
+inline double wall_contact_area(ContactArea mode, double r, double delta) {
+    if (mode == ContactArea::Hertz) return kPairPi * r * delta;
+    return kPairPi * (2 * r * delta - delta * delta);
+}
+
 // Contact point seen from a sphere of radius r: the middle of the overlap along the centre line,
 // offset (world frame) from its centre, for unit normal n towards the partner and overlap delta.
 inline std::array<double, 3> contact_offset(const double* n, double r, double delta) {

@@ -17,7 +17,7 @@ namespace {
 const std::set<std::string> kKeywords = {
     "grid", "shape", "initial_temperature", "every", "scheme", "precision", "shape_units",
     "orientation", "surface_temperature", "surface_flux", "convection", "vtk_every",
-    "vtk_prefix", "density", "corner_width", "contact_model", "contact_area"};
+    "vtk_prefix", "density", "corner_width", "contact_model", "contact_area", "wall_temperature"};
 
 bool to_number(const std::string& s, double& out) {
     if (s.empty()) return false;
@@ -240,6 +240,13 @@ bool parse_keyword(Cursor& c, const std::string& key, int ntypes, FixConfig& cfg
     } else if (key == "contact_area") {
         if (!parse_choice(c, key, {"hertz", "overlap"}, choice)) return false;
         cfg.contact_area = choice == 0 ? ContactArea::Hertz : ContactArea::Overlap;
+    } else if (key == "wall_temperature") {
+        std::string id;
+        double t = 0;
+        if (!c.word("wall_temperature", "FIXID of a primitive fix wall/gran", id) ||
+            !c.number("wall_temperature", "wall temperature K", t))
+            return false;
+        cfg.wall_temperatures.emplace_back(id, t);
     }
     return true;
 }
@@ -257,6 +264,8 @@ std::string parse_fix_args(const std::vector<std::string>& args, int ntypes, Fix
     if (cfg.shapes.empty()) return "keyword 'shape' is required (shape TYPE a b c m)";
     if (std::find(args.begin(), args.end(), "initial_temperature") == args.end())
         return "keyword 'initial_temperature' is required (initial_temperature T0|v_name)";
+    if (!cfg.wall_temperatures.empty() && cfg.contact_model == "none")
+        return "keyword 'wall_temperature' needs a contact_model other than none";
     if ((cfg.vtk_every > 0) != !cfg.vtk_prefix.empty())
         return "keywords 'vtk_every' and 'vtk_prefix' must be given together";
     return "";

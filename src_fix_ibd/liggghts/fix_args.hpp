@@ -43,6 +43,9 @@ struct FixConfig {
     std::string vtk_prefix;
     std::string contact_model = "none";  // a name of ibd::contact_model_table(); none = no contact heat
     ContactArea contact_area = ContactArea::Hertz;
+    // wall_temperature FIXID T (repeatable): a primitive fix wall/gran held at T (K) exchanges
+    // contact heat with the particles touching it (docs/contacts.md).
+    std::vector<std::pair<std::string, double>> wall_temperatures;
 };
 
 // args: the words after the style name. Returns "" on success, else a message that names the

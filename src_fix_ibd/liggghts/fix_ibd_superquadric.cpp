@@ -17,6 +17,8 @@
 #include "error.h"
 #include "fix_property_atom.h"
 #include "fix_property_global.h"
+#include "fix_wall_gran.h"
+#include "primitive_wall.h"
 #include "input.h"
 #include "memory.h"
 #include "modify.h"
@@ -152,6 +154,7 @@ void FixIbdSuperquadric::fetch_material() {
 
 void FixIbdSuperquadric::init() {
     resolve_regions();
+    resolve_walls();
     if (model_) {  // a full list: each owner sees all its partners, local or ghost
         const int irequest = neighbor->request(this);
         neighbor->requests[irequest]->pair = 0;
@@ -362,12 +365,34 @@ void FixIbdSuperquadric::apply_boundaries() {
 
 void FixIbdSuperquadric::init_list(int, NeighList* list) { list_ = list; }
 
+// wall_temperature FIXID T: the primitive of a fix wall/gran; its conductivity is that of the
+// wall's atom type (`type N` of the wall fix) in thermalConductivity.
+void FixIbdSuperquadric::resolve_walls() {
+    walls_.clear();
+    for (const auto& [wid, t] : cfg_.wall_temperatures) {
+        const int ifix = modify->find_fix(wid.c_str());
+        if (ifix < 0) fail("keyword 'wall_temperature': no fix with ID '" + wid + "'");
+        Fix* f = modify->fix[ifix];
+        if (std::strncmp(f->style, "wall/gran", 9) != 0)
+            fail("keyword 'wall_temperature': fix '" + wid + "' is not a fix wall/gran");
+        auto* wall = static_cast<FixWallGran*>(f);
+        if (wall->is_mesh_wall() || !wall->primitiveWall())
+            fail("keyword 'wall_temperature': fix '" + wid + "' is a mesh wall (only primitive walls)");
+        const int type = wall->atom_type_wall();
+        if (type < 1 || type > atom->ntypes || !(conductivity_[type - 1] > 0))
+            fail("keyword 'wall_temperature': wall '" + wid + "' has atom type " + std::to_string(type) +
+                 " without a thermalConductivity > 0");
+        walls_.push_back({wall->primitiveWall(), t, conductivity_[type - 1]});
+    }
+}
+
 // Contact heat as boundary sources per particle (ParticleSolver::set_sources); docs/contacts.md.
 // With contact_model none nothing is touched (the behaviour without contacts, bit for bit).
 void FixIbdSuperquadric::gather_sources() {
     if (!model_) return;
     const double dt = cfg_.every * update->dt;
-    const double now = update->atime + (update->ntimestep - update->atimestep) * update->dt;
+    // Contact start times are absolute: step * dt survives read_restart (update->atime does not).
+    const double now = static_cast<double>(update->ntimestep) * update->dt;
     find_contacts(now, dt);
     comm->forward_comm_fix(this);
     evaluate_contacts(dt);
@@ -377,6 +402,27 @@ void FixIbdSuperquadric::gather_sources() {
 // (the order of sources, hence results, does not depend on the decomposition); each contact's
 // history (found by partner tag) gets this step's area; the slots describe this side.
 void FixIbdSuperquadric::find_contacts(double now, double dt) {
+    std::vector<std::vector<std::pair<long, int>>> touching = touching_pairs();
+    for (int i = 0; i < atom->nlocal; ++i) {
+        slots_[i][0] = 0;
+        if (solvers_[i]) find_wall_contacts(i, touching[i]);
+        std::sort(touching[i].begin(), touching[i].end());
+        // One contact per partner: a second periodic image of the same partner is left out.
+        touching[i].erase(std::unique(touching[i].begin(), touching[i].end(),
+                                      [](const auto& a, const auto& b) { return a.first == b.first; }),
+                          touching[i].end());
+        if (touching[i].size() > static_cast<std::size_t>(kMaxContacts)) {
+            error_text_ = "fix ibd/superquadric: atom " + std::to_string(atom->tag[i]) + " has " +
+                          std::to_string(touching[i].size()) + " contacts (at most " +
+                          std::to_string(kMaxContacts) + ")";
+            error->one(FLERR, error_text_.c_str());
+        }
+        update_contacts(i, touching[i], now, dt);
+    }
+}
+
+// (partner tag, index) of the group atoms that overlap each owned atom with a field.
+std::vector<std::vector<std::pair<long, int>>> FixIbdSuperquadric::touching_pairs() const {
     const int nlocal = atom->nlocal;
     double** x = atom->x;
     const double* r = atom->radius;
@@ -392,54 +438,71 @@ void FixIbdSuperquadric::find_contacts(double now, double dt) {
             if (dx * dx + dy * dy + dz * dz < sum * sum) touching[i].emplace_back(atom->tag[j], j);
         }
     }
-    for (int i = 0; i < nlocal; ++i) {
-        slots_[i][0] = 0;
-        std::sort(touching[i].begin(), touching[i].end());
-        // One contact per partner: a second periodic image of the same partner is left out.
-        touching[i].erase(std::unique(touching[i].begin(), touching[i].end(),
-                                      [](const auto& a, const auto& b) { return a.first == b.first; }),
-                          touching[i].end());
-        if (touching[i].size() > static_cast<std::size_t>(kMaxContacts)) {
-            error_text_ = "fix ibd/superquadric: atom " + std::to_string(atom->tag[i]) + " has " +
-                          std::to_string(touching[i].size()) + " contacts (at most " +
-                          std::to_string(kMaxContacts) + ")";
-            error->one(FLERR, error_text_.c_str());
-        }
-        std::vector<Contact> next;
-        patches_[i].clear();
-        partner_index_[i].clear();
-        for (const auto& [tag, j] : touching[i]) {
-            Contact c;
-            c.partner = tag;
-            for (const Contact& old : contacts_[i])
-                if (old.partner == tag) c.history = old.history;
-            const long low = std::min<long>(tag, atom->tag[i]);
-            const int i1 = low == atom->tag[i] ? i : j, i2 = i1 == i ? j : i;
-            const double dx = x[i2][0] - x[i1][0], dy = x[i2][1] - x[i1][1], dz = x[i2][2] - x[i1][2];
-            const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
-            const double area = ibd::lig::contact_area(cfg_.contact_area, r[i1], r[i2], d);
-            c.history.update(now, area);
-            next.push_back(c);
-            partner_index_[i].push_back(j);
-            fill_slot(i, static_cast<int>(next.size()) - 1, j, area, c.history.effective_age(now + 0.5 * dt));
-        }
-        contacts_[i] = std::move(next);
+    return touching;
+}
+
+// New contact list of owned atom i (histories carried over by partner tag), patches and slots.
+void FixIbdSuperquadric::update_contacts(int i, const std::vector<std::pair<long, int>>& touching,
+                                         double now, double dt) {
+    std::vector<Contact> next;
+    patches_[i].clear();
+    partner_index_[i].clear();
+    for (const auto& [tag, j] : touching) {
+        Contact c;
+        c.partner = tag;
+        for (const Contact& old : contacts_[i])
+            if (old.partner == tag) c.history = old.history;
+        double n[3], delta = 0;
+        const double area = contact_geometry(i, tag, j, n, delta);
+        c.history.update(now, area);
+        next.push_back(c);
+        partner_index_[i].push_back(j);
+        fill_slot(i, static_cast<int>(next.size()) - 1, tag, n, delta, area, c.history.effective_age(now + 0.5 * dt));
+    }
+    contacts_[i] = std::move(next);
+}
+
+// Contact area of atom i with partner `tag` (atom index j, or wall -(tag) - 1), the unit normal
+// n from i towards the partner and the overlap delta. Pair geometry is computed in the order of
+// tags, so that both owners get the same bits (contact_pairs.hpp).
+double FixIbdSuperquadric::contact_geometry(int i, long tag, int j, double* n, double& delta) const {
+    double** x = atom->x;
+    const double* r = atom->radius;
+    if (tag < 0) {
+        double v[3] = {0, 0, 0};
+        delta = -walls_[-tag - 1].primitive->resolveContact(x[i], r[i], v);
+        const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+        for (int d = 0; d < 3; ++d) n[d] = v[d] / len;
+        return ibd::lig::wall_contact_area(cfg_.contact_area, r[i], delta);
+    }
+    const int i1 = tag > atom->tag[i] ? i : j, i2 = i1 == i ? j : i;
+    const double dx = x[i2][0] - x[i1][0], dy = x[i2][1] - x[i1][1], dz = x[i2][2] - x[i1][2];
+    const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double sign = i1 == i ? 1.0 : -1.0;
+    n[0] = sign * dx / d, n[1] = sign * dy / d, n[2] = sign * dz / d;
+    delta = r[i] + r[j] - d;
+    return ibd::lig::contact_area(cfg_.contact_area, r[i1], r[i2], d);
+}
+
+// Walls of wall_temperature that atom i overlaps, as partners -(w + 1) (no atom index: -1).
+void FixIbdSuperquadric::find_wall_contacts(int i, std::vector<std::pair<long, int>>& touching) const {
+    for (std::size_t w = 0; w < walls_.size(); ++w) {
+        double v[3] = {0, 0, 0};
+        if (walls_[w].primitive->resolveContact(atom->x[i], atom->radius[i], v) < 0)
+            touching.emplace_back(-static_cast<long>(w) - 1, -1);
     }
 }
 
-// Slot c of owned atom i for partner j: this side's patch around the contact point.
-void FixIbdSuperquadric::fill_slot(int i, int c, int j, double area, double age) {
-    double** x = atom->x;
-    const double* r = atom->radius;
-    const double n0[3] = {x[j][0] - x[i][0], x[j][1] - x[i][1], x[j][2] - x[i][2]};
-    const double d = std::sqrt(n0[0] * n0[0] + n0[1] * n0[1] + n0[2] * n0[2]);
-    const double n[3] = {n0[0] / d, n0[1] / d, n0[2] / d};
-    const std::array<double, 3> p = ibd::lig::to_body(quat_[i], ibd::lig::contact_offset(n, r[i], r[i] + r[j] - d));
+// Slot c of owned atom i: this side's patch around the contact point (unit normal n towards the
+// partner, overlap delta).
+void FixIbdSuperquadric::fill_slot(int i, int c, long partner, const double* n, double delta, double area,
+                                   double age) {
+    const std::array<double, 3> p = ibd::lig::to_body(quat_[i], ibd::lig::contact_offset(n, atom->radius[i], delta));
     const ibd::ParticleSolver& body = *solvers_[i];
     patches_[i].push_back(ibd::make_contact_patch(body, {p[0], p[1], p[2]}, std::sqrt(area / ibd::lig::kPairPi)));
     const ibd::ContactPatch& patch = patches_[i].back();
     double* s = slots_[i] + 1 + c * kSlotDoubles;
-    const double v[kSlotDoubles] = {static_cast<double>(atom->tag[j]), ibd::patch_temperature(body, patch),
+    const double v[kSlotDoubles] = {static_cast<double>(partner), ibd::patch_temperature(body, patch),
                                     body.material().k, body.material().diffusivity(),
                                     patch.equivalent_radius, ibd::patch_heat_capacity(body, patch), area, age};
     std::copy(v, v + kSlotDoubles, s);
@@ -463,6 +526,15 @@ void FixIbdSuperquadric::evaluate_contacts(double dt) {
         std::vector<ibd::PointSource> sources;
         for (std::size_t c = 0; c < contacts_[i].size(); ++c) {
             const double* own = slots_[i] + 1 + c * kSlotDoubles;
+            if (contacts_[i][c].partner < 0) {  // a wall at a prescribed temperature: side 2
+                const Wall& w = walls_[-contacts_[i][c].partner - 1];
+                // Infinite heat capacity (the wall does not warm): 1e100 J/K keeps the exchange
+                // bound of the particle's patch alone.
+                const ibd::ContactSide wall{w.k, own[3], w.temperature, own[4], 1e100};
+                const ibd::ContactHeat h = model_->evaluate({own[6], own[7], dt}, side(own), wall);
+                ibd::add_patch_sources(patches_[i][c], h.q1, sources);
+                continue;
+            }
             const double* other = partner_slot(partner_index_[i][c], atom->tag[i]);
             if (!other) continue;
             const bool first = atom->tag[i] < contacts_[i][c].partner;
@@ -727,7 +799,7 @@ void FixIbdSuperquadric::restart(char* buf) {
 
 double FixIbdSuperquadric::memory_usage() {
     double bytes = static_cast<double>(solvers_.size()) * (sizeof(void*) + 4 * sizeof(double) +
-                                                           kColumns * sizeof(double));
+                                                           (kColumns + kSlotColumns) * sizeof(double));
     for (int i = 0; i < atom->nlocal; ++i)
         if (solvers_[i]) bytes += static_cast<double>(solvers_[i]->bytes());
     return bytes;

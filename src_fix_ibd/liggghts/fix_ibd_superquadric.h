@@ -2,6 +2,8 @@
 // body-fitted grid (docs/liggghts.md). A thin adapter: the numerics live in the core library
 // (ibd::ParticleSolver); this class owns one solver per owned atom, moves it with the atom
 // (exchange, sort, restart) and reports per-atom statistics and the group's energy ledger.
+// With contact_model, touching particles (and wall_temperature walls) exchange heat through
+// the core contact models, conservatively and independent of the decomposition (docs/contacts.md).
 #pragma once
 #include <array>
 #include <cstdint>
@@ -14,6 +16,7 @@
 #include "ibd/contact.hpp"
 #include "ibd/solver.hpp"
 #include "liggghts/fix_args.hpp"
+
 
 namespace LAMMPS_NS {
 
@@ -89,7 +92,12 @@ private:
         ibd::ContactHistory history;
     };
     void find_contacts(double now, double dt);
-    void fill_slot(int i, int c, int j, double area, double age);
+    std::vector<std::vector<std::pair<long, int>>> touching_pairs() const;
+    void update_contacts(int i, const std::vector<std::pair<long, int>>& touching, double now, double dt);
+    double contact_geometry(int i, long tag, int j, double* n, double& delta) const;
+    void fill_slot(int i, int c, long partner, const double* n, double delta, double area, double age);
+    void find_wall_contacts(int i, std::vector<std::pair<long, int>>& touching) const;
+    void resolve_walls();
     void evaluate_contacts(double dt);
     const double* partner_slot(int j, long tag) const;
     int contact_doubles() const { return model_ ? kContactBlock : 0; }
@@ -126,6 +134,11 @@ private:
     std::vector<std::vector<ibd::ContactPatch>> patches_;  // this step's patches, as contacts_
     std::vector<std::vector<int>> partner_index_;    // this step's partner index (local/ghost)
     double** slots_ = nullptr;                       // per atom incl. ghosts: kSlotColumns
+    struct Wall {
+        class PrimitiveWall* primitive = nullptr;
+        double temperature = 0, k = 0;
+    };
+    std::vector<Wall> walls_;  // wall_temperature; contact partner tag of wall w is -(w + 1)
     std::vector<std::pair<bigint, int>> vtk_series_;  // (step, rank) on rank 0
     std::vector<int> vtk_blocks_;                       // blocks per entry on rank 0
 };

@@ -1,0 +1,1 @@
+// Empty stand-in: Debian's libliggghts-dev does not ship the generated style_fix.h; fix_wall_gran.h needs it only for model constants (no class layout depends on it). See docs/contacts.md.

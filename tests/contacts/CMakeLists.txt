@@ -1,0 +1,71 @@
+# Contact heat between particles through fix ibd/superquadric (label: contacts, docs/contacts.md).
+# Decks in liggghts_inputs/, driven by run_contacts.py (reuses tests/liggghts/run_case.py).
+if(NOT TARGET ibd_liggghts_args)  # configured with -DIBD_WITH_LIGGGHTS=OFF
+  return()
+endif()
+# Keywords and pair geometry, without LIGGGHTS.
+add_executable(test_contact_args test_contact_args.cpp)
+target_link_libraries(test_contact_args PRIVATE ibd_liggghts_args GTest::gtest_main)
+gtest_discover_tests(test_contact_args PROPERTIES LABELS contacts DISCOVERY_TIMEOUT 60)
+
+if(NOT TARGET liggghts-ibd)
+  return()
+endif()
+find_program(IBD_NUMPY_PYTHON NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(NOT IBD_NUMPY_PYTHON)
+  find_program(IBD_NUMPY_PYTHON NAMES python3)
+endif()
+set(run ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_contacts.py)
+set(exe --exe $<TARGET_FILE:liggghts-ibd>)
+set(decks ${PROJECT_SOURCE_DIR}/liggghts_inputs)
+set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
+
+# Two spheres at rest, a/R = 0.05, 0.1, 0.2: Q / (2 k a dT) within 25 %, Q1 = -Q2 exactly.
+add_test(NAME contacts.static_two_spheres
+         COMMAND ${run} static ${exe} --deck ${decks}/in.two_spheres --work ${work}/static --aR 0.05 0.1 0.2)
+# Static 27-sphere bed, contacts across rank boundaries: np 2 and 4 equal np 1 (1e-12 rel).
+add_test(NAME contacts.lattice_np124
+         COMMAND ${run} ranks ${exe} --deck ${decks}/in.contact_lattice --work ${work}/lattice --np 1 2 4)
+add_test(NAME contacts.lattice_liggghts_np124
+         COMMAND ${run} ranks ${exe} --deck ${decks}/in.contact_lattice --work ${work}/lattice_lig --np 1 2 4
+                 --var model=liggghts --var area=overlap)
+# Poured, bouncing, settling bed in adiabatic walls: stored heat constant to 1e-10.
+add_test(NAME contacts.pour_energy_np1
+         COMMAND ${run} energy ${exe} --deck ${decks}/in.contact_pour --work ${work}/pour_np1 --np 1)
+add_test(NAME contacts.pour_energy_np2
+         COMMAND ${run} energy ${exe} --deck ${decks}/in.contact_pour --work ${work}/pour_np2 --np 2)
+# contact_model liggghts at Biot ~ 1e-3 against LIGGGHTS' fix heat/gran on the same bed.
+add_test(NAME contacts.liggghts_vs_heatgran
+         COMMAND ${run} heatgran ${exe} --deck ${decks}/in.contact_lattice --ref-deck ${decks}/in.heatgran_lattice
+                 --work ${work}/heatgran --var dR=2e-8 --var dt=0.5 --var every=1)
+# contact_model none (explicit) = the default = no contact code: in.poured_bed (particles in
+# contact; its reference dump is checked by liggghts.poured_ledger_np1) unchanged bit for bit.
+add_test(NAME contacts.none_is_default
+         COMMAND ${run} none ${exe} --deck ${decks}/in.poured_bed --work ${work}/none --dump poured.dump)
+# Open contacts (area history, effective age) through write_restart (np 2) / read_restart (np 1).
+add_test(NAME contacts.restart_bitwise
+         COMMAND ${run} restart ${exe} --deck ${decks}/in.contact_restart --work ${work}/restart --np 2)
+# Four spheres between walls at 400 K and 300 K (wall_temperature): piecewise-linear steady profile.
+add_test(NAME contacts.wall_chain
+         COMMAND ${run} chain ${exe} --deck ${decks}/in.wall_chain --work ${work}/wall_chain --var N=4)
+# Bed poured, frozen and heated from a 400 K floor; VTK fields and post/floor_profile.py plot.
+add_test(NAME contacts.floor_bed
+         COMMAND ${run} floor ${exe} --deck ${decks}/in.floor_bed --work ${work}/floor_bed)
+# The chain with walls split over 2 ranks (2 by 1 by 1 along the chain): bitwise np 1.
+add_test(NAME contacts.wall_chain_np12
+         COMMAND ${run} ranks ${exe} --deck ${decks}/in.wall_chain --work ${work}/wall_chain_np --np 1 2
+                 --dump wall_chain.dump --open --var nsteps=5000)
+set_tests_properties(contacts.wall_chain_np12 contacts.floor_bed contacts.wall_chain contacts.restart_bitwise contacts.static_two_spheres contacts.lattice_np124 contacts.lattice_liggghts_np124
+                     contacts.pour_energy_np1 contacts.pour_energy_np2 contacts.liggghts_vs_heatgran
+                     contacts.none_is_default
+                     PROPERTIES LABELS contacts TIMEOUT 120)
+
+# Input errors of the contact keywords (tests/liggghts/run_case.py bad, its common/ setup).
+file(GLOB bad_decks ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/*.in)
+foreach(deck ${bad_decks})
+  get_filename_component(name ${deck} NAME_WE)
+  add_test(NAME contacts.bad.${name}
+           COMMAND ${IBD_NUMPY_PYTHON} ${PROJECT_SOURCE_DIR}/tests/liggghts/run_case.py bad ${exe} --deck ${deck}
+                   --work ${work}/bad --common ${PROJECT_SOURCE_DIR}/tests/liggghts/bad_inputs/common)
+  set_tests_properties(contacts.bad.${name} PROPERTIES LABELS contacts TIMEOUT 60)
+endforeach()

@@ -1,0 +1,220 @@
+#!/usr/bin/python3
+"""Runs the contact-heat decks for the ctests of tests/contacts and checks their numbers.
+
+  run_contacts.py static   --exe E --deck D --work W --aR 0.05 0.1 0.2 [--tol 0.25]
+  run_contacts.py ranks    --exe E --deck D --work W --np 1 2 4 [--tol 1e-12] [--var name=value ...]
+  run_contacts.py energy   --exe E --deck D --work W --np N [--tol 1e-10] [--var name=value ...]
+  run_contacts.py heatgran --exe E --deck D --ref-deck H --work W [--tol 0.02] [--var ...]
+  run_contacts.py none     --exe E --deck D --work W   (deck with contacts; default vs contact_model none)
+  run_contacts.py restart  --exe E --deck D --work W [--np N (ranks writing the restart)]
+  run_contacts.py chain    --exe E --deck D --work W [--tol 0.01] [--var ...]  (hot/cold walls)
+  run_contacts.py floor    --exe E --deck D --work W   (bed heated from the floor, + post plot)
+Reuses tests/liggghts/run_case.py (run_deck: -log, OMP_NUM_THREADS=1, mpirun flags) and dumpcompare.py.
+"""
+import argparse
+import os
+import re
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "liggghts"))
+import dumpcompare  # noqa: E402
+from run_case import run_deck, thermo_rows  # noqa: E402
+
+
+def variables(a):
+    return [v.split("=", 1) for v in a.var]
+
+
+def column(snapshot, name):
+    """{id: value} of one dump snapshot."""
+    _, cols, rows = snapshot
+    k = cols.index(name)
+    return {int(r[cols.index("id")]): r[k] for r in rows}
+
+
+def check_ledger(log, tol, key="heat", closed=True):
+    """Stored heat constant (closed adiabatic group): worst relative drift over thermo rows;
+    with walls (closed=False) only the ledger imbalance f_heat[6]."""
+    rows = [r for r in thermo_rows(log) if r.get("Atoms", 1) > 0]
+    e0 = rows[0][key]
+    drift = max(abs(r[key] - e0) / abs(e0) for r in rows)
+    imbalance = max(abs(r.get("heat[6]", 0.0)) for r in rows)
+    print("stored heat %.17g J, max relative drift %.3g over %d rows, max |imbalance| %.3g"
+          % (e0, drift, len(rows), imbalance))
+    return (drift <= tol or not closed) and imbalance <= tol
+
+
+def case_static(a):
+    """Two spheres at rest: Q / (2 k a dT) (Batchelor & O'Brien) at the end of the run."""
+    k, radius, ok = 5.0, 1e-3, True
+    for ar in a.aR:
+        work = os.path.join(a.work, "aR%s" % ar)
+        _, log = run_deck(a.exe, a.deck, work, "two", 1, [("aR", str(ar))] + variables(a))
+        snap = dumpcompare.read_dump(os.path.join(work, "two_spheres.dump"))[-1]
+        t, q = column(snap, "f_heat[1]"), column(snap, "f_heat[6]")
+        dT = t[1] - t[2]
+        ratio = -q[1] / (2 * k * ar * radius * dT)
+        pair = abs(q[1] + q[2]) / abs(q[1])
+        good = abs(ratio - 1) <= a.tol and pair <= 1e-12 and check_ledger(log, 1e-10)
+        print("a/R = %s: Q1 = %.6g W, Q2 = %.6g W (|Q1+Q2|/|Q1| %.2g), dT = %.4f K, "
+              "Q / (2 k a dT) = %.4f  %s" % (ar, q[1], q[2], pair, dT, ratio, "ok" if good else "FAIL"))
+        ok = ok and good
+    return ok
+
+
+def case_ranks(a):
+    """Per-atom values under mpirun -np 2, 4 against np 1, and the ledger of each."""
+    ok, ref = True, None
+    for np_ in a.np:
+        work = os.path.join(a.work, "np%d" % np_)
+        _, log = run_deck(a.exe, a.deck, work, "np%d" % np_, np_, variables(a))
+        dump = os.path.join(work, a.dump)
+        ok = check_ledger(log, 1e-10, closed=not a.open) and ok
+        if ref is None:
+            ref = dump
+            snaps = dumpcompare.read_dump(dump)
+            t0, t1 = column(snaps[0], "f_heat[1]"), column(snaps[-1], "f_heat[1]")
+            moved = max(abs(t1[i] - t0[i]) for i in t0)
+            print("np %d: %d atoms, largest mean-temperature change %.4g K" % (np_, len(t0), moved))
+            ok = ok and moved > 1.0
+            continue
+        rc = subprocess.call([sys.executable, os.path.join(HERE, "..", "liggghts", "dumpcompare.py"),
+                              dump, ref, "--default-tol", "%g" % a.tol])
+        print("np %d vs np %d: %s" % (np_, a.np[0], "match" if rc == 0 else "MISMATCH"))
+        ok = ok and rc == 0
+    return ok
+
+
+def case_energy(a):
+    _, log = run_deck(a.exe, a.deck, a.work, "energy", a.np[0], variables(a))
+    rows = thermo_rows(log)
+    spread0 = rows[1]["cT"] - rows[1]["cTmin"]
+    spread1 = rows[-1]["cT"] - rows[-1]["cTmin"]
+    print("np %d: hottest-coldest particle %.6g K after insertion, %.6g K at the end"
+          % (a.np[0], spread0, spread1))
+    return check_ledger(log, a.tol) and spread1 < spread0
+
+
+def case_heatgran(a):
+    """contact_model liggghts (resolved, small Biot) against fix heat/gran (lumped)."""
+    _, _ = run_deck(a.exe, a.ref_deck, os.path.join(a.work, "heatgran"), "heatgran", 1, variables(a))
+    _, log = run_deck(a.exe, a.deck, os.path.join(a.work, "ibd"), "ibd", 1,
+                      variables(a) + [("model", "liggghts"), ("area", "overlap"), ("scheme", "implicit")])
+    ref = dumpcompare.read_dump(os.path.join(a.work, "heatgran", "heatgran.dump"))
+    new = dumpcompare.read_dump(os.path.join(a.work, "ibd", "lattice.dump"))
+    t0 = column(ref[0], "f_Temp")
+    spread = max(t0.values()) - min(t0.values())
+    ok = check_ledger(log, 1e-10) and len(ref) == len(new)
+    for r, n in zip(ref, new):
+        tr, tn = column(r, "f_Temp"), column(n, "f_heat[1]")
+        worst = max(abs(tn[i] - tr[i]) / abs(tr[i] - 0.0) for i in tr)
+        worst_spread = max(abs(tn[i] - tr[i]) for i in tr) / spread
+        change = max(abs(tr[i] - t0[i]) for i in tr) / spread
+        print("step %d: max |T_ibd - T_heatgran| / T = %.3g, / initial spread = %.3g; "
+              "largest change since start = %.3g of the spread" % (r[0], worst, worst_spread, change))
+        ok = ok and worst_spread <= a.tol
+    return ok and change > 0.2
+
+
+def with_none(deck, work):
+    """A copy of `deck` whose ibd/superquadric fix says contact_model none explicitly."""
+    text = open(deck).read()
+    text, n = re.subn(r"(ibd/superquadric )", r"\1contact_model none ", text, count=1)
+    assert n == 1, "no ibd/superquadric fix in " + deck
+    os.makedirs(work, exist_ok=True)
+    path = os.path.join(work, "in.none")
+    open(path, "w").write(text)
+    return path
+
+
+def case_none(a):
+    """contact_model none (explicit) gives the default (no contact code at all) bit for bit."""
+    d_def = os.path.join(a.work, "default")
+    d_none = os.path.join(a.work, "none")
+    run_deck(a.exe, a.deck, d_def, "default", 1, variables(a))
+    run_deck(a.exe, with_none(a.deck, d_none), d_none, "none", 1, variables(a))
+    rc = subprocess.call([sys.executable, os.path.join(HERE, "..", "liggghts", "dumpcompare.py"),
+                          os.path.join(d_none, a.dump), os.path.join(d_def, a.dump), "--default-tol", "0"])
+    return rc == 0
+
+
+def case_restart(a):
+    """Run N + write_restart (np N) + read_restart + run N equals run 2N bit for bit."""
+    run_deck(a.exe, a.deck, a.work, "full", 1, variables(a) + [("phase", "full")])
+    run_deck(a.exe, a.deck, a.work, "first", a.np[0], variables(a) + [("phase", "first")])
+    run_deck(a.exe, a.deck, a.work, "second", 1, variables(a) + [("phase", "second")])
+    full = dumpcompare.read_dump(os.path.join(a.work, "restart_full.dump"))
+    second = dumpcompare.read_dump(os.path.join(a.work, "restart_second.dump"))
+    fails = dumpcompare.compare(second, full, {}, (0.0, 0.0), last=True)
+    print("\n".join(fails[:10]) or "step %d: %d atoms x %d columns equal bit for bit"
+          % (full[-1][0], len(full[-1][2]), len(full[-1][1])))
+    # Without the contact records the ages would restart: check the run is sensitive to that.
+    t_mid, t_end = column(full[1], "f_heat[1]"), column(full[-1], "f_heat[1]")
+    moved = max(abs(t_end[i] - t_mid[i]) for i in t_mid)
+    print("largest change of a mean temperature in the second half: %.4g K" % moved)
+    return not fails and moved > 0.1
+
+
+def case_chain(a):
+    """Chain between a 400 K and a 300 K wall: equal temperature steps between neighbours."""
+    _, log = run_deck(a.exe, a.deck, a.work, "chain", a.np[0], variables(a))
+    _, cols, rows = dumpcompare.read_dump(os.path.join(a.work, "wall_chain.dump"))[-1]
+    rows = sorted(rows, key=lambda r: r[cols.index("x")])
+    t = [r[cols.index("f_heat[1]")] for r in rows]
+    steps = [t[k] - t[k + 1] for k in range(len(t) - 1)]
+    mean = sum(steps) / len(steps)
+    spread = max(abs(s - mean) for s in steps) / mean
+    sym = abs(t[0] + t[-1] - 700.0) / 100.0
+    net = max(abs(r[cols.index("f_heat[6]")]) for r in rows)
+    print("mean temperatures along x: %s K" % ", ".join("%.6f" % v for v in t))
+    print("steps between neighbours: %s K, max deviation from their mean %.3g; wall to first particle "
+          "%.4f K; (T_1 + T_N - 700)/100 = %.3g; largest net particle rate %.3g W"
+          % (", ".join("%.6f" % v for v in steps), spread, 400.0 - t[0], sym, net))
+    ok_ledger = max(abs(r["heat[6]"]) for r in thermo_rows(log)) <= 1e-10
+    return spread <= a.tol and sym <= 1e-6 and ok_ledger and len(t) >= 4
+
+
+def case_floor(a):
+    """Bed heated from a 400 K floor: ledger closes, temperature falls with height, plot runs."""
+    _, log = run_deck(a.exe, a.deck, a.work, "floor", a.np[0], variables(a))
+    rows = thermo_rows(log)
+    imbalance = max(abs(r["heat[6]"]) for r in rows)
+    added = rows[-1]["heat[2]"]
+    _, cols, last = dumpcompare.read_dump(os.path.join(a.work, "floor_bed.dump"))[-1]
+    zt = sorted((r[cols.index("z")], r[cols.index("f_heat[1]")]) for r in last)
+    low = [t for z, t in zt if z < zt[0][0] + 0.5e-3]
+    high = [t for z, t in zt if z > zt[-1][0] - 0.5e-3]
+    print("%d particles; heat added through the floor %.4g J, max |imbalance| %.3g; bottom layer "
+          "%.2f K, top %.2f K" % (len(zt), added, imbalance, sum(low) / len(low), sum(high) / len(high)))
+    plot = subprocess.call([sys.executable, os.path.join(HERE, "..", "..", "post", "floor_profile.py"),
+                            a.work, "--out", a.work])
+    return (imbalance <= 1e-10 and added > 0 and min(low) > max(high) and max(t for _, t in zt) < 400
+            and plot == 0 and os.path.getsize(os.path.join(a.work, "floor_profile.png")) > 0
+            and os.path.exists(os.path.join(a.work, "floor_bed.pvd")))
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("case", choices=["static", "ranks", "energy", "heatgran", "none", "restart", "chain", "floor"])
+    p.add_argument("--exe", required=True)
+    p.add_argument("--deck", required=True)
+    p.add_argument("--ref-deck")
+    p.add_argument("--work", required=True)
+    p.add_argument("--aR", type=float, nargs="+", default=[0.05, 0.1, 0.2])
+    p.add_argument("--np", type=int, nargs="+", default=[1])
+    p.add_argument("--tol", type=float)
+    p.add_argument("--dump", default="lattice.dump")
+    p.add_argument("--var", action="append", default=[])
+    p.add_argument("--open", action="store_true", help="ranks: heat enters through walls")
+    a = p.parse_args()
+    defaults = {"static": 0.25, "ranks": 1e-12, "energy": 1e-10, "heatgran": 0.02, "none": 0, "restart": 0, "chain": 0.01, "floor": 0}
+    a.tol = defaults[a.case] if a.tol is None else a.tol
+    ok = globals()["case_" + a.case](a)
+    print("PASS" if ok else "FAIL")
+    sys.exit(0 if ok else 1)
+
+
+if __name__ == "__main__":
+    main()
