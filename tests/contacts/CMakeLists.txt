@@ -23,6 +23,10 @@ set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
 # Two spheres at rest, a/R = 0.05, 0.1, 0.2: Q / (2 k a dT) within 25 %, Q1 = -Q2 exactly.
 add_test(NAME contacts.static_two_spheres
          COMMAND ${run} static ${exe} --deck ${decks}/in.two_spheres --work ${work}/static --aR 0.05 0.1 0.2)
+# Head-on impacts at 0.5 and 2 m/s (Hertz, e = 0.98): heat exchanged within 30 % of Sun & Chen.
+add_test(NAME contacts.impact_sun_chen
+         COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/impact_check.py ${exe}
+                 --deck ${decks}/in.impact --work ${work}/impact --v 0.5 2.0)
 # Static 27-sphere bed, contacts across rank boundaries: np 2 and 4 equal np 1 (1e-12 rel).
 add_test(NAME contacts.lattice_np124
          COMMAND ${run} ranks ${exe} --deck ${decks}/in.contact_lattice --work ${work}/lattice --np 1 2 4)
@@ -57,7 +61,7 @@ add_test(NAME contacts.wall_chain_np12
                  --dump wall_chain.dump --open --var nsteps=5000)
 set_tests_properties(contacts.wall_chain_np12 contacts.floor_bed contacts.wall_chain contacts.restart_bitwise contacts.static_two_spheres contacts.lattice_np124 contacts.lattice_liggghts_np124
                      contacts.pour_energy_np1 contacts.pour_energy_np2 contacts.liggghts_vs_heatgran
-                     contacts.none_is_default
+                     contacts.none_is_default contacts.impact_sun_chen
                      PROPERTIES LABELS contacts TIMEOUT 120)
 
 # Input errors of the contact keywords (tests/liggghts/run_case.py bad, its common/ setup).

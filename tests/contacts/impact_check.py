@@ -1,0 +1,63 @@
+#!/usr/bin/python3
+"""Head-on impact (liggghts_inputs/in.impact) against Sun & Chen (1988), MATH.md section 4.
+
+  impact_check.py --exe LIGGGHTS_IBD --deck in.impact --work DIR [--v 0.5 2.0] [--tol 0.3]
+
+Heat exchanged = m c_p (mean T of the cold sphere after the collision - 300 K); Sun & Chen:
+Q = 0.87 dT pi a_max^2 t_c^(1/2) / (2 (rho c k)^(-1/2)) with the Hertz a_max and t_c of the
+deck's spheres at the impact speed. Exit 0 when every speed is within the tolerance.
+"""
+import argparse
+import math
+import os
+import subprocess
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "post"))
+from lammps_dump import read_dump, snapshot_columns  # noqa: E402
+
+# The deck's constants (in.impact).
+R, RHO, CP, K, E, NU, DT = 1e-3, 2500.0, 800.0, 2.0, 5e7, 0.3, 100.0
+
+
+def sun_chen(v):
+    mass = RHO * 4.0 / 3.0 * math.pi * R ** 3
+    r_eff, m_eff, e_eff = R / 2, mass / 2, E / (2 * (1 - NU * NU))
+    delta_max = (15 * m_eff * v * v / (16 * e_eff * math.sqrt(r_eff))) ** 0.4
+    t_c = 2.94 * delta_max / v
+    a_max = math.sqrt(r_eff * delta_max)
+    return 0.87 * DT * math.pi * a_max ** 2 * math.sqrt(t_c) / (2 / math.sqrt(RHO * CP * K)), mass
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("--exe", required=True)
+    p.add_argument("--deck", required=True)
+    p.add_argument("--work", required=True)
+    p.add_argument("--v", type=float, nargs="+", default=[0.5, 2.0])
+    p.add_argument("--tol", type=float, default=0.3)
+    a = p.parse_args()
+    ok = True
+    for v in a.v:
+        work = os.path.join(a.work, "v%g" % v)
+        os.makedirs(work, exist_ok=True)
+        cmd = [a.exe, "-in", a.deck, "-var", "out", work, "-var", "v", str(v), "-log", os.path.join(work, "log")]
+        run = subprocess.run(cmd, cwd=os.path.dirname(a.deck), capture_output=True, text=True)
+        if run.returncode != 0:
+            print("FAIL: v = %g: liggghts-ibd exited %d" % (v, run.returncode))
+            return 1
+        first, last = (snapshot_columns(s) for s in (read_dump(os.path.join(work, "impact.dump"))[i] for i in (0, -1)))
+        cold = list(last["id"]).index(2)
+        expected, mass = sun_chen(v)
+        exchanged = mass * CP * (last["f_heat[1]"][cold] - first["f_heat[1]"][cold])
+        separating = last["vx"][cold] > 0 and abs(last["f_heat[6]"][cold]) == 0.0
+        ratio = exchanged / expected
+        print("v = %g m/s: exchanged %.4e J, Sun & Chen %.4e J, ratio %.3f, rebound vx %.4f" %
+              (v, exchanged, expected, ratio, last["vx"][cold]))
+        ok &= separating and abs(ratio - 1) <= a.tol
+    print("impact: %d passed, %d failed" % ((1, 0) if ok else (0, 1)))
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
