@@ -27,6 +27,12 @@ add_test(NAME contacts.static_two_spheres
 add_test(NAME contacts.energy_1e4_thermal_steps
          COMMAND ${run} ranks ${exe} --deck ${decks}/in.contact_lattice --work ${work}/energy_1e4 --np 1
                  --var n=2 --var nsteps=100000 --var dumpevery=10000 --var every=10 --var grid=6 --var dR=0.1)
+# Batches poured in, a floor that opens, particles lost while new ones arrive (np 1 and 2):
+# the ledger imbalance stays <= 1e-10 while heat crosses contacts.
+add_test(NAME contacts.discharge_np1
+         COMMAND ${run} discharge ${exe} --deck ${decks}/in.discharge --work ${work}/discharge_np1 --np 1)
+add_test(NAME contacts.discharge_np2
+         COMMAND ${run} discharge ${exe} --deck ${decks}/in.discharge --work ${work}/discharge_np2 --np 2)
 # Head-on impacts at 0.5 and 2 m/s (Hertz, e = 0.98): heat exchanged within 30 % of Sun & Chen.
 add_test(NAME contacts.impact_sun_chen
          COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/impact_check.py ${exe}
@@ -65,7 +71,7 @@ add_test(NAME contacts.wall_chain_np12
                  --dump wall_chain.dump --open --var nsteps=5000)
 set_tests_properties(contacts.wall_chain_np12 contacts.floor_bed contacts.wall_chain contacts.restart_bitwise contacts.static_two_spheres contacts.lattice_np124 contacts.lattice_liggghts_np124
                      contacts.pour_energy_np1 contacts.pour_energy_np2 contacts.liggghts_vs_heatgran
-                     contacts.none_is_default contacts.impact_sun_chen contacts.energy_1e4_thermal_steps
+                     contacts.none_is_default contacts.impact_sun_chen contacts.energy_1e4_thermal_steps contacts.discharge_np1 contacts.discharge_np2
                      PROPERTIES LABELS contacts TIMEOUT 120)
 
 # Input errors of the contact keywords (tests/liggghts/run_case.py bad, its common/ setup).

@@ -97,6 +97,21 @@ def case_energy(a):
     return check_ledger(log, a.tol) and spread1 < spread0
 
 
+def case_discharge(a):
+    """Particles inserted and lost while exchanging heat: the ledger imbalance stays <= tol."""
+    _, log = run_deck(a.exe, a.deck, a.work, "discharge", a.np[0], variables(a))
+    rows = thermo_rows(log)
+    atoms = [r["Atoms"] for r in rows]
+    removed = rows[-1]["heat[3]"]
+    imbalance = max(abs(r["heat[6]"]) for r in rows)
+    # Heat really crossed contacts: particles whose mean temperature left 300 K / 400 K.
+    mixed = sum(1 for snap in dumpcompare.read_dump(os.path.join(a.work, "discharge.dump"))
+                for t in column(snap, "f_heat[1]").values() if 300.01 < t < 399.99)
+    print("np %d: atoms %s; removed %.6g J; max |relative imbalance| %.3g; %d particle-snapshots "
+          "between 300 and 400 K" % (a.np[0], atoms, removed, imbalance, mixed))
+    return imbalance <= a.tol and removed > 0 and max(atoms) > atoms[-1] and mixed > 0
+
+
 def case_heatgran(a):
     """contact_model liggghts (resolved, small Biot) against fix heat/gran (lumped)."""
     _, _ = run_deck(a.exe, a.ref_deck, os.path.join(a.work, "heatgran"), "heatgran", 1, variables(a))
@@ -197,7 +212,7 @@ def case_floor(a):
 
 def main():
     p = argparse.ArgumentParser()
-    p.add_argument("case", choices=["static", "ranks", "energy", "heatgran", "none", "restart", "chain", "floor"])
+    p.add_argument("case", choices=["static", "ranks", "energy", "discharge", "heatgran", "none", "restart", "chain", "floor"])
     p.add_argument("--exe", required=True)
     p.add_argument("--deck", required=True)
     p.add_argument("--ref-deck")
@@ -209,7 +224,7 @@ def main():
     p.add_argument("--var", action="append", default=[])
     p.add_argument("--open", action="store_true", help="ranks: heat enters through walls")
     a = p.parse_args()
-    defaults = {"static": 0.25, "ranks": 1e-12, "energy": 1e-10, "heatgran": 0.02, "none": 0, "restart": 0, "chain": 0.01, "floor": 0}
+    defaults = {"static": 0.25, "ranks": 1e-12, "energy": 1e-10, "discharge": 1e-10, "heatgran": 0.02, "none": 0, "restart": 0, "chain": 0.01, "floor": 0}
     a.tol = defaults[a.case] if a.tol is None else a.tol
     ok = globals()["case_" + a.case](a)
     print("PASS" if ok else "FAIL")
