@@ -186,3 +186,48 @@ TEST(ImpactContact, SunChenWithin30Percent) {
 
 }  // namespace
 }  // namespace ibd
+
+namespace ibd {
+namespace {
+
+// The bounded history (ContactHistory::kSlots annuli) against the unbounded sum over every
+// increment, sum dA_i / sqrt(t - t_i), through a Hertz impact (half-sine area, 400 steps) and a
+// contact that grows, holds and shrinks over 10^4 steps: the error of the flux weight.
+double history_error(int steps, double (*area)(double)) {
+    ContactHistory bounded;
+    std::vector<std::pair<double, double>> all;  // (start, dA) with youngest-first removal
+    double worst = 0;
+    for (int s = 0; s < steps; ++s) {
+        const double t0 = double(s) / steps, now = (s + 0.5) / steps, a = area(now);
+        bounded.update(t0, a);
+        double have = 0;
+        for (const auto& e : all) have += e.second;
+        if (a > have) all.push_back({t0, a - have});
+        for (double shrink = have - a; shrink > 0 && !all.empty();) {
+            const double take = std::min(shrink, all.back().second);
+            all.back().second -= take;
+            shrink -= take;
+            if (all.back().second <= 0) all.pop_back();
+        }
+        double exact = 0;
+        for (const auto& e : all) exact += e.second / std::sqrt(now - e.first);
+        if (exact <= 0) continue;
+        const double approx = bounded.area() / std::sqrt(bounded.effective_age(now));
+        worst = std::max(worst, std::fabs(approx - exact) / exact);
+    }
+    return worst;
+}
+
+TEST(ContactHistory, BoundedMemoryErrorIsSmall) {
+    const double impact = history_error(400, [](double t) { return std::sin(M_PI * t); });
+    const double plateau = history_error(10000, [](double t) {
+        return t < 0.2 ? t / 0.2 : (t < 0.8 ? 1.0 : std::max(0.0, (1.0 - t) / 0.2));
+    });
+    std::printf("ContactHistory (%d annuli) flux-weight error vs the full history: impact %.2e, "
+                "grow-hold-shrink %.2e\n", ContactHistory::kSlots, impact, plateau);
+    EXPECT_LE(impact, 0.05);  // measured 4.5e-2 with 16 annuli (7.6e-2 with 8)
+    EXPECT_LE(plateau, 0.05);  // measured 2.7e-2
+}
+
+}  // namespace
+}  // namespace ibd

@@ -73,12 +73,21 @@ void ContactHistory::update(double start, double area) {
     }
     if (shrink >= 0) return;
     if (used_ == kSlots) {
-        // Merge the neighbours with the closest start times, keeping their total area.
+        // Merge the neighbours closest in log-age (older annuli are merged first), keeping their
+        // area and their flux weight dA / sqrt(age) at this time.
         int best = 0;
-        for (int i = 1; i + 1 < used_; ++i)
-            if (t0_[i + 1] - t0_[i] < t0_[best + 1] - t0_[best]) best = i;
+        double closest = std::numeric_limits<double>::infinity();
+        for (int i = 0; i + 1 < used_; ++i) {
+            const double ratio = (start - t0_[i]) / std::max(start - t0_[i + 1], 1e-300);
+            if (ratio < closest) {
+                closest = ratio;
+                best = i;
+            }
+        }
         const double a = da_[best] + da_[best + 1];
-        t0_[best] = (da_[best] * t0_[best] + da_[best + 1] * t0_[best + 1]) / a;
+        const double w = da_[best] / std::sqrt(std::max(start - t0_[best], 1e-300)) +
+                         da_[best + 1] / std::sqrt(std::max(start - t0_[best + 1], 1e-300));
+        t0_[best] = start - (a / w) * (a / w);
         da_[best] = a;
         for (int i = best + 1; i + 1 < used_; ++i) {
             da_[i] = da_[i + 1];

@@ -72,10 +72,11 @@ std::string contact_model_names();
 // effective age t_eff satisfies A / sqrt(t_eff) = sum_i dA_i / sqrt(t - t_i): the weighting of
 // the semi-infinite surface flux k / sqrt(pi alpha t) (MATH.md section 3). Shrinking removes the
 // youngest annuli first (the outer rim leaves first on Hertzian unloading). Memory is bounded:
-// beyond kSlots annuli the two with the closest start times are merged (flux-preserving).
+// beyond kSlots annuli the two neighbours closest in log-age are merged, keeping their area and
+// their flux weight at the time of the merge (error against the full history: test_contact).
 class ContactHistory {
 public:
-    static constexpr int kSlots = 8;
+    static constexpr int kSlots = 16;
     // Sets the contact's area from time `start` on (start >= every earlier call's start).
     void update(double start, double area);
     double area() const;
