@@ -26,6 +26,5 @@ bool vtk_available();
 // `error` when the writer is missing or the file cannot be written.
 bool write_fields(const std::string& path, const std::vector<FieldBlock>& blocks, std::string& error);
 
-Vec3 rotate(const std::array<double, 4>& q, const Vec3& v);
 
 }  // namespace ibd::io

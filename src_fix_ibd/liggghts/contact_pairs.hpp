@@ -5,6 +5,7 @@
 #include <array>
 #include <cmath>
 
+#include "ibd/geometry.hpp"
 #include "liggghts/fix_args.hpp"
 
 namespace ibd::lig {
@@ -37,13 +38,7 @@ inline std::array<double, 3> contact_offset(const double* n, double r, double de
 
 // v_body = R(q)^T v_world for the body-to-world quaternion q = (w, x, y, z) of the fix.
 inline std::array<double, 3> to_body(const std::array<double, 4>& q, const std::array<double, 3>& v) {
-    const double w = q[0], x = q[1], y = q[2], z = q[3];
-    const double r[3][3] = {{1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)},
-                            {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)},
-                            {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)}};
-    return {r[0][0] * v[0] + r[1][0] * v[1] + r[2][0] * v[2],
-            r[0][1] * v[0] + r[1][1] * v[1] + r[2][1] * v[2],
-            r[0][2] * v[0] + r[1][2] * v[1] + r[2][2] * v[2]};
+    return ibd::rotate_inverse(q, v);
 }
 
 }  // namespace ibd::lig

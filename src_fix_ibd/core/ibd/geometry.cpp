@@ -144,6 +144,29 @@ Mat3 transformed_conductivity(const Mat3& f, const Mat3& k) {
     return out;
 }
 
+Mat3 rotation_matrix(const Quaternion& q) {
+    const double w = q[0], x = q[1], y = q[2], z = q[3];
+    Mat3 r{};
+    r[0] = {1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)};
+    r[1] = {2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)};
+    r[2] = {2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)};
+    return r;
+}
+
+Vec3 rotate(const Quaternion& q, const Vec3& v) {
+    const Mat3 r = rotation_matrix(q);
+    return {r[0][0] * v[0] + r[0][1] * v[1] + r[0][2] * v[2],
+            r[1][0] * v[0] + r[1][1] * v[1] + r[1][2] * v[2],
+            r[2][0] * v[0] + r[2][1] * v[1] + r[2][2] * v[2]};
+}
+
+Vec3 rotate_inverse(const Quaternion& q, const Vec3& v) {
+    const Mat3 r = rotation_matrix(q);
+    return {r[0][0] * v[0] + r[1][0] * v[1] + r[2][0] * v[2],
+            r[0][1] * v[0] + r[1][1] * v[1] + r[2][1] * v[2],
+            r[0][2] * v[0] + r[1][2] * v[1] + r[2][2] * v[2]};
+}
+
 Mat3 identity3() {
     Mat3 m{};
     for (int i = 0; i < 3; ++i) m[i][i] = 1.0;

@@ -41,4 +41,10 @@ Mat3 transformed_conductivity(const Mat3& f, const Mat3& k);
 
 Mat3 identity3();
 
+// Orientation of a body: unit quaternion q = (w, x, y, z) taking body-frame vectors to the world.
+using Quaternion = std::array<double, 4>;
+Mat3 rotation_matrix(const Quaternion& q);
+Vec3 rotate(const Quaternion& q, const Vec3& body);          // R(q) v
+Vec3 rotate_inverse(const Quaternion& q, const Vec3& world);  // R(q)^T v
+
 }  // namespace ibd
