@@ -22,6 +22,11 @@ target_include_directories(ibd_liggghts PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/stub
 target_link_libraries(ibd_liggghts PUBLIC ibd_liggghts_args ibd_core ibd_io ${LIGGGHTS_LIBRARY}
                       MPI::MPI_CXX PRIVATE ibd_warnings)
 
+if(TARGET ibd_opencl)  # backend opencl of the fix
+  target_link_libraries(ibd_liggghts PUBLIC ibd_opencl)
+  target_compile_definitions(ibd_liggghts PRIVATE IBD_HAVE_OPENCL=1)
+endif()
+
 add_executable(liggghts-ibd main.cpp)
 target_link_libraries(liggghts-ibd PRIVATE ibd_liggghts ibd_warnings)
 install(TARGETS liggghts-ibd RUNTIME DESTINATION bin)

@@ -17,7 +17,8 @@ namespace {
 const std::set<std::string> kKeywords = {
     "grid", "shape", "initial_temperature", "every", "scheme", "precision", "shape_units",
     "orientation", "surface_temperature", "surface_flux", "convection", "vtk_every",
-    "vtk_prefix", "density", "corner_width", "contact_model", "contact_area", "wall_temperature"};
+    "vtk_prefix", "density", "corner_width", "contact_model", "contact_area", "wall_temperature",
+    "backend", "device", "swap_memory", "backend_option"};
 
 bool to_number(const std::string& s, double& out) {
     if (s.empty()) return false;
@@ -247,6 +248,18 @@ bool parse_keyword(Cursor& c, const std::string& key, int ntypes, FixConfig& cfg
             !c.number("wall_temperature", "wall temperature K", t))
             return false;
         cfg.wall_temperatures.emplace_back(id, t);
+    } else if (key == "backend") {
+        if (!parse_choice(c, key, {"cpu", "opencl"}, choice)) return false;
+        cfg.backend = choice == 0 ? "cpu" : "opencl";
+    } else if (key == "device" || key == "swap_memory") {
+        std::string value;
+        if (!c.word(key, key == "device" ? "platform:device index or name" : "bytes", value)) return false;
+        cfg.backend_options.emplace_back(key, value);
+    } else if (key == "backend_option") {
+        std::string name, value;
+        if (!c.word(key, "engine keyword", name) || !c.word(key, "value of '" + name + "'", value))
+            return false;
+        cfg.backend_options.emplace_back(name, value);
     }
     return true;
 }
@@ -268,6 +281,10 @@ std::string parse_fix_args(const std::vector<std::string>& args, int ntypes, Fix
         return "keyword 'wall_temperature' needs a contact_model other than none";
     if ((cfg.vtk_every > 0) != !cfg.vtk_prefix.empty())
         return "keywords 'vtk_every' and 'vtk_prefix' must be given together";
+    if (cfg.backend != "cpu" && cfg.scheme != "euler")
+        return "keyword 'backend " + cfg.backend + "' runs scheme euler only (got scheme '" + cfg.scheme + "')";
+    if (cfg.backend == "cpu" && !cfg.backend_options.empty())
+        return "keyword '" + cfg.backend_options.front().first + "' needs backend opencl";
     return "";
 }
 

@@ -46,6 +46,11 @@ struct FixConfig {
     // wall_temperature FIXID T (repeatable): a primitive fix wall/gran held at T (K) exchanges
     // contact heat with the particles touching it (docs/contacts.md).
     std::vector<std::pair<std::string, double>> wall_temperatures;
+    // backend cpu (each particle's ParticleSolver, every scheme) or a pool engine of the core
+    // backend table (opencl: forward Euler on an OpenCL device, docs/opencl.md), with its
+    // options (device SPEC, swap_memory BYTES, backend_option KEY VALUE).
+    std::string backend = "cpu";
+    std::vector<std::pair<std::string, std::string>> backend_options;
 };
 
 // args: the words after the style name. Returns "" on success, else a message that names the

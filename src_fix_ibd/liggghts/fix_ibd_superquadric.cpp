@@ -175,6 +175,7 @@ void FixIbdSuperquadric::init() {
                  "' is neither equal- nor atom-style");
     }
     check_vtk_prefix();
+    create_engine();
     if (cfg_.convection_rule >= 0) {
         fix_h_ = static_cast<FixPropertyAtom*>(modify->find_fix_property(
             cfg_.h_property.c_str(), "property/atom", "scalar", 0, 0, style, false));
@@ -293,15 +294,68 @@ void FixIbdSuperquadric::thermal_step() {
     gather_sources();
     const int n = atom->nlocal;
     std::vector<long> bad_cell(n, -1);
+    if (engine_double_) {
+        advance_on_engine(*engine_double_, dt, bad_cell);
+    } else if (engine_float_) {
+        advance_on_engine(*engine_float_, dt, bad_cell);
+    } else {
 #pragma omp parallel for schedule(dynamic, 4) if (n >= 16)
-    for (int i = 0; i < n; ++i) {
-        if (!solvers_[i]) continue;
-        const ibd::AdvanceResult r = solvers_[i]->advance(dt, cfg_.scheme);
-        if (!r.ok) bad_cell[i] = std::max(r.bad_cell, 0L);
+        for (int i = 0; i < n; ++i) {
+            if (!solvers_[i]) continue;
+            const ibd::AdvanceResult r = solvers_[i]->advance(dt, cfg_.scheme);
+            if (!r.ok) bad_cell[i] = std::max(r.bad_cell, 0L);
+        }
     }
     check_finite(bad_cell);
     for (int i = 0; i < n; ++i) refresh_stats(i);
     comm->forward_comm_fix(this);
+}
+
+// backend opencl: the engine of the core backend table (ibd/pool.hpp), made once per run.
+void FixIbdSuperquadric::create_engine() {
+    if (cfg_.backend == "cpu" || engine_double_ || engine_float_) return;
+    try {
+        if (cfg_.precision == ibd::Precision::Double)
+            engine_double_ = ibd::make_pool_engine<double>(cfg_.backend, cfg_.backend_options);
+        else
+            engine_float_ = ibd::make_pool_engine<float>(cfg_.backend, cfg_.backend_options);
+    } catch (const std::exception& e) {
+        fail("keyword 'backend " + cfg_.backend + "': " + e.what());
+    }
+}
+
+// One thermal step on a pool engine: the particles of each (shape, patch map) are staged into a
+// ParticlePool (field and ledger in ParticleSolver::pack layout, sources), advanced by the engine
+// with forward Euler, and copied back. Staging each step costs one pass over the fields; a pool
+// owned by the fix is the performance issue's work.
+template <class Real>
+void FixIbdSuperquadric::advance_on_engine(ibd::PoolEngine<Real>& engine, double dt,
+                                           std::vector<long>& bad_cell) {
+    std::map<std::pair<const ibd::Metric*, const ibd::PatchMap*>, std::vector<int>> groups;
+    for (int i = 0; i < atom->nlocal; ++i)
+        if (solvers_[i]) groups[{&solvers_[i]->metric(), solvers_[i]->boundary().map.get()}].push_back(i);
+    std::vector<double> buf;
+    for (const auto& [key, members] : groups) {
+        const ibd::ParticleSolver& first = *solvers_[members.front()];
+        ibd::ParticlePool<Real> pool(first.metric_ptr(), first.boundary().map);
+        buf.resize(pool.state_size());
+        for (const int i : members) {
+            const ibd::ParticleSolver& s = *solvers_[i];
+            const std::size_t k = pool.add(s.scale(), s.material(), s.boundary().values);
+            s.pack(buf.data());
+            pool.unpack(k, buf.data());
+            pool.set_sources(k, s.sources());
+        }
+        const ibd::PoolAdvanceReport report = engine.advance(pool, dt);
+        for (std::size_t k = 0; k < members.size(); ++k) {
+            pool.pack(k, buf.data());
+            solvers_[members[k]]->unpack(buf.data());
+        }
+        if (!report.ok) {
+            const long bad = report.bad_particle >= 0 ? report.bad_particle : ibd::first_bad_particle(pool);
+            bad_cell[members[bad >= 0 ? bad : 0]] = 0;
+        }
+    }
 }
 
 // ---------------------------------------------------------------- boundaries

@@ -14,6 +14,7 @@
 
 #include "fix.h"
 #include "ibd/contact.hpp"
+#include "ibd/pool.hpp"
 #include "ibd/solver.hpp"
 #include "liggghts/fix_args.hpp"
 
@@ -102,6 +103,9 @@ private:
     const double* partner_slot(int j, long tag) const;
     int contact_doubles() const { return model_ ? kContactBlock : 0; }
     void check_finite(const std::vector<long>& bad_cell);
+    void create_engine();
+    template <class Real>
+    void advance_on_engine(ibd::PoolEngine<Real>& engine, double dt, std::vector<long>& bad_cell);
     void rotate_orientations();
     void refresh_stats(int i);
     void fold_tallies();
@@ -129,6 +133,9 @@ private:
     int bad_restart_ = 0; // restart records with the wrong length
     bigint last_vtk_step_ = -1;
     std::unique_ptr<ibd::ContactModel> model_;      // null for contact_model none
+    // backend opencl: the pool engine (per precision); null for backend cpu.
+    std::unique_ptr<ibd::PoolEngine<double>> engine_double_;
+    std::unique_ptr<ibd::PoolEngine<float>> engine_float_;
     class NeighList* list_ = nullptr;                // full list of the fix (contacts only)
     std::vector<std::vector<Contact>> contacts_;     // per owned atom, sorted by partner tag
     std::vector<std::vector<ibd::ContactPatch>> patches_;  // this step's patches, as contacts_

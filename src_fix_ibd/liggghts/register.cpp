@@ -8,6 +8,9 @@
 #include "modify.h"
 #include "liggghts/fix_ibd_superquadric.h"
 #include "liggghts/ibd_liggghts.hpp"
+#ifdef IBD_HAVE_OPENCL
+#include "opencl/engine.hpp"
+#endif
 
 namespace {
 
@@ -35,6 +38,9 @@ namespace ibd::lig {
 void ibd_register_styles(LAMMPS_NS::LAMMPS* lmp) {
     FixMap* map = lmp->modify->*member(FixMapTag{});
     (*map)["ibd/superquadric"] = &create<LAMMPS_NS::FixIbdSuperquadric>;
+#ifdef IBD_HAVE_OPENCL
+    ibd::ocl::register_backend();  // backend opencl of the fix
+#endif
 }
 
 }  // namespace ibd::lig

@@ -11,3 +11,15 @@ if(TARGET ibd_opencl)
   gtest_discover_tests(test_opencl_engine PROPERTIES LABELS opencl TIMEOUT 60
                        DISCOVERY_TIMEOUT 30)
 endif()
+
+# The fix with backend opencl against backend cpu on the poured-bed deck (np 1 and 2).
+if(TARGET ibd_opencl AND TARGET liggghts-ibd)
+  foreach(np 1 2)
+    add_test(NAME opencl.fix_backend_poured_np${np}
+             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fix_backend.py
+                     --exe $<TARGET_FILE:liggghts-ibd> --deck ${PROJECT_SOURCE_DIR}/liggghts_inputs/in.poured_bed
+                     --work ${CMAKE_CURRENT_BINARY_DIR}/fix_backend_np${np} --np ${np})
+    set_tests_properties(opencl.fix_backend_poured_np${np} PROPERTIES LABELS opencl TIMEOUT 120
+                         SKIP_RETURN_CODE 77)
+  endforeach()
+endif()

@@ -1,0 +1,60 @@
+#!/usr/bin/python3
+"""fix ibd/superquadric with backend opencl against backend cpu on the poured-bed deck.
+
+  fix_backend.py --exe LIGGGHTS_IBD --deck in.poured_bed --work DIR [--tol 1e-10] [--np N]
+
+Runs the deck twice (-var backend cpu|opencl), compares the per-atom dumps with dumpcompare.py
+(relative tolerance --tol) and exits 0 on a match, 1 on a mismatch, 77 (skipped) when no OpenCL
+platform is present.
+"""
+import argparse
+import os
+import subprocess
+import sys
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+
+
+def run(a, backend):
+    work = os.path.join(a.work, backend)
+    os.makedirs(work, exist_ok=True)
+    cmd = []
+    if a.np > 1:
+        cmd = ["mpirun", "-np", str(a.np)] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
+    cmd += [a.exe, "-in", a.deck, "-var", "out", work, "-var", "backend", backend,
+            "-log", os.path.join(work, "log")]
+    env = dict(os.environ, OMP_NUM_THREADS="1")
+    out = subprocess.run(cmd, cwd=os.path.dirname(a.deck), capture_output=True, text=True, env=env)
+    with open(os.path.join(work, "log")) as f:
+        log = f.read()
+    return out.returncode, log, os.path.join(work, "poured.dump")
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("--exe", required=True)
+    p.add_argument("--deck", required=True)
+    p.add_argument("--work", required=True)
+    p.add_argument("--tol", type=float, default=1e-10)
+    p.add_argument("--np", type=int, default=1)
+    a = p.parse_args()
+    rc, log, cpu_dump = run(a, "cpu")
+    if rc != 0:
+        print("FAIL: backend cpu exited %d" % rc)
+        return 1
+    rc, log, ocl_dump = run(a, "opencl")
+    if rc != 0 and "no OpenCL platform" in log:
+        print("SKIP: no OpenCL platform")
+        return 77
+    if rc != 0:
+        print("FAIL: backend opencl exited %d:\n%s" % (rc, log[-2000:]))
+        return 1
+    cmp = subprocess.call([sys.executable, os.path.join(HERE, "..", "liggghts", "dumpcompare.py"),
+                           ocl_dump, cpu_dump, "--default-tol", "%g" % a.tol])
+    print("backend opencl vs cpu (np %d, rel tol %g): %s" % (a.np, a.tol, "match" if cmp == 0 else "MISMATCH"))
+    print("fix backend: %d passed, %d failed" % ((1, 0) if cmp == 0 else (0, 1)))
+    return 0 if cmp == 0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
