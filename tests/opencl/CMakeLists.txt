@@ -16,7 +16,7 @@ endif()
 if(TARGET ibd_opencl AND TARGET liggghts-ibd)
   foreach(np 1 2)
     add_test(NAME opencl.fix_backend_poured_np${np}
-             COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fix_backend.py
+             COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fix_backend.py
                      --exe $<TARGET_FILE:liggghts-ibd> --deck ${PROJECT_SOURCE_DIR}/liggghts_inputs/in.poured_bed
                      --work ${CMAKE_CURRENT_BINARY_DIR}/fix_backend_np${np} --np ${np})
     set_tests_properties(opencl.fix_backend_poured_np${np} PROPERTIES LABELS opencl TIMEOUT 120

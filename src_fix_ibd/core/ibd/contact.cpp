@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "ibd/kernel.hpp"
+#include "ibd/table.hpp"
 
 namespace ibd {
 
@@ -245,15 +246,10 @@ const std::vector<ContactModelEntry> kContactModels = {
 const std::vector<ContactModelEntry>& contact_model_table() { return kContactModels; }
 
 std::unique_ptr<ContactModel> make_contact_model(const std::string& name) {
-    for (const ContactModelEntry& e : kContactModels)
-        if (name == e.name) return e.create();
-    return nullptr;
+    const ContactModelEntry* e = find_entry(kContactModels, name);
+    return e ? e->create() : nullptr;
 }
 
-std::string contact_model_names() {
-    std::string out;
-    for (const ContactModelEntry& e : kContactModels) out += (out.empty() ? "" : "|") + std::string(e.name);
-    return out;
-}
+std::string contact_model_names() { return entry_names(kContactModels); }
 
 }  // namespace ibd

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "ibd/fct.hpp"
+#include "ibd/table.hpp"
 #include "ibd/integrator.hpp"
 #include "ibd/schemes.hpp"
 
@@ -138,16 +139,8 @@ const std::vector<SchemeEntry> kSchemes = {
 
 const std::vector<SchemeEntry>& scheme_table() { return kSchemes; }
 
-const SchemeEntry* find_scheme(const std::string& name) {
-    for (const SchemeEntry& e : kSchemes)
-        if (name == e.name) return &e;
-    return nullptr;
-}
+const SchemeEntry* find_scheme(const std::string& name) { return find_entry(kSchemes, name); }
 
-std::string scheme_names() {
-    std::string out;
-    for (const SchemeEntry& e : kSchemes) out += (out.empty() ? "" : "|") + std::string(e.name);
-    return out;
-}
+std::string scheme_names() { return entry_names(kSchemes); }
 
 }  // namespace ibd
