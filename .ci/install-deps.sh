@@ -10,6 +10,7 @@ packages=(
   pocl-opencl-icd ocl-icd-opencl-dev opencl-headers opencl-clhpp-headers clinfo
   googletest libgtest-dev
   python3 python3-numpy python3-matplotlib     # post/ scripts and test tools
+  patch xz-utils debian-archive-keyring        # hosts/liggghts-sq/build.sh (apt-get source, patches)
 )
 missing=()
 for p in "${packages[@]}"; do

@@ -11,6 +11,8 @@ add_library(ibd_core STATIC
   core/ibd/json.cpp
   core/ibd/contact.cpp
   core/ibd/fct.cpp
+  core/ibd/lumped.cpp
+  core/ibd/memory.cpp
 )
 target_include_directories(ibd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core ${IBD_KERNEL_DIR})
 target_link_libraries(ibd_core PUBLIC OpenMP::OpenMP_CXX Eigen3::Eigen PRIVATE ibd_warnings)
@@ -31,6 +33,11 @@ if(IBD_WITH_VTK)
   target_compile_definitions(ibd_io PUBLIC IBD_HAVE_VTK=1)
   target_link_libraries(ibd_io PRIVATE VTK::IOXML VTK::CommonDataModel VTK::CommonCore)
 endif()
+
+# Fused CPU sweep (issue 7, docs/perf.md).
+target_sources(ibd_core PRIVATE core/ibd/sweep.cpp)
+# Its vector clones must round as the scalar kernel does: no FMA contraction.
+set_source_files_properties(core/ibd/sweep.cpp PROPERTIES COMPILE_OPTIONS -ffp-contract=off)
 
 # Extra core sources (integrators and tools) -- keep additions inside this block.
 # BEGIN integrators block

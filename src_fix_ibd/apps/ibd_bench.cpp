@@ -13,7 +13,9 @@
 
 #include "apps/cli.hpp"
 #include "ibd/json.hpp"
+#include "ibd/memory.hpp"
 #include "ibd/pool.hpp"
+#include "ibd/sweep.hpp"
 #ifdef IBD_HAVE_OPENCL
 #include "opencl/engine.hpp"
 #endif
@@ -133,6 +135,9 @@ std::unique_ptr<ibd::PoolEngine<Real>> build_engine(const Settings& s, ibd::Json
 
 template <class Real> ibd::JsonObject run(const Settings& s) {
     ibd::JsonObject out;
+    const std::string too_big = ibd::check_fits(static_cast<double>(s.particles), static_cast<int>(s.grid),
+                                                sizeof(Real), "--particles " + std::to_string(s.particles));
+    if (!too_big.empty()) throw std::runtime_error(too_big);
     std::cerr << "ibd-bench: building " << s.particles << " particles, grid " << s.grid << "\n";
     auto pool = build_pool<Real>(s);
     auto engine = build_engine<Real>(s, out);
@@ -186,6 +191,11 @@ template <class Real> ibd::JsonObject run(const Settings& s) {
         .add("achieved_GBps", ups * must_bytes / 1e9)
         .add("roofline_fraction", ups * must_bytes / (gbps * 1e9))
         .add("roofline_fraction_impl_model", ups * impl_bytes / (gbps * 1e9))
+        // Compute side (CPU engine): the fused sweep's floating-point operations per interior
+        // cell update (ibd/sweep.hpp, kSweepFlopsPerCell) times the update rate.
+        .add("flops_per_update", static_cast<long>(ibd::kSweepFlopsPerCell))
+        .add("gflops", ups * ibd::kSweepFlopsPerCell / 1e9)
+        .add("ns_per_update_per_thread", 1e9 * static_cast<double>(s.threads) / ups)
         .add("peak_rss_bytes", rss)
         .add("pool_field_bytes", static_cast<double>(pool->field_bytes()))
         .add("bytes_per_particle", static_cast<long>(pool->bytes_per_particle()))

@@ -18,7 +18,9 @@ const std::set<std::string> kKeywords = {
     "grid", "shape", "initial_temperature", "every", "scheme", "precision", "shape_units",
     "orientation", "surface_temperature", "surface_flux", "convection", "vtk_every",
     "vtk_prefix", "density", "corner_width", "contact_model", "contact_area", "wall_temperature",
-    "backend", "device", "swap_memory", "backend_option"};
+    "backend", "device", "swap_memory", "backend_option", "skip", "skip_tolerance", "lumped_biot"};
+
+constexpr long kMaxGrid = 1024;  // n^3 < 2^31: the kernels index cells with int
 
 bool to_number(const std::string& s, double& out) {
     if (s.empty()) return false;
@@ -41,6 +43,7 @@ public:
     bool done() const { return i_ >= a_.size(); }
     const std::string& peek() const { return a_[i_]; }
     std::string next() { return a_[i_++]; }
+    const std::string& last() const { return a_[i_ - 1]; }
     bool has_value() const { return i_ < a_.size() && !kKeywords.count(a_[i_]); }
 
     // Value of `key` (what = its meaning, for the message); sets err when missing.
@@ -198,6 +201,9 @@ bool parse_keyword(Cursor& c, const std::string& key, int ntypes, FixConfig& cfg
     int choice = 0;
     if (key == "grid") {
         if (!c.integer("grid", "cells per direction", 4, v)) return false;
+        if (v > kMaxGrid)
+            return c.fail("keyword 'grid': '" + c.last() + "' is larger than " + std::to_string(kMaxGrid) +
+                          " (cell indices are 32-bit)");
         cfg.grid = static_cast<int>(v);
     } else if (key == "shape") {
         return parse_shape(c, ntypes, cfg);
@@ -255,6 +261,17 @@ bool parse_keyword(Cursor& c, const std::string& key, int ntypes, FixConfig& cfg
         std::string value;
         if (!c.word(key, key == "device" ? "platform:device index or name" : "bytes", value)) return false;
         cfg.backend_options.emplace_back(key, value);
+    } else if (key == "skip") {
+        if (!parse_choice(c, key, {"yes", "no"}, choice)) return false;
+        cfg.economy.skip = choice == 0;
+    } else if (key == "skip_tolerance") {
+        if (!c.number(key, "kelvin >= 0", cfg.economy.skip_tolerance)) return false;
+        if (!(cfg.economy.skip_tolerance >= 0))
+            return c.fail("keyword 'skip_tolerance': '" + c.last() + "' must be >= 0 (kelvin)");
+    } else if (key == "lumped_biot") {
+        if (!c.number(key, "Biot number >= 0, 0 = off", cfg.economy.lumped_biot)) return false;
+        if (!(cfg.economy.lumped_biot >= 0))
+            return c.fail("keyword 'lumped_biot': '" + c.last() + "' must be >= 0 (0 = off)");
     } else if (key == "backend_option") {
         std::string name, value;
         if (!c.word(key, "engine keyword", name) || !c.word(key, "value of '" + name + "'", value))
@@ -274,7 +291,15 @@ std::string parse_fix_args(const std::vector<std::string>& args, int ntypes, Fix
         if (!parse_keyword(c, key, ntypes, cfg)) return c.error;
     }
     if (cfg.grid == 0) return "keyword 'grid' is required (grid N)";
-    if (cfg.shapes.empty()) return "keyword 'shape' is required (shape TYPE a b c m)";
+    if (cfg.shapes_from_atoms) {
+        for (const char* key : {"shape", "shape_units", "orientation"})
+            if (std::find(args.begin(), args.end(), key) != args.end())
+                return std::string("keyword '") + key +
+                       "' is not allowed with atom_style superquadric (each atom's shape, blockiness "
+                       "and quaternion define its thermal body)";
+    } else if (cfg.shapes.empty()) {
+        return "keyword 'shape' is required (shape TYPE a b c m)";
+    }
     if (std::find(args.begin(), args.end(), "initial_temperature") == args.end())
         return "keyword 'initial_temperature' is required (initial_temperature T0|v_name)";
     if (!cfg.wall_temperatures.empty() && cfg.contact_model == "none")

@@ -22,6 +22,9 @@ enum class ContactArea { Hertz, Overlap };
 struct FixConfig {
     int grid = 0;
     std::map<int, Shape> shapes;  // atom type -> shape (in ShapeUnits)
+    // Set by the fix before parsing on atom_style superquadric (docs/sqhost.md): every atom
+    // brings its own shape and orientation, and `shape`, `shape_units`, `orientation` are errors.
+    bool shapes_from_atoms = false;
     double t0 = 0;
     std::string t0_variable;  // "name" of v_name, empty when t0 is a number
     int every = 1;
@@ -51,6 +54,9 @@ struct FixConfig {
     // options (device SPEC, swap_memory BYTES, backend_option KEY VALUE).
     std::string backend = "cpu";
     std::vector<std::pair<std::string, std::string>> backend_options;
+    // skip yes|no, skip_tolerance DT, lumped_biot BI: what a particle may leave out
+    // (ibd::StepEconomy; docs/performance.md).
+    StepEconomy economy;
 };
 
 // args: the words after the style name. Returns "" on success, else a message that names the

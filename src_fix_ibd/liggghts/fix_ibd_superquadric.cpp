@@ -30,6 +30,7 @@
 #include "variable.h"
 #include "io/vtk_writer.hpp"
 #include "liggghts/contact_pairs.hpp"
+#include "ibd/memory.hpp"
 
 using namespace LAMMPS_NS;
 
@@ -79,6 +80,7 @@ FixIbdSuperquadric::FixIbdSuperquadric(LAMMPS* lammps, int narg, char** arg) : F
     if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag)
         fail("needs per-atom radius, rmass and omega: use atom_style granular (or sphere)");
     const std::vector<std::string> words(arg + 3, arg + narg);
+    sq_ = cfg_.shapes_from_atoms = ibd::lig::sq::host_has_shapes(atom);
     if (const std::string bad = ibd::lig::parse_fix_args(words, atom->ntypes, cfg_); !bad.empty())
         fail(bad);
     if (cfg_.contact_model != "none") model_ = ibd::make_contact_model(cfg_.contact_model);
@@ -88,11 +90,11 @@ FixIbdSuperquadric::FixIbdSuperquadric(LAMMPS* lammps, int narg, char** arg) : F
     fetch_material();
 
     scalar_flag = vector_flag = 1;
-    size_vector = kLedger;
+    size_vector = kVector;
     global_freq = 1;
     extscalar = 1;
     extvector = -1;  // per component: energies are extensive, the relative imbalance is not
-    extlist = new int[kLedger]{1, 1, 1, 1, 1, 0};
+    extlist = new int[kVector]{1, 1, 1, 1, 1, 0, 1, 1, 1, 0};
     peratom_flag = 1;
     size_peratom_cols = kColumns;
     peratom_freq = 1;
@@ -218,10 +220,14 @@ ibd::Material FixIbdSuperquadric::material_of(int i, const ibd::Shape& shape) co
 
 std::unique_ptr<ibd::ParticleSolver> FixIbdSuperquadric::build_solver(int i) {
     ibd::Shape shape;
-    if (!ibd::lig::atom_shape(cfg_, atom->type[i], atom->radius[i], shape)) return nullptr;
+    if (sq_ ? !ibd::lig::sq::atom_shape(atom, i, shape).empty()
+            : !ibd::lig::atom_shape(cfg_, atom->type[i], atom->radius[i], shape))
+        return nullptr;
     try {
-        return ibd::make_solver(shape, cfg_.grid, material_of(i, shape),
-                                boundary_for(region_mask(i)).boundary, cfg_.precision);
+        auto solver = ibd::make_solver(shape, cfg_.grid, material_of(i, shape),
+                                       boundary_for(region_mask(i)).boundary, cfg_.precision);
+        solver->set_economy(cfg_.economy);
+        return solver;
     } catch (const std::exception& e) {
         error_text_ = "fix ibd/superquadric: atom " + std::to_string(atom->tag[i]) + ": " + e.what();
         error->one(FLERR, error_text_.c_str());
@@ -230,6 +236,7 @@ std::unique_ptr<ibd::ParticleSolver> FixIbdSuperquadric::build_solver(int i) {
 }
 
 std::array<double, 4> FixIbdSuperquadric::initial_orientation(int i) const {
+    if (sq_) return ibd::lig::sq::atom_quaternion(atom, i);
     return cfg_.orientation_random ? random_quaternion(cfg_.seed, atom->tag[i]) : cfg_.q_fixed;
 }
 
@@ -240,16 +247,32 @@ void FixIbdSuperquadric::create_missing() {
     for (int i = 0; i < atom->nlocal; ++i) {
         if (!(atom->mask[i] & groupbit) || solvers_[i]) continue;
         ++counts[0];
-        if (!cfg_.shapes.count(atom->type[i])) counts[1] = std::max(counts[1], atom->type[i]);
+        if (!sq_ && !cfg_.shapes.count(atom->type[i])) counts[1] = std::max(counts[1], atom->type[i]);
     }
     MPI_Allreduce(counts, global, 2, MPI_INT, MPI_MAX, world);
     if (global[1])
         fail("keyword 'shape': no shape given for atom type " + std::to_string(global[1]) +
              " (an atom of that type is in the fix group)");
     if (!global[0]) return;
+    check_memory(counts[0]);
+    if (sq_) sq_check_atoms();
     const std::vector<double> t0 = initial_temperatures();
     for (int i = 0; i < atom->nlocal; ++i)
         if ((atom->mask[i] & groupbit) && !solvers_[i]) create_for(i, t0.empty() ? cfg_.t0 : t0[i]);
+}
+
+// Stop before allocating grids for `count` new particles on this rank that would not fit
+// (collective: every rank learns the fullest rank's need and stops with the same message).
+void FixIbdSuperquadric::check_memory(int count) {
+    const std::size_t real = cfg_.precision == ibd::Precision::Double ? sizeof(double) : sizeof(float);
+    const std::string mine = ibd::check_fits(count, cfg_.grid, real, "");
+    int worst[2] = {mine.empty() ? 0 : count, comm->me}, global[2];
+    MPI_Allreduce(worst, global, 1, MPI_2INT, MPI_MAXLOC, world);
+    if (!global[0]) return;
+    const std::string why = ibd::check_fits(global[0], cfg_.grid, real, "");
+    fail("keyword 'grid " + std::to_string(cfg_.grid) + "'" +
+         (why.empty() ? ": too little memory on rank " + std::to_string(global[1]) : why) +
+         " (on rank " + std::to_string(global[1]) + ")");
 }
 
 // Initial temperatures per local atom when initial_temperature names a variable (collective).
@@ -290,25 +313,38 @@ void FixIbdSuperquadric::fold_tallies() {
 
 void FixIbdSuperquadric::thermal_step() {
     const double dt = cfg_.every * update->dt;
+    const int n = atom->nlocal;
+    restat_.assign(n, 0);
     apply_boundaries();
     gather_sources();
-    const int n = atom->nlocal;
+    plan_counts_ = {0, 0, 0};
     std::vector<long> bad_cell(n, -1);
     if (engine_double_) {
         advance_on_engine(*engine_double_, dt, bad_cell);
     } else if (engine_float_) {
         advance_on_engine(*engine_float_, dt, bad_cell);
     } else {
+        std::vector<ibd::AdvanceResult> results(n);
 #pragma omp parallel for schedule(dynamic, 4) if (n >= 16)
+        for (int i = 0; i < n; ++i)
+            if (solvers_[i]) results[i] = solvers_[i]->advance(dt, cfg_.scheme);
         for (int i = 0; i < n; ++i) {
             if (!solvers_[i]) continue;
-            const ibd::AdvanceResult r = solvers_[i]->advance(dt, cfg_.scheme);
-            if (!r.ok) bad_cell[i] = std::max(r.bad_cell, 0L);
+            if (!results[i].ok) bad_cell[i] = std::max(results[i].bad_cell, 0L);
+            count_plan(results[i], i);
         }
     }
     check_finite(bad_cell);
-    for (int i = 0; i < n; ++i) refresh_stats(i);
+    // A skipped particle's field, sources and boundary are as they were: its columns stand.
+    for (int i = 0; i < n; ++i)
+        if (restat_[i]) refresh_stats(i);
     comm->forward_comm_fix(this);
+}
+
+void FixIbdSuperquadric::count_plan(const ibd::AdvanceResult& r, int i) {
+    const int k = r.skipped ? 1 : r.lumped ? 2 : 0;
+    ++plan_counts_[k];
+    if (!r.skipped) restat_[i] = 1;
 }
 
 // backend opencl: the engine of the core backend table (ibd/pool.hpp), made once per run.
@@ -331,9 +367,20 @@ void FixIbdSuperquadric::create_engine() {
 template <class Real>
 void FixIbdSuperquadric::advance_on_engine(ibd::PoolEngine<Real>& engine, double dt,
                                            std::vector<long>& bad_cell) {
+    // Skipped and lumped particles are advanced here on the host: nothing to transfer.
     std::map<std::pair<const ibd::Metric*, const ibd::PatchMap*>, std::vector<int>> groups;
-    for (int i = 0; i < atom->nlocal; ++i)
-        if (solvers_[i]) groups[{&solvers_[i]->metric(), solvers_[i]->boundary().map.get()}].push_back(i);
+    for (int i = 0; i < atom->nlocal; ++i) {
+        if (!solvers_[i]) continue;
+        if (solvers_[i]->plan() != ibd::ParticleSolver::StepPlan::Resolved) {
+            const ibd::AdvanceResult r = solvers_[i]->advance(dt, "euler");
+            if (!r.ok) bad_cell[i] = 0;
+            count_plan(r, i);
+            continue;
+        }
+        groups[{&solvers_[i]->metric(), solvers_[i]->boundary().map.get()}].push_back(i);
+        ++plan_counts_[0];
+        restat_[i] = 1;
+    }
     std::vector<double> buf;
     for (const auto& [key, members] : groups) {
         const ibd::ParticleSolver& first = *solvers_[members.front()];
@@ -413,7 +460,10 @@ void FixIbdSuperquadric::apply_boundaries() {
             b.values[choice.convection_slot] =
                 ibd::PatchBc::robin(fix_h_->vector_atom[i], fix_tinf_->vector_atom[i]);
         const ibd::Boundary& now = solvers_[i]->boundary();
-        if (now.map != b.map || now.values != b.values) solvers_[i]->set_boundary(b);
+        if (now.map != b.map || now.values != b.values) {
+            solvers_[i]->set_boundary(b);
+            restat_[i] = 1;  // the heat rate column changes even where the field does not
+        }
     }
 }
 
@@ -481,6 +531,7 @@ std::vector<std::vector<std::pair<long, int>>> FixIbdSuperquadric::touching_pair
     double** x = atom->x;
     const double* r = atom->radius;
     std::vector<std::vector<std::pair<long, int>>> touching(nlocal);
+    sq_pairs_.clear();
     for (int ii = 0; ii < list_->inum; ++ii) {
         const int i = list_->ilist[ii];
         if (i >= nlocal || !solvers_[i]) continue;
@@ -489,7 +540,8 @@ std::vector<std::vector<std::pair<long, int>>> FixIbdSuperquadric::touching_pair
             if (!(atom->mask[j] & groupbit) || atom->tag[j] == atom->tag[i]) continue;
             const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
             const double sum = r[i] + r[j];
-            if (dx * dx + dy * dy + dz * dz < sum * sum) touching[i].emplace_back(atom->tag[j], j);
+            if (dx * dx + dy * dy + dz * dz < sum * sum && (!sq_ || sq_touching(i, j)))
+                touching[i].emplace_back(atom->tag[j], j);
         }
     }
     return touching;
@@ -506,27 +558,30 @@ void FixIbdSuperquadric::update_contacts(int i, const std::vector<std::pair<long
         c.partner = tag;
         for (const Contact& old : contacts_[i])
             if (old.partner == tag) c.history = old.history;
-        double n[3], delta = 0;
-        const double area = contact_geometry(i, tag, j, n, delta);
+        std::array<double, 3> offset;
+        const double area = contact_geometry(i, tag, j, offset);
         c.history.update(now, area);
         next.push_back(c);
         partner_index_[i].push_back(j);
-        fill_slot(i, static_cast<int>(next.size()) - 1, tag, n, delta, area, c.history.effective_age(now + 0.5 * dt));
+        fill_slot(i, static_cast<int>(next.size()) - 1, tag, offset, area, c.history.effective_age(now + 0.5 * dt));
     }
     contacts_[i] = std::move(next);
 }
 
-// Contact area of atom i with partner `tag` (atom index j, or wall -(tag) - 1), the unit normal
-// n from i towards the partner and the overlap delta. Pair geometry is computed in the order of
-// tags, so that both owners get the same bits (contact_pairs.hpp).
-double FixIbdSuperquadric::contact_geometry(int i, long tag, int j, double* n, double& delta) const {
+// Contact area of atom i with partner `tag` (atom index j, or wall -(tag) - 1) and the contact
+// point as an offset (world frame) from the centre of i. Pair geometry is computed in the order
+// of tags, so that both owners get the same bits (contact_pairs.hpp; superquadrics: sq_atoms.hpp).
+double FixIbdSuperquadric::contact_geometry(int i, long tag, int j, std::array<double, 3>& offset) const {
+    if (sq_) return tag < 0 ? sq_wall_geometry(i, static_cast<int>(-tag - 1), offset) : sq_pair_geometry(i, tag, j, offset);
     double** x = atom->x;
     const double* r = atom->radius;
+    double n[3], delta = 0;
     if (tag < 0) {
         double v[3] = {0, 0, 0};
         delta = -walls_[-tag - 1].primitive->resolveContact(x[i], r[i], v);
         const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
         for (int d = 0; d < 3; ++d) n[d] = v[d] / len;
+        offset = ibd::lig::contact_offset(n, r[i], delta);
         return ibd::lig::wall_contact_area(cfg_.contact_area, r[i], delta);
     }
     const int i1 = tag > atom->tag[i] ? i : j, i2 = i1 == i ? j : i;
@@ -535,6 +590,7 @@ double FixIbdSuperquadric::contact_geometry(int i, long tag, int j, double* n, d
     const double sign = i1 == i ? 1.0 : -1.0;
     n[0] = sign * dx / d, n[1] = sign * dy / d, n[2] = sign * dz / d;
     delta = r[i] + r[j] - d;
+    offset = ibd::lig::contact_offset(n, r[i], delta);
     return ibd::lig::contact_area(cfg_.contact_area, r[i1], r[i2], d);
 }
 
@@ -542,16 +598,17 @@ double FixIbdSuperquadric::contact_geometry(int i, long tag, int j, double* n, d
 void FixIbdSuperquadric::find_wall_contacts(int i, std::vector<std::pair<long, int>>& touching) const {
     for (std::size_t w = 0; w < walls_.size(); ++w) {
         double v[3] = {0, 0, 0};
-        if (walls_[w].primitive->resolveContact(atom->x[i], atom->radius[i], v) < 0)
+        if (walls_[w].primitive->resolveContact(atom->x[i], atom->radius[i], v) < 0 &&
+            (!sq_ || sq_wall_touching(i, static_cast<int>(w))))
             touching.emplace_back(-static_cast<long>(w) - 1, -1);
     }
 }
 
-// Slot c of owned atom i: this side's patch around the contact point (unit normal n towards the
-// partner, overlap delta).
-void FixIbdSuperquadric::fill_slot(int i, int c, long partner, const double* n, double delta, double area,
+// Slot c of owned atom i: this side's patch around the contact point (offset from the centre,
+// world frame).
+void FixIbdSuperquadric::fill_slot(int i, int c, long partner, const std::array<double, 3>& offset, double area,
                                    double age) {
-    const std::array<double, 3> p = ibd::lig::to_body(quat_[i], ibd::lig::contact_offset(n, atom->radius[i], delta));
+    const std::array<double, 3> p = ibd::lig::to_body(quat_[i], offset);
     const ibd::ParticleSolver& body = *solvers_[i];
     patches_[i].push_back(ibd::make_contact_patch(body, {p[0], p[1], p[2]}, std::sqrt(area / ibd::lig::kPairPi)));
     const ibd::ContactPatch& patch = patches_[i].back();
@@ -597,6 +654,7 @@ void FixIbdSuperquadric::evaluate_contacts(double dt) {
             const ibd::ContactHeat h = model_->evaluate({s1[6], s1[7], dt}, side(s1), side(s2));
             ibd::add_patch_sources(patches_[i][c], first ? h.q1 : -h.q1, sources);
         }
+        if (!sources.empty() || !solvers_[i]->sources().empty()) restat_[i] = 1;
         solvers_[i]->set_sources(std::move(sources));
     }
 }
@@ -619,7 +677,8 @@ void FixIbdSuperquadric::check_finite(const std::vector<long>& bad_cell) {
 
 void FixIbdSuperquadric::rotate_orientations() {
     for (int i = 0; i < atom->nlocal; ++i)
-        if (solvers_[i]) rotate_by(quat_[i], atom->omega[i], update->dt);
+        if (solvers_[i] && sq_) quat_[i] = ibd::lig::sq::atom_quaternion(atom, i);  // fix nve/superquadric's
+        else if (solvers_[i]) rotate_by(quat_[i], atom->omega[i], update->dt);
 }
 
 void FixIbdSuperquadric::refresh_stats(int i) {
@@ -643,8 +702,15 @@ double FixIbdSuperquadric::compute_scalar() {
 }
 
 // 1 stored, 2 added through boundaries, 3 removed with deleted/lost particles, 4 imbalance,
-// 5 inserted (initial heat of created particles), 6 imbalance / largest term.
+// 5 inserted (initial heat of created particles), 6 imbalance / largest term; 7-9 particles
+// resolved / skipped / lumped at the last thermal step, 10 resident bytes per particle.
 double FixIbdSuperquadric::compute_vector(int k) {
+    if (k >= kLedger + 3) return resident_bytes_per_particle();
+    if (k >= kLedger) {
+        double local = static_cast<double>(plan_counts_[k - kLedger]), sum = 0;
+        MPI_Allreduce(&local, &sum, 1, MPI_DOUBLE, MPI_SUM, world);
+        return sum;
+    }
     double local[4] = {0, 0, 0, 0}, sum[4];
     for (int i = 0; i < atom->nlocal; ++i) {
         if (!solvers_[i]) continue;
@@ -663,6 +729,17 @@ double FixIbdSuperquadric::compute_vector(int k) {
                                    std::fabs(removed), 1e-300});
     const double v[kLedger] = {stored, boundary, removed, imbalance, inserted, imbalance / scale};
     return v[k];
+}
+
+double FixIbdSuperquadric::resident_bytes_per_particle() const {
+    double local[2] = {0, 0}, sum[2];
+    for (int i = 0; i < atom->nlocal; ++i)
+        if (solvers_[i]) {
+            local[0] += static_cast<double>(solvers_[i]->bytes());
+            local[1] += 1;
+        }
+    MPI_Allreduce(local, sum, 2, MPI_DOUBLE, MPI_SUM, world);
+    return sum[1] > 0 ? sum[0] / sum[1] : 0.0;
 }
 
 // Internal fields as VTK: PREFIX_STEP_RANK.vts/.vtm per rank, listed in PREFIX.pvd.

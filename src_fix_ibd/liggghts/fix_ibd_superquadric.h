@@ -17,6 +17,7 @@
 #include "ibd/pool.hpp"
 #include "ibd/solver.hpp"
 #include "liggghts/fix_args.hpp"
+#include "liggghts/sq_atoms.hpp"
 
 
 namespace LAMMPS_NS {
@@ -50,7 +51,10 @@ public:
     double memory_usage() override;
 
     static constexpr int kColumns = 6;  // f_ID[1..6], see docs/liggghts.md
-    static constexpr int kLedger = 6;   // f_ID[1..6] of the global vector
+    static constexpr int kLedger = 6;   // f_ID[1..6] of the global vector: the energy ledger
+    // f_ID[7..10]: particles resolved / skipped / lumped at the last thermal step (all ranks),
+    // resident bytes per particle (docs/performance.md).
+    static constexpr int kVector = kLedger + 4;
     // Contacts (docs/contacts.md): at most kMaxContacts per particle. A slot is what a partner's
     // owner needs of this side: partner tag, patch T, k, alpha, patch radius, patch heat
     // capacity, contact area, effective age. Slots travel to ghosts by forward communication.
@@ -72,6 +76,7 @@ private:
     ibd::Material material_of(int i, const ibd::Shape& shape) const;
     std::unique_ptr<ibd::ParticleSolver> build_solver(int i);
     void create_missing();
+    void check_memory(int count);
     void create_for(int i, double t0);
     std::vector<double> initial_temperatures();
     void thermal_step();
@@ -95,8 +100,8 @@ private:
     void find_contacts(double now, double dt);
     std::vector<std::vector<std::pair<long, int>>> touching_pairs() const;
     void update_contacts(int i, const std::vector<std::pair<long, int>>& touching, double now, double dt);
-    double contact_geometry(int i, long tag, int j, double* n, double& delta) const;
-    void fill_slot(int i, int c, long partner, const double* n, double delta, double area, double age);
+    double contact_geometry(int i, long tag, int j, std::array<double, 3>& offset) const;
+    void fill_slot(int i, int c, long partner, const std::array<double, 3>& offset, double area, double age);
     void find_wall_contacts(int i, std::vector<std::pair<long, int>>& touching) const;
     void resolve_walls();
     void evaluate_contacts(double dt);
@@ -118,6 +123,16 @@ private:
     void unpack_state(int i, const double* buf);
     std::array<double, 4> initial_orientation(int i) const;
     [[noreturn]] void fail(const std::string& msg);
+    // atom_style superquadric (docs/sqhost.md, fix_ibd_sq_atoms.cpp): shape, blockiness and
+    // quaternion per atom; contacts as the superquadric surface model finds them.
+    void sq_check_atoms();
+    bool sq_touching(int i, int j) const;  // computes and keeps the pair's contact (sq_pairs_)
+    double sq_pair_geometry(int i, long tag, int j, std::array<double, 3>& offset) const;
+    bool sq_wall_touching(int i, int w) const;
+    double sq_wall_geometry(int i, int w, std::array<double, 3>& offset) const;
+    bool sq_ = false;  // the host gives each atom its superquadric
+    // This step's pair contacts by (index of the lower tag, index of the other), local or ghost.
+    mutable std::map<std::pair<int, int>, ibd::lig::sq::Contact> sq_pairs_;
 
     std::string error_text_;  // the message handed to error->all / error->one
     ibd::lig::FixConfig cfg_;
@@ -148,6 +163,11 @@ private:
     std::vector<Wall> walls_;  // wall_temperature; contact partner tag of wall w is -(w + 1)
     std::vector<std::pair<bigint, int>> vtk_series_;  // (step, rank) on rank 0
     std::vector<int> vtk_blocks_;                       // blocks per entry on rank 0
+    // Last thermal step on this rank: particles resolved, skipped, lumped (StepEconomy).
+    std::array<long, 3> plan_counts_{0, 0, 0};
+    std::vector<char> restat_;  // per local atom: stats must be refreshed after this thermal step
+    void count_plan(const ibd::AdvanceResult& r, int i);
+    double resident_bytes_per_particle() const;
 };
 
 }  // namespace LAMMPS_NS

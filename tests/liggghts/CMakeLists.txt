@@ -49,6 +49,8 @@ add_test(NAME liggghts.vtk_series
                  --work ${work}/vtk --np 2)
 add_test(NAME liggghts.float_precision
          COMMAND ${run} float ${exe} --solo $<TARGET_FILE:ibd-solo> --deck ${decks}/in.single_particle --work ${work}/float)
+add_test(NAME liggghts.economy
+         COMMAND ${run} economy ${exe} --deck ${decks}/in.quiescent_bed --work ${work}/economy)
 
 file(GLOB bad_decks ${CMAKE_CURRENT_SOURCE_DIR}/bad_inputs/*.in)
 foreach(deck ${bad_decks})
@@ -61,7 +63,7 @@ endforeach()
 
 set_tests_properties(liggghts.single_vs_ibd_solo liggghts.ballistic_np124 liggghts.poured_ledger_np1
                      liggghts.poured_ledger_np2 liggghts.poured_ledger_np4 liggghts.restart_bitwise liggghts.restart_static_bed liggghts.restart_np2_then_np1
-                     liggghts.vtk_series liggghts.float_precision ${bad_tests}
+                     liggghts.vtk_series liggghts.float_precision liggghts.economy ${bad_tests}
                      PROPERTIES LABELS liggghts TIMEOUT 120)
 # Each test has its own work folder (the bad decks share one, with logs named by deck), so
 # ctest -j is safe. np > 1 runs `mpirun` from PATH (--allow-run-as-root as root, --oversubscribe).

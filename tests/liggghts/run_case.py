@@ -9,6 +9,7 @@
   run_case.py vtk      --exe E --deck D --work W --data F --np N
   run_case.py float    --exe E --solo S --deck D --work W
   run_case.py schemes  --exe E --solo S --deck D --work W
+  run_case.py economy  --exe E --deck D --work W   (in.quiescent_bed: skip / skip_tolerance / lumped_biot)
 Every deck runs with -log (errors are read from the log file, LIGGGHTS.md) and OMP_NUM_THREADS=1.
 """
 import argparse
@@ -266,6 +267,57 @@ def case_schemes(a):
     return status
 
 
+def case_economy(a):
+    """in.quiescent_bed, 4 x 4 x 4: the upper 48 particles relax adiabatically, the bottom 16 stay
+    in the gas. skip_tolerance TOL freezes exactly the 48 and keeps every column within TOL of
+    the run without skipping (mean and stored heat to round-off); tolerance 0 changes nothing;
+    lumped_biot lumps the low-Biot particles with the mean temperatures of the resolved run."""
+    tol = 0.05
+    small = [("n", "4"), ("grid", "8"), ("nheat", "100"), ("nrelax", "300"), ("ntimed", "200")]
+    runs = {"no": [("skip", "no")], "tol": [("skip", "yes"), ("tol", str(tol))],
+            "exact": [("skip", "yes"), ("tol", "0")], "lumped": [("skip", "yes"), ("tol", "0")]}
+    last, dumps = {}, {}
+    for tag, extra in runs.items():
+        work = os.path.join(a.work, tag)
+        variables = small + extra + ([("econ", "lumped_biot 0.1")] if tag == "lumped" else [])
+        _, log = run_deck(a.exe, a.deck, work, tag, 1, variables)
+        last[tag] = thermo_rows(log)[-1]
+        dump = [f for f in os.listdir(work) if f.startswith("quiescent_") and f.endswith(".dump")][0]
+        dumps[tag] = dumpcompare.read_dump(os.path.join(work, dump))[-1]
+    fails = []
+    counts = {t: (int(r["heat[7]"]), int(r["heat[8]"]), int(r["heat[9]"])) for t, r in last.items()}
+    print("resolved/skipped/lumped at the end:", counts)
+    want = {"no": (64, 0, 0), "tol": (16, 48, 0), "exact": (64, 0, 0), "lumped": (0, 48, 16)}
+    fails += ["%s counts %s != %s" % (t, counts[t], want[t]) for t in want if counts[t] != want[t]]
+    fails += ["%s ledger %.3g" % (t, r["heat[6]"]) for t, r in last.items() if abs(r["heat[6]"]) > 1e-10]
+
+    def column_diff(t1, t2, col):
+        (_, c1, r1), (_, c2, r2) = dumps[t1], dumps[t2]
+        i1, i2 = c1.index(col), c2.index(col)
+        return max(abs(x[i1] - y[i2]) for x, y in zip(r1, r2))
+
+    temps = ["f_heat[%d]" % k for k in range(1, 6)]
+    d_tol = {c: column_diff("tol", "no", c) for c in temps}
+    d_exact = max(column_diff("exact", "no", c) for c in temps + ["f_heat[6]"])
+    rise = max(r[dumps["no"][1].index("f_heat[1]")] for r in dumps["no"][2]) - 300
+    d_lumped = column_diff("lumped", "no", "f_heat[1]") / rise
+    print("skip_tolerance %g vs no skip, max |diff| per column: %s" % (
+        tol, ", ".join("%s %.3g" % (c, v) for c, v in d_tol.items())))
+    print("tolerance 0 vs no skip: %.3g (bitwise expected); lumped vs resolved mean: %.3g of the rise %.3g K"
+          % (d_exact, d_lumped, rise))
+    stored = abs(last["tol"]["heat"] - last["no"]["heat"]) / last["no"]["heat"]
+    if max(d_tol.values()) > tol or d_tol["f_heat[1]"] > 1e-9 or stored > 1e-12:
+        fails.append("skip_tolerance: diff %s, stored heat rel %.3g" % (d_tol, stored))
+    if max(d_tol.values()) < 1e-6:
+        fails.append("skip_tolerance froze nothing that was moving (diff %.3g)" % max(d_tol.values()))
+    if d_exact != 0:
+        fails.append("tolerance 0 changed the result by %.3g" % d_exact)
+    if d_lumped > 0.02:
+        fails.append("lumped mean differs by %.3g of the rise" % d_lumped)
+    print("FAIL: " + "; ".join(fails) if fails else "PASS")
+    return 1 if fails else 0
+
+
 def case_bad(a):
     text = open(a.deck).read()
     m = re.search(r"^# expect: (.+)$", text, re.M)
@@ -286,7 +338,8 @@ def case_bad(a):
 
 def main():
     p = argparse.ArgumentParser()
-    p.add_argument("case", choices=["solo", "ranks", "ledger", "restart", "bad", "vtk", "float", "schemes"])
+    p.add_argument("case", choices=["solo", "ranks", "ledger", "restart", "bad", "vtk", "float", "schemes",
+                                      "economy"])
     p.add_argument("--exe", required=True)
     p.add_argument("--solo")
     p.add_argument("--deck", required=True)
@@ -303,7 +356,8 @@ def main():
     a = p.parse_args()
     a.work = os.path.abspath(a.work)
     return {"solo": case_solo, "ranks": case_ranks, "ledger": case_ledger, "restart": case_restart,
-            "bad": case_bad, "vtk": case_vtk, "float": case_float, "schemes": case_schemes}[a.case](a)
+            "bad": case_bad, "vtk": case_vtk, "float": case_float, "schemes": case_schemes,
+            "economy": case_economy}[a.case](a)
 
 
 if __name__ == "__main__":

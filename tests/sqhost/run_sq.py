@@ -9,7 +9,10 @@ held at 400 K by fix ibd/superquadric) and checks:
   - the DEM mass is rho V of the superquadric (10 digits), the fix's stored heat at T0 is m cp T0;
   - every output of the fix is finite: per-atom f_heat[1..6] and thermo f_heat, f_heat[2], f_heat[4];
   - hot particle: 300 < mean T < 400, max T <= 400, heat rate > 0; the other (adiabatic, no
-    contact heat yet) stays at 300 K with zero heat rate; the ledger imbalance is round-off.
+    contact model) stays at 300 K with zero heat rate; the ledger imbalance is round-off.
+  - with --model M (contact_model M): the other particle took heat through the contact
+    (its maximum > 300.001 K: the dump's 6 digits do not resolve the mean), its minimum stays
+    >= 300 K, and the ledger still closes.
 Plain python3 (no numpy). Usage: run_sq.py --exe liggghts-ibd-sq --deck in.sq_collision --work DIR [--np 2]
 """
 import argparse
@@ -69,11 +72,12 @@ def main():
     p.add_argument("--nsteps", type=int, default=4000)
     p.add_argument("--np", type=int, default=1)
     p.add_argument("--mpiexec", default="mpirun")
+    p.add_argument("--model", default="none")
     a = p.parse_args()
     os.makedirs(a.work, exist_ok=True)
     log = os.path.join(a.work, "log.sq_collision")
     cmd = [a.exe, "-in", os.path.abspath(a.deck), "-var", "out", a.work, "-var", "nsteps",
-           str(a.nsteps), "-log", log]
+           str(a.nsteps), "-var", "model", a.model, "-log", log]
     if a.np > 1:  # the two particles then sit on different ranks (subdomains split at z = 0.05)
         mpi = [a.mpiexec, "-np", str(a.np), "--oversubscribe"]
         if hasattr(os, "geteuid") and os.geteuid() == 0:
@@ -137,6 +141,15 @@ def main():
     if not (300 < hot["f_heat[1]"] < 400 and hot["f_heat[3]"] <= 400 + 1e-9
             and hot["f_heat[6]"] > 0):
         fail("hot particle out of range")
+    if a.model != "none":  # heat came in through the superquadric contact during the collision
+        # (the dump has 6 digits: the mean rises by less than that, the contact patch by more)
+        if not (cold["f_heat[3]"] > 300.001 and cold["f_heat[2]"] >= 300 - 1e-9 and cold["f_heat[3]"] < 400):
+            fail("contact heat: upper particle mean %.17g min %.17g max %.17g" %
+                 (cold["f_heat[1]"], cold["f_heat[2]"], cold["f_heat[3]"]))
+        print("contact_model %s: upper particle mean T %.9g K (was 300), max %.6g K"
+              % (a.model, cold["f_heat[1]"], cold["f_heat[3]"]))
+        print("PASS")
+        return
     for k in ("f_heat[1]", "f_heat[2]", "f_heat[3]", "f_heat[4]", "f_heat[5]"):
         if abs(cold[k] - 300) > 1e-9:
             fail("adiabatic particle: %s = %.17g" % (k, cold[k]))

@@ -181,6 +181,18 @@ bool Boundary::holds_uniform(double t) const {
     return true;
 }
 
+bool Boundary::holds_within(double lo, double hi, double tol) const {
+    const auto near = [&](double t) { return std::fabs(t - lo) <= tol && std::fabs(t - hi) <= tol; };
+    for (unsigned char id : map->used_ids()) {
+        const PatchBc& v = values[id];
+        const bool still = (v.type == IBD_BC_NEUMANN && v.value == 0) ||
+                           (v.type == IBD_BC_DIRICHLET && near(v.value)) ||
+                           (v.type == IBD_BC_ROBIN && (v.h == 0 || near(v.t_inf)));
+        if (!still) return false;
+    }
+    return true;
+}
+
 bool Boundary::has_type(int type) const {
     for (std::size_t p = 0; p < values.size(); ++p) {
         if (values[p].type != type) continue;

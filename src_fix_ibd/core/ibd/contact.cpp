@@ -19,28 +19,24 @@ ContactPatch make_contact_patch(const ParticleSolver& body, const Vec3& body_poi
     const double scale = body.scale();
     const SurfaceLocation hit = locate_surface(m, scale, body_point);
     const std::vector<double>& barea = m.barea<double>();
+    const std::vector<Vec3>& centre = m.boundary_face_centres();
+    const std::vector<std::uint32_t>& behind = m.boundary_face_cells();
+    const int own = bface_index(n, hit.d, hit.side, hit.pe, hit.pf);
+    const double r2 = radius * radius;
     ContactPatch p;
-    auto add = [&](int d, int side, int pe, int pf) {
-        int c[3];
-        c[d] = side ? n - 1 : 0;
-        c[(d + 1) % 3] = pe;
-        c[(d + 2) % 3] = pf;
-        const double a = barea[bface_index(n, d, side, pe, pf)] * scale * scale;
-        p.cells.push_back(static_cast<std::size_t>(cell_index(n, c[0], c[1], c[2])));
+    // Faces in index order (d, side, pe, pf): the source order, hence the result, is fixed.
+    for (int f = 0; f < static_cast<int>(centre.size()); ++f) {
+        double dist2 = 0;
+        for (int i = 0; i < 3; ++i) {
+            const double dx = centre[f][i] * scale - body_point[i];
+            dist2 += dx * dx;
+        }
+        if (f != own && dist2 > r2) continue;
+        const double a = barea[f] * scale * scale;
+        p.cells.push_back(behind[f]);
         p.weights.push_back(a);
         p.area += a;
-    };
-    const double r2 = radius * radius;
-    for (int d = 0; d < 3; ++d)
-        for (int side = 0; side < 2; ++side)
-            for (int pe = 0; pe < n; ++pe)
-                for (int pf = 0; pf < n; ++pf) {
-                    const bool own = d == hit.d && side == hit.side && pe == hit.pe && pf == hit.pf;
-                    Vec3 x = m.boundary_face_centre(d, side, pe, pf);
-                    double dist2 = 0;
-                    for (int i = 0; i < 3; ++i) dist2 += std::pow(x[i] * scale - body_point[i], 2);
-                    if (own || dist2 <= r2) add(d, side, pe, pf);
-                }
+    }
     for (double& w : p.weights) w /= p.area;
     p.equivalent_radius = std::sqrt(p.area / kPi);
     return p;

@@ -1,5 +1,6 @@
 // Time integrators behind one table (STYLE.md item 3): adding a scheme touches integrators.cpp.
 #pragma once
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -7,6 +8,8 @@
 #include "ibd/solver.hpp"
 
 namespace ibd {
+
+template <class Real> class SweepTable;  // sweep.hpp
 
 // Everything a scheme needs to advance one particle's field in place.
 template <class Real> struct Stepper {
@@ -20,6 +23,9 @@ template <class Real> struct Stepper {
     double dt_stable = 0;    // forward Euler limit 2 / Gershgorin rate, s
     double dt_positive = 0;  // limit below which explicit updates are convex combinations, s
     bool parallel = false;   // OpenMP inside one particle (ibd-solo); off inside the fix
+    // The metric's fused-sweep table (sweep.hpp); when set and not `parallel`, euler sub-steps
+    // use the fused in-place sweep (the same numbers as residual() + update, faster).
+    std::shared_ptr<const SweepTable<Real>> sweep;
 
     // r = heat gained per cell, W, sources included.
     void residual(const Real* field, Real* r) const;

@@ -9,6 +9,7 @@
 #include "ibd/table.hpp"
 #include "ibd/integrator.hpp"
 #include "ibd/schemes.hpp"
+#include "ibd/sweep.hpp"
 
 namespace ibd {
 
@@ -58,9 +59,23 @@ template <class Real> AdvanceResult advance_euler(Stepper<Real>& s, double dt) {
     const double limit = std::min(s.dt_stable, s.dt_positive);
     const long n = std::max(1L, static_cast<long>(std::ceil(dt / limit * (1.0 - 1e-12))));
     const double h = dt / n;
-    Real* r = s.scratch(0);
     const Real scale = static_cast<Real>(s.inv_mass_scale * h);
     long step = 0;
+    if (s.sweep && !s.parallel) {  // fused in-place sweep, same numbers (sweep.hpp)
+        EulerSweep<Real> sweep(*s.sweep, s.op, s.sweep->inv_volume(), scale, *s.sources);
+        const double source_rate = s.source_rate();
+        for (; step < n; ++step) {
+            s.ledger->boundary_J += h * sweep.substep(s.t);
+            s.ledger->source_J += h * source_rate;
+            if ((step + 1) % kNanCheckInterval == 0 && !check_finite(s, step, res)) break;
+        }
+        res.substeps = res.ok ? n : step + 1;
+        res.sweeps = res.substeps;
+        res.dt_sub = h;
+        if (res.ok) check_finite(s, n, res);
+        return res;
+    }
+    Real* r = s.scratch(0);
     for (; step < n; ++step) {
         s.residual(s.t, r);
         s.ledger->boundary_J += h * boundary_heat_rate(s.op, s.t);

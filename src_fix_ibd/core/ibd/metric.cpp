@@ -75,6 +75,27 @@ Metric::Metric(const Shape& unit, int n, const Mat3& k_ratio)
     inv_vol_f_.assign(inv_vol_d_.begin(), inv_vol_d_.end());
     kface_f_.assign(kface_d_.begin(), kface_d_.end());
     barea_f_.assign(barea_d_.begin(), barea_d_.end());
+    // Boundary face centres, tabulated: contact patches look at every face of a particle for
+    // every contact and thermal step, and map_to_body costs several pow() per point.
+    bcentre_.resize(barea_d_.size());
+    bcell_.resize(barea_d_.size());
+    for (int d = 0; d < 3; ++d)
+        for (int side = 0; side < 2; ++side)
+            for (int pe = 0; pe < n; ++pe)
+                for (int pf = 0; pf < n; ++pf) {
+                    Vec3 xi{};
+                    xi[d] = side ? 1.0 : -1.0;
+                    xi[(d + 1) % 3] = -1.0 + (pe + 0.5) * h;
+                    xi[(d + 2) % 3] = -1.0 + (pf + 0.5) * h;
+                    const int bf = kernel_double::ibd_bface(n, d, side, pe, pf);
+                    bcentre_[bf] = map_to_body(unit_, xi);
+                    int c[3];
+                    c[d] = side ? n - 1 : 0;
+                    c[(d + 1) % 3] = pe;
+                    c[(d + 2) % 3] = pf;
+                    bcell_[bf] = static_cast<std::uint32_t>(cell_index(n, c[0], c[1], c[2]));
+                }
+    total_volume_ = std::accumulate(vol_.begin(), vol_.end(), 0.0);
 }
 
 Vec3 Metric::cell_xi(int i, int j, int k) const {
@@ -90,22 +111,18 @@ Vec3 Metric::cell_centre(std::size_t c) const {
 }
 
 Vec3 Metric::boundary_face_centre(int d, int side, int pe, int pf) const {
-    const double h = this->h();
-    Vec3 xi{};
-    xi[d] = side ? 1.0 : -1.0;
-    xi[(d + 1) % 3] = -1.0 + (pe + 0.5) * h;
-    xi[(d + 2) % 3] = -1.0 + (pf + 0.5) * h;
-    return map_to_body(unit_, xi);
+    return bcentre_[kernel_double::ibd_bface(n_, d, side, pe, pf)];
 }
 
-double Metric::total_volume() const { return std::accumulate(vol_.begin(), vol_.end(), 0.0); }
+double Metric::total_volume() const { return total_volume_; }
 
 double Metric::total_boundary_area() const {
     return std::accumulate(barea_d_.begin(), barea_d_.end(), 0.0);
 }
 
 std::size_t Metric::bytes() const {
-    return (kface_d_.size() + barea_d_.size() + vol_.size() + inv_vol_d_.size()) * sizeof(double) +
+    return (kface_d_.size() + barea_d_.size() + vol_.size() + inv_vol_d_.size() + 3 * bcentre_.size()) *
+               sizeof(double) +
            (kface_f_.size() + barea_f_.size() + inv_vol_f_.size()) * sizeof(float);
 }
 

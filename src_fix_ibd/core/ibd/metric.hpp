@@ -2,6 +2,7 @@
 // particle of that shape (and of any size: a particle of size L scales them by L, see
 // kernels/ibd_kernel.h). MATH.md section 2.
 #pragma once
+#include <cstdint>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -34,6 +35,9 @@ public:
     Vec3 cell_centre(std::size_t c) const;
     // Centre of boundary face bf (index of kernels/ibd_kernel.h) in the unit-shape body frame.
     Vec3 boundary_face_centre(int d, int side, int pe, int pf) const;
+    // All boundary face centres (unit shape) and the cell behind each face, layout of barea.
+    const std::vector<Vec3>& boundary_face_centres() const { return bcentre_; }
+    const std::vector<std::uint32_t>& boundary_face_cells() const { return bcell_; }
     Vec3 cell_xi(int i, int j, int k) const;
 
     double total_volume() const;         // unit shape
@@ -47,6 +51,9 @@ private:
     std::vector<double> kface_d_, barea_d_, vol_;
     std::vector<double> inv_vol_d_;
     std::vector<float> kface_f_, barea_f_, inv_vol_f_;
+    std::vector<Vec3> bcentre_;  // boundary face centres, unit shape (layout of barea)
+    std::vector<std::uint32_t> bcell_;  // the cell behind each boundary face
+    double total_volume_ = 0;
 };
 
 template <> inline const std::vector<double>& Metric::kface<double>() const { return kface_d_; }

@@ -11,6 +11,7 @@
 
 #include "ibd/integrator.hpp"
 #include "ibd/kernel.hpp"
+#include "ibd/sweep.hpp"
 
 #ifdef _OPENMP
 #include <omp.h>
@@ -235,29 +236,56 @@ template <class Real> long first_bad_particle(const ParticlePool<Real>& pool) {
 
 namespace {
 
-// One particle by forward Euler: the exact operation sequence of advance_euler
-// (integrators.cpp) with Stepper::residual (stepper.cpp), so results are bit-identical.
+// Particles [first, first + count) by forward Euler, all with `nsub` sub-steps: per particle the
+// operation sequence of advance_euler (integrators.cpp) on its fused-sweep path, so results are
+// bit-identical to ParticleSolver::advance; swept together so that they share the reads of the
+// metric's coefficients (EulerSweepGroup).
 template <class Real>
-long advance_one(ParticlePool<Real>& pool, std::size_t i, double dt, Real* g, Real* r) {
-    const OperatorView<Real> op = pool.view(i);
-    const std::size_t cells = pool.cells();
-    const Real* inv_vol = pool.metric().template inv_volume<Real>().data();
-    const std::vector<PointSource>& sources = pool.sources(i);
-    const long nsub = pool.substeps(i, dt);
+void advance_group(ParticlePool<Real>& pool, std::size_t first, int count, long nsub, double dt,
+                   const SweepTable<Real>& table) {
     const double h = dt / nsub;
-    const Real scale = static_cast<Real>(1.0 / pool.mass_scale(i) * h);
-    double source_rate = 0;
-    for (const PointSource& s : sources) source_rate += s.watts;
-    Real* t = pool.field(i);
-    Ledger& ledger = pool.ledger(i);
-    for (long step = 0; step < nsub; ++step) {
-        apply_residual(op, t, g, r, false);
-        for (const PointSource& s : sources) r[s.cell] += static_cast<Real>(s.watts);
-        ledger.boundary_J += h * boundary_heat_rate(op, t);
-        ledger.source_J += h * source_rate;
-        for (std::size_t c = 0; c < cells; ++c) t[c] += scale * r[c] * inv_vol[c];
+    EulerSweepGroup<Real> group(table);
+    Real* fields[kSweepGroup];
+    double source_rate[kSweepGroup], heat[kSweepGroup];
+    for (int m = 0; m < count; ++m) {
+        const std::size_t i = first + m;
+        const Real scale = static_cast<Real>(1.0 / pool.mass_scale(i) * h);
+        group.add(pool.view(i), table.inv_volume(), scale, pool.sources(i));
+        fields[m] = pool.field(i);
+        source_rate[m] = 0;
+        for (const PointSource& s : pool.sources(i)) source_rate[m] += s.watts;
     }
-    return nsub;
+    for (long step = 0; step < nsub; ++step) {
+        group.substep(fields, heat);
+        for (int m = 0; m < count; ++m) {
+            Ledger& ledger = pool.ledger(first + m);
+            ledger.boundary_J += h * heat[m];
+            ledger.source_J += h * source_rate[m];
+        }
+    }
+}
+
+// Runs of consecutive particles with the same sub-step count, sweep_group_size at most, and
+// small enough that every thread gets at least two groups.
+struct Group {
+    std::size_t first;
+    int count;
+    long nsub;
+};
+template <class Real>
+std::vector<Group> make_groups(const ParticlePool<Real>& pool, double dt, int threads) {
+    std::vector<Group> groups;
+    const long share = static_cast<long>(pool.size()) / (2L * std::max(1, threads));
+    const int most = static_cast<int>(
+        std::max(1L, std::min<long>(sweep_group_size(pool.n(), sizeof(Real)), share)));
+    for (std::size_t i = 0; i < pool.size(); ++i) {
+        const long nsub = pool.substeps(i, dt);
+        if (!groups.empty() && groups.back().nsub == nsub && groups.back().count < most)
+            ++groups.back().count;
+        else
+            groups.push_back({i, 1, nsub});
+    }
+    return groups;
 }
 
 }  // namespace
@@ -265,24 +293,23 @@ long advance_one(ParticlePool<Real>& pool, std::size_t i, double dt, Real* g, Re
 template <class Real>
 PoolAdvanceReport CpuPoolEngine<Real>::advance(ParticlePool<Real>& pool, double dt) {
     PoolAdvanceReport rep;
-    const long np = static_cast<long>(pool.size());
     const std::size_t cells = pool.cells();
     long total = 0, worst = 0;
+    const std::shared_ptr<const SweepTable<Real>> table = sweep_table<Real>(pool.metric_ptr());
     int threads = threads_;
 #ifdef _OPENMP
     if (threads <= 0) threads = omp_get_max_threads();
 #else
     threads = 1;
 #endif
-#pragma omp parallel num_threads(threads) reduction(+ : total) reduction(max : worst)
-    {
-        std::vector<Real> g(3 * cells), r(cells);  // per-thread scratch
-#pragma omp for schedule(dynamic, 1)
-        for (long i = 0; i < np; ++i) {
-            const long nsub = advance_one(pool, static_cast<std::size_t>(i), dt, g.data(), r.data());
-            total += nsub;
-            worst = std::max(worst, nsub);
-        }
+    const std::vector<Group> groups = make_groups(pool, dt, threads);
+    const long ng = static_cast<long>(groups.size());
+#pragma omp parallel for num_threads(threads) schedule(dynamic, 1) reduction(+ : total) reduction(max : worst)
+    for (long g = 0; g < ng; ++g) {  // scratch: the sweep's per-thread workspaces
+        const Group& gr = groups[g];
+        advance_group(pool, gr.first, gr.count, gr.nsub, dt, *table);
+        total += gr.nsub * gr.count;
+        worst = std::max(worst, gr.nsub);
     }
     rep.max_substeps = worst;
     rep.particle_substeps = total;

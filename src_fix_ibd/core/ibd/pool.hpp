@@ -25,6 +25,7 @@
 #include <utility>
 #include <vector>
 
+#include "ibd/aligned.hpp"
 #include "ibd/boundary.hpp"
 #include "ibd/metric.hpp"
 #include "ibd/operator.hpp"
@@ -121,7 +122,7 @@ private:
     std::shared_ptr<const Metric> metric_;
     std::shared_ptr<const PatchMap> map_;
     std::size_t cells_;
-    std::vector<Real> field_;
+    AlignedVector<Real> field_;  // 64-byte aligned: whole cache lines for the sweep
     std::vector<Real> patch_;  // [particle][patch_count * IBD_PATCH_STRIDE]
     std::vector<double> scale_, limit_, stable_;
     std::vector<Material> material_;

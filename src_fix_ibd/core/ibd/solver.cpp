@@ -8,7 +8,9 @@
 
 #include "ibd/integrator.hpp"
 #include "ibd/kernel.hpp"
+#include "ibd/lumped.hpp"
 #include "ibd/operator.hpp"
+#include "ibd/sweep.hpp"
 
 namespace ibd {
 
@@ -19,6 +21,25 @@ std::string Material::validate() const {
     else if (!(cp > 0) || !std::isfinite(cp)) msg << "heat capacity cp = " << cp << " must be > 0";
     return msg.str();
 }
+
+std::string StepEconomy::validate() const {
+    std::ostringstream msg;
+    if (!(skip_tolerance >= 0) || !std::isfinite(skip_tolerance))
+        msg << "skip tolerance " << skip_tolerance << " must be >= 0 K";
+    else if (!(lumped_biot >= 0) || !std::isfinite(lumped_biot))
+        msg << "lumped Biot threshold " << lumped_biot << " must be >= 0";
+    return msg.str();
+}
+
+const LumpedCoefficients& ParticleSolver::lumped() const {
+    if (!lumped_valid_) {
+        lumped_cache_ = lumped_coefficients(*metric_, boundary_, scale_);
+        lumped_valid_ = true;
+    }
+    return lumped_cache_;
+}
+
+double ParticleSolver::biot() const { return lumped().biot(material_.k); }
 
 bool parse_precision(const std::string& word, Precision& out) {
     if (word == "double") out = Precision::Double;
@@ -112,6 +133,7 @@ public:
             throw std::invalid_argument("boundary map grid does not match the metric grid");
         boundary_ = b;
         patch_ = b.packed<Real>();
+        lumped_valid_ = false;
     }
 
     void fill(double t0) override {
@@ -130,19 +152,29 @@ public:
     AdvanceResult advance(double dt, const std::string& scheme) override {
         const SchemeEntry* entry = find_scheme(scheme);
         if (!entry) throw std::invalid_argument("unknown scheme '" + scheme + "'");
-        if (std::isfinite(dt) && dt > 0 && quiescent()) {
-            AdvanceResult skipped;  // every scheme would leave the field exactly as it is
+        const StepPlan how = std::isfinite(dt) && dt > 0 ? plan() : StepPlan::Resolved;
+        if (how == StepPlan::Skip) {
+            AdvanceResult skipped;  // within the tolerance, no scheme would change the field
+            skipped.skipped = true;
             skipped.message = "quiescent";
             return skipped;
         }
+        if (how == StepPlan::Lumped) return advance_lumped(dt);
         Stepper<Real> s = stepper();
         if constexpr (sizeof(Real) == sizeof(double)) return entry->run_double(s, dt);
         else return entry->run_float(s, dt);
     }
 
+    StepPlan plan() const override {
+        if (economy_.skip && quiescent(economy_.skip_tolerance)) return StepPlan::Skip;
+        if (economy_.lumped_biot > 0 && biot() < economy_.lumped_biot) return StepPlan::Lumped;
+        return StepPlan::Resolved;
+    }
+
     Stats stats() const override {
         double src = 0;
         for (const PointSource& p : sources_) src += p.watts;
+        if (lumped_and_uniform()) return lumped_stats(src);
         return field_stats(*metric_, view(), field_.data(), src, mass_scale());
     }
 
@@ -170,15 +202,69 @@ public:
     Real* data() { return field_.data(); }
 
 private:
-    // A uniform field with no sources whose boundary exchanges nothing stays exactly as it is
-    // (every flux is zero to the bit), so there is no work to do.
-    bool quiescent() const {
+    // No sources, a spread of at most `tol` and a boundary that drives nothing beyond `tol`
+    // (StepEconomy). With tol = 0: a uniform field whose boundary exchanges nothing stays
+    // exactly as it is (every flux is zero to the bit), so skipping it changes nothing.
+    bool quiescent(double tol) const {
         for (const PointSource& p : sources_)
             if (p.watts != 0) return false;
+        // Necessary (lo <= front <= hi), and it spares the pass over a field in a driving boundary.
+        if (!boundary_.holds_within(field_.front(), field_.front(), tol)) return false;
+        Real lo = field_.front(), hi = lo;
+        for (const Real v : field_) {
+            lo = std::min(lo, v);
+            hi = std::max(hi, v);
+            if (!(hi - lo <= tol)) return false;  // also false on NaN
+        }
+        return boundary_.holds_within(lo, hi, tol);
+    }
+
+    // Lumped capacitance (ibd/lumped.hpp): the field is made uniform at its energy-equivalent
+    // temperature and advanced exactly; the ledger books what the field gained.
+    AdvanceResult advance_lumped(double dt) {
+        const LumpedCoefficients& c = lumped();
+        const double capacity = mass_scale() * metric_->total_volume();
+        double src = 0;
+        for (const PointSource& p : sources_) src += p.watts;
+        const double e0 = energy();
+        const double t1 = lumped_step(c, capacity, src, e0 / capacity, dt);
+        AdvanceResult r;
+        r.lumped = true;
+        r.dt_sub = dt;
+        if (!std::isfinite(t1)) {
+            r.ok = false;
+            r.bad_cell = 0;
+            r.bad_substep = 0;
+            r.message = "non-finite lumped temperature";
+            return r;
+        }
+        std::fill(field_.begin(), field_.end(), static_cast<Real>(t1));
+        ledger_.source_J += src * dt;
+        ledger_.boundary_J += energy() - e0 - src * dt;
+        r.substeps = 1;
+        return r;
+    }
+
+    // A field the lumped mode holds (a function of the state alone, so that the columns do not
+    // depend on where a particle has been stepped).
+    bool lumped_and_uniform() const {
+        if (!(economy_.lumped_biot > 0 && biot() < economy_.lumped_biot)) return false;
         const Real t0 = field_.front();
         for (const Real v : field_)
             if (v != t0) return false;
-        return boundary_.holds_uniform(t0);
+        return true;
+    }
+
+    // Statistics of a lumped (uniform) field without a pass over the boundary: every temperature
+    // is T and the heat rate is the lumped model's own, D + S - G T (ibd/lumped.hpp).
+    Stats lumped_stats(double source_watts) const {
+        Stats st;
+        const double t = field_.front();
+        st.mean_T = st.min_T = st.max_T = st.center_T = st.surface_T = t;
+        const LumpedCoefficients& c = lumped();
+        st.heat_rate_W = c.drive + source_watts - c.conductance * t;
+        st.energy_J = mass_scale() * metric_->total_volume() * t;  // informative; energy() sums cells
+        return st;
     }
 
     double mass_scale() const {
@@ -208,10 +294,11 @@ private:
         s.dt_stable = lim.stable;
         s.dt_positive = lim.positive;
         s.parallel = parallel_inside_;
+        s.sweep = sweep_table<Real>(metric_);
         return s;
     }
 
-    std::vector<Real> field_;
+    AlignedVector<Real> field_;  // 64-byte aligned: whole cache lines for the sweep
     std::vector<Real> patch_;
 };
 

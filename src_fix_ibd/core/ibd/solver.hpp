@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "ibd/boundary.hpp"
+#include "ibd/lumped.hpp"
 #include "ibd/metric.hpp"
 
 namespace ibd {
@@ -50,6 +51,22 @@ struct AdvanceResult {
     // linear residual ||rhs - L x|| / ||rhs|| of any sub-step (0 for explicit schemes).
     long linear_iterations = 0;
     double linear_rel_residual = 0;
+    bool skipped = false;  // quiescent: the field was left as it is (StepEconomy)
+    bool lumped = false;   // advanced as one lumped temperature (StepEconomy)
+};
+
+// Work a particle may leave out (issue 7; docs/performance.md). The defaults change nothing:
+// a skip with tolerance 0 happens only when every scheme would leave the field exactly as it is.
+struct StepEconomy {
+    // Not stepped while quiescent: no point source, internal spread max - min <= skip_tolerance
+    // (K), and no boundary face driving heat by more than skip_tolerance (Boundary::holds_within).
+    // The frozen field then differs from the stepped one by at most the spread (maximum principle).
+    bool skip = true;
+    double skip_tolerance = 0;
+    // > 0: a particle whose Biot number (LumpedCoefficients::biot) is below this is advanced as one
+    // uniform temperature (lumped capacitance, exact exponential step). 0 = always resolved.
+    double lumped_biot = 0;
+    std::string validate() const;  // empty when valid
 };
 
 enum class Precision { Double, Float };
@@ -72,7 +89,16 @@ public:
     std::size_t cells() const { return metric_->cells(); }
 
     virtual void set_boundary(const Boundary& b) = 0;
-    void set_material(const Material& m) { material_ = m; }
+    void set_material(const Material& m) {
+        material_ = m;
+        lumped_valid_ = false;
+    }
+    void set_economy(const StepEconomy& e) { economy_ = e; }
+    // Lumped view of the current boundary (cached until the boundary or material changes).
+    const LumpedCoefficients& lumped() const;
+    const StepEconomy& economy() const { return economy_; }
+    // Biot number of the particle's current boundary (infinite with a Dirichlet face).
+    double biot() const;
     void set_sources(std::vector<PointSource> s) { sources_ = std::move(s); }
     const std::vector<PointSource>& sources() const { return sources_; }
 
@@ -86,7 +112,11 @@ public:
     // Forward Euler stability limit 2 / (Gershgorin bound), seconds.
     double stable_dt() const;
     // Advance by dt with the named scheme (see integrator.hpp), sub-cycling as the scheme needs.
+    // Quiescent particles are left as they are and low-Biot ones lumped (StepEconomy, plan()).
     virtual AdvanceResult advance(double dt, const std::string& scheme = "euler") = 0;
+    // How advance() will treat the particle now (pool engines stage only `Resolved` ones).
+    enum class StepPlan { Skip, Lumped, Resolved };
+    virtual StepPlan plan() const = 0;
 
     // OpenMP over the cells of this one particle (ibd-solo); the fix parallelises over
     // particles instead and leaves this off.
@@ -115,6 +145,9 @@ protected:
     Boundary boundary_;
     std::vector<PointSource> sources_;
     Ledger ledger_;
+    StepEconomy economy_;
+    mutable LumpedCoefficients lumped_cache_;
+    mutable bool lumped_valid_ = false;  // cleared by set_boundary / set_material
     bool parallel_inside_ = false;
 };
 

@@ -1,11 +1,13 @@
 #include <cmath>
 
 #include "ibd/integrator.hpp"
+#include "ibd/sweep.hpp"
 
 namespace ibd {
 
 template <class Real> void Stepper<Real>::residual(const Real* field, Real* r) const {
-    apply_residual(op, field, gradient_scratch(), r, parallel);
+    if (sweep && !parallel) sweep_residual(*sweep, op, field, r);  // same numbers, fused pass
+    else apply_residual(op, field, gradient_scratch(), r, parallel);
     for (const PointSource& s : *sources) r[s.cell] += static_cast<Real>(s.watts);
 }
 

@@ -1,0 +1,557 @@
+// The fused sweep (sweep.hpp). Every number here is the one kernels/ibd_kernel.h computes, with
+// the same operands and the same order of operations per cell:
+//   gradients      ibd_cell_gradients / ibd_tangent_gradient,
+//   face fluxes    ibd_interior_flux (with Khat_de / 2, Khat_df / 2 from the table),
+//   inner cells    ((Xh - Xl) + (Yh - Yl)) + (Zh - Zl), times flux_scale (ibd_inner_cell_residual),
+//   other cells    (((((Xh - Xl) + Yh) - Yl) + Zh) - Zl) with boundary faces 0, times
+//                  flux_scale, plus the boundary heats in the order x, y, z (ibd_cell_residual),
+//   boundary heat  coef * (target - T_P) + q, the three cases of ibd_boundary_flux.
+// The file is compiled with -ffp-contract=off (src_fix_ibd/CMakeLists.txt), so no clone fuses a
+// multiply and an add: the vectorised loops round exactly as the scalar kernel does, and the
+// default build gives the same bits as apply_residual (tests/core/test_sweep.cpp).
+#include "ibd/sweep.hpp"
+
+#include <algorithm>
+#include <map>
+#include <mutex>
+#include <utility>
+
+#include "ibd/kernel.hpp"
+
+#if defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && defined(__GLIBC__) && \
+    !defined(IBD_NO_CLONES)
+// One binary for any x86-64: the loader picks the AVX-512 or AVX2 copy where the CPU has it,
+// else the SSE2 one. All copies give the same numbers (no reductions, no contraction).
+#define IBD_SWEEP_CLONES __attribute__((target_clones("avx512f", "avx2", "default")))
+#else
+#define IBD_SWEEP_CLONES
+#endif
+#if defined(__GNUC__)
+#define IBD_ALWAYS_INLINE inline __attribute__((always_inline))
+#else
+#define IBD_ALWAYS_INLINE inline
+#endif
+
+namespace ibd {
+
+template <class Real> SweepTable<Real>::SweepTable(const Metric& metric) : n_(metric.n()) {
+    const int n = n_;
+    const std::size_t nn = static_cast<std::size_t>(n) * n;
+    const std::size_t block = (n + 1) * nn;
+    stride_ = 6 * nn + 3 * static_cast<std::size_t>(n + 1) * n;
+    coef_.assign(n * stride_, Real(0));
+    const std::vector<Real>& iv = metric.inv_volume<Real>();
+    inv_vol_.assign(iv.begin(), iv.end());
+    const std::vector<Real>& kf = metric.kface<Real>();
+    const Real half = Real(0.5);
+    auto k = [&](int d, int c, int face) {
+        const Real v = kf[(d * 3 + c) * block + face];
+        return c == 0 ? v : half * v;
+    };
+    for (int p = 0; p < n; ++p) {
+        Real* b = coef_.data() + p * stride_;
+        for (int c = 0; c < 3; ++c) {
+            Real* x = b + x_offset() + c * nn;
+            Real* y = b + y_offset() + c * (n + 1) * n;
+            Real* z = b + z_offset() + c * nn;
+            for (int j = 0; j < n; ++j)
+                for (int q = 0; q < n; ++q) {
+                    if (p + 1 < n) x[j * n + q] = k(0, c, kernel_double::ibd_face(n, p + 1, j, q));
+                    // y face jj = j between rows j-1 and j at z index q; z face kk = q in row j
+                    y[j * n + q] = k(1, c, kernel_double::ibd_face(n, j, q, p));
+                    if (q > 0) z[j * n + q] = k(2, c, kernel_double::ibd_face(n, q, p, j));
+                }
+        }
+    }
+}
+
+template <class Real>
+std::shared_ptr<const SweepTable<Real>> sweep_table(const std::shared_ptr<const Metric>& metric) {
+    // Keyed by address, checked through the weak pointer: a metric freed and another allocated
+    // at the same address gets a new table.
+    using Entry = std::pair<std::weak_ptr<const Metric>, std::shared_ptr<const SweepTable<Real>>>;
+    static std::mutex mutex;
+    static std::map<const Metric*, Entry> cache;
+    std::lock_guard<std::mutex> lock(mutex);
+    for (auto it = cache.begin(); it != cache.end();)  // drop the tables of freed metrics
+        it = it->second.first.expired() ? cache.erase(it) : std::next(it);
+    Entry& e = cache[metric.get()];
+    if (!e.second || e.first.lock() != metric) {
+        e.first = metric;
+        e.second = std::make_shared<const SweepTable<Real>>(*metric);
+    }
+    return e.second;
+}
+
+namespace {
+
+// Where the workspace keeps boundary face (d, side, pe, pf): the kernel's bface index, except
+// that y faces are stored [side][x][z] so that a row of the sweep reads them contiguously.
+inline int bslot(int n, int d, int side, int pe, int pf) {
+    return d == 1 ? ((2 + side) * n + pf) * n + pe : kernel_double::ibd_bface(n, d, side, pe, pf);
+}
+
+// Per-thread scratch, sized for the grid in use (a few n^2 numbers; never per particle).
+template <class Real> struct Workspace {
+    int n = 0;
+    AlignedVector<Real> g;       // gradients of two planes: [parity][gx, gy, gz][n^2]
+    AlignedVector<Real> fx;      // x-face fluxes of the low and high face of a plane: [2][n^2]
+    AlignedVector<Real> zero;    // n^2 zeros (boundary x faces)
+    AlignedVector<Real> fy;      // y-face fluxes of a plane, low face of cell c at c: (n+1) n
+    AlignedVector<Real> fz;      // z-face fluxes of a plane, low face of cell c at c: n^2 + 1
+    AlignedVector<Real> rp;      // residual of a plane
+    AlignedVector<Real> bsum;    // boundary heat of the cells of a plane (boundary planes)
+    AlignedVector<Real> brow;    // boundary heat of the cells of a row
+    AlignedVector<Real> bflux;   // heat through each boundary face this sweep, 6 n^2 (ledger)
+    // Boundary face data of the particle, 6 n^2 each: heat = coef (target - T_P) + q; Dirichlet
+    // faces (dir = 1) enter the tangential gradients at `target`, half a cell away.
+    AlignedVector<Real> bcoef, btarget, bq, bdist;
+    AlignedVector<unsigned char> bdir;
+    std::vector<std::pair<std::size_t, Real>> src;  // point sources sorted by cell (stable)
+    struct PatchNumbers {
+        int type;
+        Real value, has, tinf, vas;  // has = h_conv area_scale, vas = value area_scale
+    };
+    std::vector<PatchNumbers> patches;
+    // position of a sweep in progress
+    const Real* fxl = nullptr;  // x fluxes of the low face of the current plane
+    std::size_t next_src = 0;
+
+    void resize(int grid) {
+        if (grid == n) return;
+        n = grid;
+        const std::size_t nn = static_cast<std::size_t>(n) * n;
+        g.assign(6 * nn, Real(0));
+        fx.assign(2 * nn, Real(0));
+        zero.assign(nn, Real(0));
+        fy.assign((n + 1) * n, Real(0));  // faces 0 and n stay 0
+        fz.assign(nn + 1, Real(0));       // faces k = 0 (and the last one) stay 0
+        rp.assign(nn, Real(0));
+        bsum.assign(nn, Real(0));
+        brow.assign(n, Real(0));
+        bflux.assign(6 * nn, Real(0));
+        bcoef.assign(6 * nn, Real(0));
+        btarget.assign(6 * nn, Real(0));
+        bq.assign(6 * nn, Real(0));
+        bdist.assign(6 * nn, Real(1));
+        bdir.assign(6 * nn, 0);
+    }
+
+    // The boundary faces of the particle `op` (ibd_boundary_flux, ibd_tangent_gradient), with
+    // the same products in the same association: g = (2 flux_scale) kdd,
+    // ha = (h_conv area_scale) area, Neumann heat = (value area_scale) area.
+    void prepare(const OperatorView<Real>& op) {
+        resize(op.n);
+        const std::size_t nn = static_cast<std::size_t>(n) * n, block = (n + 1) * nn;
+        int npatch = 0;
+        for (std::size_t f = 0; f < 6 * nn; ++f) npatch = std::max(npatch, int(op.bpatch[f]) + 1);
+        patches.resize(npatch);
+        for (int id = 0; id < npatch; ++id) {
+            const Real* q = op.patch + IBD_PATCH_STRIDE * id;
+            patches[id] = {static_cast<int>(q[0]), q[1], q[2] * op.area_scale, q[3],
+                           q[1] * op.area_scale};
+        }
+        const Real fs2 = Real(2) * op.flux_scale;
+        for (int d = 0; d < 3; ++d)
+            for (int side = 0; side < 2; ++side) {
+                // ibd_face(n, side n, pe, pf) = side n^3 + pe n + pf
+                const Real* kd = op.kface + (d * 3) * block + side * n * nn;
+                const int f0 = kernel_double::ibd_bface(n, d, side, 0, 0);
+                for (int pe = 0; pe < n; ++pe)
+                    for (int pf = 0; pf < n; ++pf) {
+                        const int e = pe * n + pf, f = f0 + e, bf = bslot(n, d, side, pe, pf);
+                        const PatchNumbers& q = patches[op.bpatch[f]];
+                        const Real gcond = fs2 * kd[e];
+                        const bool dirichlet = q.type == IBD_BC_DIRICHLET;
+                        bdir[bf] = dirichlet;
+                        bdist[bf] = dirichlet ? Real(0.5) + Real(1) : Real(1);
+                        bcoef[bf] = btarget[bf] = bq[bf] = Real(0);
+                        if (dirichlet) {
+                            bcoef[bf] = gcond;
+                            btarget[bf] = q.value;
+                        } else if (q.type == IBD_BC_ROBIN) {
+                            const Real ha = q.has * op.barea[f];
+                            bcoef[bf] = ha > Real(0) ? gcond * ha / (gcond + ha) : Real(0);
+                            btarget[bf] = q.tinf;
+                        } else {
+                            bq[bf] = q.vas * op.barea[f];
+                        }
+                    }
+            }
+    }
+
+    void set_sources(const std::vector<PointSource>& sources) {
+        src.clear();
+        for (const PointSource& s : sources) src.push_back({s.cell, static_cast<Real>(s.watts)});
+        std::stable_sort(src.begin(), src.end(),
+                         [](const auto& a, const auto& b) { return a.first < b.first; });
+    }
+};
+
+// Workspace `slot` of the calling thread (one per particle of a group, kSweepGroup at most).
+template <class Real> Workspace<Real>& workspace(int slot = 0) {
+    thread_local Workspace<Real> ws[kSweepGroup];
+    return ws[slot];
+}
+
+// Arguments of one sweep (plain pointers, so the cloned row kernels see restrict-able arrays).
+template <class Real> struct SweepArgs {
+    int n;
+    const Real* table;
+    std::size_t stride, yoff, zoff;
+    Real flux_scale;
+    Real* t;              // field (updated in place when `out` is null)
+    Real* out;            // residual output, or null for the Euler update
+    const Real* inv_vol;  // Euler only
+    Real scale;           // Euler only
+    Workspace<Real>* ws;
+};
+
+// Gradients of plane q (ibd_cell_gradients): centred differences inside, the boundary faces'
+// one-sided or Dirichlet differences next to them.
+template <class Real> IBD_ALWAYS_INLINE void plane_gradients(const SweepArgs<Real>& a, int q) {
+    const int n = a.n, nn = n * n;
+    Workspace<Real>& ws = *a.ws;
+    const Real* __restrict tq = a.t + static_cast<std::size_t>(q) * nn;
+    Real* __restrict gx = ws.g.data() + (q & 1) * 3 * nn;
+    Real* __restrict gy = gx + nn;
+    Real* __restrict gz = gx + 2 * nn;
+    const Real* __restrict bt = ws.btarget.data();
+    const Real* __restrict bd = ws.bdist.data();
+    const unsigned char* __restrict dir = ws.bdir.data();
+    const Real half = Real(0.5);
+    if (q > 0 && q < n - 1) {
+#pragma omp simd
+        for (int c = 0; c < nn; ++c) gx[c] = (tq[c + nn] - tq[c - nn]) * half;
+    } else if (q == 0) {
+        const int b0 = kernel_double::ibd_bface(n, 0, 0, 0, 0);
+#pragma omp simd
+        for (int c = 0; c < nn; ++c) {
+            const Real lo = dir[b0 + c] ? bt[b0 + c] : tq[c];
+            gx[c] = (tq[c + nn] - lo) / bd[b0 + c];
+        }
+    } else {
+        const int b0 = kernel_double::ibd_bface(n, 0, 1, 0, 0);
+#pragma omp simd
+        for (int c = 0; c < nn; ++c) {
+            const Real hi = dir[b0 + c] ? bt[b0 + c] : tq[c];
+            gx[c] = (hi - tq[c - nn]) / bd[b0 + c];
+        }
+    }
+#pragma omp simd
+    for (int c = n; c < nn - n; ++c) gy[c] = (tq[c + n] - tq[c - n]) * half;
+    {  // rows 0 and n-1: the y boundary faces
+        const int fl = bslot(n, 1, 0, 0, q), fh = bslot(n, 1, 1, 0, q), ch = nn - n;
+#pragma omp simd
+        for (int k = 0; k < n; ++k) {
+            const Real lo = dir[fl + k] ? bt[fl + k] : tq[k];
+            gy[k] = (tq[k + n] - lo) / bd[fl + k];
+        }
+#pragma omp simd
+        for (int k = 0; k < n; ++k) {
+            const Real hi = dir[fh + k] ? bt[fh + k] : tq[ch + k];
+            gy[ch + k] = (hi - tq[ch + k - n]) / bd[fh + k];
+        }
+    }
+#pragma omp simd
+    for (int c = 1; c < nn - 1; ++c) gz[c] = (tq[c + 1] - tq[c - 1]) * half;
+    for (int j = 0; j < n; ++j) {
+        const int c0 = j * n, lo_f = kernel_double::ibd_bface(n, 2, 0, q, j);
+        const Real lo = dir[lo_f] ? bt[lo_f] : tq[c0];
+        gz[c0] = (tq[c0 + 1] - lo) / bd[lo_f];
+        const int c1 = j * n + n - 1, hi_f = kernel_double::ibd_bface(n, 2, 1, q, j);
+        const Real hi = dir[hi_f] ? bt[hi_f] : tq[c1];
+        gz[c1] = (hi - tq[c1 - 1]) / bd[hi_f];
+    }
+}
+
+// The face fluxes of plane p in one pass (ibd_interior_flux), each face once:
+//   fx[c]: x face above cell c (towards plane p+1; e = y, f = z), when WithX,
+//   fy[c]: y face below cell c (e = z, f = x), rows 1 .. n-1,
+//   fz[c]: z face below cell c (e = x, f = y), k >= 1; fz[j n] = 0 (boundary faces).
+// One loop reads each of T and the gradients once for the three directions.
+template <class Real, bool WithX>
+IBD_ALWAYS_INLINE void plane_fluxes(const SweepArgs<Real>& a, int p, Real* __restrict fx) {
+    const int n = a.n, nn = n * n;
+    Workspace<Real>& ws = *a.ws;
+    const Real* __restrict t = a.t + static_cast<std::size_t>(p) * nn;
+    const Real* __restrict tb = t + nn;  // plane p+1 (WithX only)
+    const Real* __restrict gx = ws.g.data() + (p & 1) * 3 * nn;
+    const Real* __restrict gy = gx + nn;
+    const Real* __restrict gz = gx + 2 * nn;
+    const Real* __restrict hy = ws.g.data() + ((p + 1) & 1) * 3 * nn + nn;  // plane p+1
+    const Real* __restrict hz = hy + nn;
+    const Real* __restrict kp = a.table + p * a.stride;
+    const Real* __restrict x0 = kp;
+    const Real* __restrict x1 = x0 + nn;
+    const Real* __restrict x2 = x1 + nn;
+    const Real* __restrict y0 = kp + a.yoff;
+    const Real* __restrict y1 = y0 + (n + 1) * n;
+    const Real* __restrict y2 = y1 + (n + 1) * n;
+    const Real* __restrict z0 = kp + a.zoff;
+    const Real* __restrict z1 = z0 + nn;
+    const Real* __restrict z2 = z1 + nn;
+    Real* __restrict fy = ws.fy.data();
+    Real* __restrict fz = ws.fz.data();
+    // row 0: no y face below
+    for (int c = 0; c < n; ++c)
+        if (WithX)
+            fx[c] = x0[c] * (tb[c] - t[c]) + (x1[c] * (gy[c] + hy[c]) + x2[c] * (gz[c] + hz[c]));
+#pragma omp simd
+    for (int c = 1; c < n; ++c)
+        fz[c] = z0[c] * (t[c] - t[c - 1]) + (z1[c] * (gx[c - 1] + gx[c]) + z2[c] * (gy[c - 1] + gy[c]));
+#pragma omp simd
+    for (int c = n; c < nn; ++c) {
+        if (WithX)
+            fx[c] = x0[c] * (tb[c] - t[c]) + (x1[c] * (gy[c] + hy[c]) + x2[c] * (gz[c] + hz[c]));
+        fy[c] = y0[c] * (t[c] - t[c - n]) + (y1[c] * (gz[c - n] + gz[c]) + y2[c] * (gx[c - n] + gx[c]));
+        fz[c] = z0[c] * (t[c] - t[c - 1]) + (z1[c] * (gx[c - 1] + gx[c]) + z2[c] * (gy[c - 1] + gy[c]));
+    }
+    for (int j = 0; j < n; ++j) fz[j * n] = Real(0);
+}
+
+// Heat of boundary face bf into a cell at temperature tp (ibd_boundary_flux), stored for the
+// ledger.
+template <class Real> IBD_ALWAYS_INLINE Real boundary_heat(Workspace<Real>& ws, int bf, Real tp) {
+    const Real v = ws.bcoef[bf] * (ws.btarget[bf] - tp) + ws.bq[bf];
+    ws.bflux[bf] = v;
+    return v;
+}
+
+// Heats of the n y boundary faces of a row (slots f .. f+n), added to acc (a row of cells).
+template <class Real>
+IBD_ALWAYS_INLINE void add_row_heats(Workspace<Real>& ws, int f, int n, const Real* __restrict tr,
+                                     Real* __restrict acc) {
+    const Real* __restrict co = ws.bcoef.data() + f;
+    const Real* __restrict ta = ws.btarget.data() + f;
+    const Real* __restrict qq = ws.bq.data() + f;
+    Real* __restrict bfl = ws.bflux.data() + f;
+#pragma omp simd
+    for (int k = 0; k < n; ++k) {
+        const Real v = co[k] * (ta[k] - tr[k]) + qq[k];
+        bfl[k] = v;
+        acc[k] = acc[k] + v;
+    }
+}
+
+// Heat gained by cell c of the plane from its six faces (ibd_cell_residual, boundary faces 0),
+// for a cell next to the boundary; b = its boundary heat.
+template <class Real>
+IBD_ALWAYS_INLINE Real edge_cell(Real fs, const Real* xl, const Real* xh, const Real* fy,
+                                 const Real* fz, int n, int c, Real b) {
+    return fs * (((((xh[c] - xl[c]) + fy[c + n]) - fy[c]) + fz[c + 1]) - fz[c]) + b;
+}
+
+// Plane p (its fluxes from plane_fluxes): residual, then either the residual is stored or the
+// plane is advanced in place. Loops run over the whole plane (n^2 contiguous cells); the cells
+// next to the boundary are redone with the order of ibd_cell_residual.
+template <class Real>
+IBD_ALWAYS_INLINE void plane(const SweepArgs<Real>& a, int p, const Real* __restrict xl,
+                             const Real* __restrict xh, std::size_t& next_src) {
+    const int n = a.n, nn = n * n;
+    Workspace<Real>& ws = *a.ws;
+    const std::size_t c0 = static_cast<std::size_t>(p) * nn;
+    Real* __restrict tq = a.t + c0;
+    const Real* __restrict fy = ws.fy.data();
+    const Real* __restrict fz = ws.fz.data();
+    Real* __restrict r = ws.rp.data();
+    const Real fs = a.flux_scale;
+    if (p > 0 && p < n - 1) {
+#pragma omp simd
+        for (int c = 0; c < nn; ++c)
+            r[c] = fs * (((xh[c] - xl[c]) + (fy[c + n] - fy[c])) + (fz[c + 1] - fz[c]));
+        // rows 0 and n-1: a y boundary face each, the end cells a z one as well
+        Real* __restrict br = ws.brow.data();
+        for (int side = 0; side < 2; ++side) {
+            const int j = side ? n - 1 : 0, cr = j * n;
+            for (int k = 0; k < n; ++k) br[k] = Real(0);
+            add_row_heats(ws, bslot(n, 1, side, 0, p), n, tq + cr, br);
+            br[0] = br[0] + boundary_heat(ws, kernel_double::ibd_bface(n, 2, 0, p, j), tq[cr]);
+            br[n - 1] = br[n - 1] + boundary_heat(ws, kernel_double::ibd_bface(n, 2, 1, p, j), tq[cr + n - 1]);
+#pragma omp simd
+            for (int k = 0; k < n; ++k) r[cr + k] = edge_cell(fs, xl, xh, fy, fz, n, cr + k, br[k]);
+        }
+        for (int j = 1; j < n - 1; ++j) {  // the two end cells of the other rows
+            const int ca = j * n, cb = j * n + n - 1;
+            const Real ba = Real(0) + boundary_heat(ws, kernel_double::ibd_bface(n, 2, 0, p, j), tq[ca]);
+            const Real bb = Real(0) + boundary_heat(ws, kernel_double::ibd_bface(n, 2, 1, p, j), tq[cb]);
+            r[ca] = edge_cell(fs, xl, xh, fy, fz, n, ca, ba);
+            r[cb] = edge_cell(fs, xl, xh, fy, fz, n, cb, bb);
+        }
+    } else {
+        // a boundary plane: every cell has an x boundary face; heats in the order x, y, z
+        Real* __restrict bs = ws.bsum.data();
+        const int b0 = kernel_double::ibd_bface(n, 0, p == 0 ? 0 : 1, 0, 0);
+        const Real* __restrict co = ws.bcoef.data() + b0;
+        const Real* __restrict ta = ws.btarget.data() + b0;
+        const Real* __restrict qq = ws.bq.data() + b0;
+        Real* __restrict bfl = ws.bflux.data() + b0;
+#pragma omp simd
+        for (int c = 0; c < nn; ++c) {
+            const Real v = co[c] * (ta[c] - tq[c]) + qq[c];
+            bfl[c] = v;
+            bs[c] = Real(0) + v;
+        }
+        for (int side = 0; side < 2; ++side) {
+            const int cr = side ? nn - n : 0;
+            add_row_heats(ws, bslot(n, 1, side, 0, p), n, tq + cr, bs + cr);
+        }
+        for (int j = 0; j < n; ++j) {
+            const int ca = j * n, cb = j * n + n - 1;
+            bs[ca] = bs[ca] + boundary_heat(ws, kernel_double::ibd_bface(n, 2, 0, p, j), tq[ca]);
+            bs[cb] = bs[cb] + boundary_heat(ws, kernel_double::ibd_bface(n, 2, 1, p, j), tq[cb]);
+        }
+#pragma omp simd
+        for (int c = 0; c < nn; ++c) r[c] = edge_cell(fs, xl, xh, fy, fz, n, c, bs[c]);
+    }
+    if (a.out) {
+        Real* __restrict o = a.out + c0;
+#pragma omp simd
+        for (int c = 0; c < nn; ++c) o[c] = r[c];
+        return;
+    }
+    const std::size_t end = c0 + nn;
+    for (; next_src < ws.src.size() && ws.src[next_src].first < end; ++next_src)
+        r[ws.src[next_src].first - c0] += ws.src[next_src].second;
+    const Real* __restrict iv = a.inv_vol + c0;
+    const Real scale = a.scale;
+#pragma omp simd
+    for (int c = 0; c < nn; ++c) tq[c] += scale * r[c] * iv[c];
+}
+
+// The whole sweep: plane p needs the gradients of planes p and p+1 and the x fluxes of its two
+// faces; after it, nothing reads its old values any more, so it is advanced in place.
+template <class Real> IBD_ALWAYS_INLINE void sweep_begin(const SweepArgs<Real>& a) {
+    plane_gradients(a, 0);
+    a.ws->fxl = a.ws->zero.data();
+    a.ws->next_src = 0;
+}
+
+template <class Real> IBD_ALWAYS_INLINE void sweep_plane(const SweepArgs<Real>& a, int p) {
+    const int n = a.n, nn = n * n;
+    Workspace<Real>& ws = *a.ws;
+    const Real* fxh = ws.zero.data();
+    if (p + 1 < n) {
+        plane_gradients(a, p + 1);
+        Real* f = ws.fx.data() + (p & 1) * nn;
+        plane_fluxes<Real, true>(a, p, f);
+        fxh = f;
+    } else {
+        plane_fluxes<Real, false>(a, p, nullptr);
+    }
+    plane(a, p, ws.fxl, fxh, ws.next_src);
+    ws.fxl = fxh;
+}
+
+// A group of particles of one metric, plane by plane: plane p's coefficients are read from
+// memory once for the whole group (each particle's arithmetic is unchanged).
+template <class Real> IBD_ALWAYS_INLINE void sweep_group(const SweepArgs<Real>* a, int count) {
+    for (int i = 0; i < count; ++i) sweep_begin(a[i]);
+    for (int p = 0; p < a[0].n; ++p)
+        for (int i = 0; i < count; ++i) sweep_plane(a[i], p);
+}
+
+IBD_SWEEP_CLONES void sweep_double(const SweepArgs<double>* a, int count) { sweep_group(a, count); }
+IBD_SWEEP_CLONES void sweep_float(const SweepArgs<float>* a, int count) { sweep_group(a, count); }
+void run_sweep(const SweepArgs<double>* a, int count) { sweep_double(a, count); }
+void run_sweep(const SweepArgs<float>* a, int count) { sweep_float(a, count); }
+
+// Boundary heat rate of the last sweep: the faces' heats of boundary_heat_rate, summed in four
+// interleaved partial sums (the serial sum's latency chain cost ~5% of a sweep).
+template <class Real> double boundary_heat_sum(const Workspace<Real>& ws) {
+    const Real* b = ws.bflux.data();
+    const std::size_t nb = ws.bflux.size();
+    double s0 = 0, s1 = 0, s2 = 0, s3 = 0;
+    std::size_t f = 0;
+    for (; f + 4 <= nb; f += 4) {
+        s0 += b[f];
+        s1 += b[f + 1];
+        s2 += b[f + 2];
+        s3 += b[f + 3];
+    }
+    for (; f < nb; ++f) s0 += b[f];
+    return (s0 + s1) + (s2 + s3);
+}
+
+template <class Real>
+SweepArgs<Real> make_args(const SweepTable<Real>& table, const OperatorView<Real>& op,
+                          Workspace<Real>& ws) {
+    SweepArgs<Real> a{};
+    a.n = op.n;
+    a.table = table.plane(0);
+    a.stride = table.plane_stride();
+    a.yoff = table.y_offset();
+    a.zoff = table.z_offset();
+    a.flux_scale = op.flux_scale;
+    a.ws = &ws;
+    return a;
+}
+
+}  // namespace
+
+template <class Real>
+void sweep_residual(const SweepTable<Real>& table, const OperatorView<Real>& op, const Real* t,
+                    Real* r) {
+    Workspace<Real>& ws = workspace<Real>();
+    ws.prepare(op);
+    ws.src.clear();
+    SweepArgs<Real> a = make_args(table, op, ws);
+    a.t = const_cast<Real*>(t);  // read only: `out` is set
+    a.out = r;
+    run_sweep(&a, 1);
+}
+
+template <class Real>
+EulerSweep<Real>::EulerSweep(const SweepTable<Real>& table, const OperatorView<Real>& op,
+                             const Real* inv_vol, Real scale,
+                             const std::vector<PointSource>& sources)
+    : group_(table) {
+    group_.add(op, inv_vol, scale, sources);
+}
+
+template <class Real> double EulerSweep<Real>::substep(Real* t) {
+    Real* fields[1] = {t};
+    double heat[1];
+    group_.substep(fields, heat);
+    return heat[0];
+}
+
+template <class Real>
+int EulerSweepGroup<Real>::add(const OperatorView<Real>& op, const Real* inv_vol, Real scale,
+                               const std::vector<PointSource>& sources) {
+    if (count_ >= kSweepGroup) return -1;
+    Workspace<Real>& ws = workspace<Real>(count_);
+    ws.prepare(op);
+    ws.set_sources(sources);
+    Member& m = member_[count_];
+    m.op = op;
+    m.inv_vol = inv_vol;
+    m.scale = scale;
+    return count_++;
+}
+
+template <class Real> void EulerSweepGroup<Real>::substep(Real* const* fields, double* heat) {
+    SweepArgs<Real> a[kSweepGroup];
+    for (int i = 0; i < count_; ++i) {
+        a[i] = make_args(table_, member_[i].op, workspace<Real>(i));
+        a[i].t = fields[i];
+        a[i].out = nullptr;
+        a[i].inv_vol = member_[i].inv_vol;
+        a[i].scale = member_[i].scale;
+    }
+    if (count_ > 0) run_sweep(a, count_);
+    for (int i = 0; i < count_; ++i) heat[i] = boundary_heat_sum(workspace<Real>(i));
+}
+
+template class SweepTable<double>;
+template class SweepTable<float>;
+template class EulerSweep<double>;
+template class EulerSweep<float>;
+template class EulerSweepGroup<double>;
+template class EulerSweepGroup<float>;
+template std::shared_ptr<const SweepTable<double>> sweep_table<double>(const std::shared_ptr<const Metric>&);
+template std::shared_ptr<const SweepTable<float>> sweep_table<float>(const std::shared_ptr<const Metric>&);
+template void sweep_residual<double>(const SweepTable<double>&, const OperatorView<double>&, const double*, double*);
+template void sweep_residual<float>(const SweepTable<float>&, const OperatorView<float>&, const float*, float*);
+
+}  // namespace ibd
