@@ -6,7 +6,7 @@ fix through liggghts_inputs/in.scaling under mpirun -np 1 and -np 2 (one thread 
 Writes OUT/scaling.csv (source, particles, workers, ns_per_particle_step, seconds, ...) and
 OUT/scaling.png; prints the spread of each curve (max / min - 1).
 
-usage: /usr/bin/python3 post/scaling.py [--build DIR] [--out DIR] [--quick] [--replot CSV]
+usage: /usr/bin/python3 post/scaling.py [--build DIR] [--out DIR] [--quick] [--repeat R] [--replot CSV]
 """
 import argparse
 import csv
@@ -28,9 +28,8 @@ COUNTS = [1000, 2000, 5000, 10000, 20000, 50000]
 LATTICE = {1000: 10, 2000: 13, 5000: 17, 10000: 22, 20000: 27, 50000: 37}  # n^3 ~ count
 
 
-def steps_for(count, budget):
-    """Sub-steps so that each point costs about the same (at least 2)."""
-    return max(2, budget // count)
+BENCH_STEPS = 4  # the same number of sub-steps at every size: per-advance costs do not bias
+FIX_STEPS = 3    # thermal steps (one sub-step each) of the timed run of in.scaling
 
 
 def bench(exe, count, threads, steps):
@@ -99,6 +98,7 @@ def main():
     ap.add_argument("--out", default=os.path.join(HERE, "out"))
     ap.add_argument("--quick", action="store_true", help="1000 and 2000 particles only")
     ap.add_argument("--replot", help="plot an existing CSV")
+    ap.add_argument("--repeat", type=int, default=2, help="runs per point, the fastest is kept")
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     if a.replot:
@@ -112,10 +112,12 @@ def main():
         with tempfile.TemporaryDirectory() as work:
             for count in counts:
                 for workers in (1, 2):
-                    rows.append(bench(bench_exe, count, workers, steps_for(count, 20000)))
-                    print(rows[-1], flush=True)
-                    rows.append(fix_run(fix_exe, count, workers, steps_for(count, 10000), work))
-                    print(rows[-1], flush=True)
+                    for run in (lambda: bench(bench_exe, count, workers, BENCH_STEPS),
+                                lambda: fix_run(fix_exe, count, workers, FIX_STEPS, work)):
+                        # best of --repeat: the machine is shared, the minimum is the code's time
+                        rows.append(min((run() for _ in range(a.repeat)),
+                                        key=lambda r: r["ns_per_particle_step"]))
+                        print(rows[-1], flush=True)
         with open(os.path.join(a.out, "scaling.csv"), "w", newline="") as f:
             w = csv.DictWriter(f, fieldnames=list(rows[0].keys()))
             w.writeheader()

@@ -53,6 +53,16 @@ constexpr long kNanCheckInterval = 64;  // sub-steps between non-finite scans
 
 // Forward Euler (the report's scheme) at the largest step that is both inside the Gershgorin
 // stability bound and a convex update: dt_sub = min(dt_stable, dt_positive).
+// The counts of an euler advance that took `step` of `n` sub-steps of h (all of them when ok).
+template <class Real>
+AdvanceResult finish_euler(Stepper<Real>& s, long n, long step, double h, AdvanceResult& res) {
+    res.substeps = res.ok ? n : step + 1;
+    res.sweeps = res.substeps;
+    res.dt_sub = h;
+    if (res.ok) check_finite(s, n, res);
+    return res;
+}
+
 template <class Real> AdvanceResult advance_euler(Stepper<Real>& s, double dt) {
     AdvanceResult res;
     if (!check_step(dt, res)) return res;
@@ -69,11 +79,7 @@ template <class Real> AdvanceResult advance_euler(Stepper<Real>& s, double dt) {
             s.ledger->source_J += h * source_rate;
             if ((step + 1) % kNanCheckInterval == 0 && !check_finite(s, step, res)) break;
         }
-        res.substeps = res.ok ? n : step + 1;
-        res.sweeps = res.substeps;
-        res.dt_sub = h;
-        if (res.ok) check_finite(s, n, res);
-        return res;
+        return finish_euler(s, n, step, h, res);
     }
     Real* r = s.scratch(0);
     for (; step < n; ++step) {
@@ -83,11 +89,7 @@ template <class Real> AdvanceResult advance_euler(Stepper<Real>& s, double dt) {
         for (std::size_t c = 0; c < s.cells; ++c) s.t[c] += scale * r[c] * s.inv_vol[c];
         if ((step + 1) % kNanCheckInterval == 0 && !check_finite(s, step, res)) break;
     }
-    res.substeps = res.ok ? n : step + 1;
-    res.sweeps = res.substeps;
-    res.dt_sub = h;
-    if (res.ok) check_finite(s, n, res);
-    return res;
+    return finish_euler(s, n, step, h, res);
 }
 
 template <class Real> AdvanceResult advance_cn(Stepper<Real>& s, double dt) {
@@ -102,7 +104,10 @@ template <class Real> AdvanceResult advance_be(Stepper<Real>& s, double dt) {
 // radius L (L = largest semi-axis; every other shape's slowest mode decays faster, so z is an
 // upper bound). The local error of a second-order scheme on that mode is ~ z^3 / 12 per step,
 // i.e. a relative error ~ z^2 / 12 per unit of z. Rule:
-//   1. dt <= min(dt_stable, dt_positive): euler (one sweep, convex update);
+//   1. dt <= min(dt_stable, dt_positive): euler (one sweep, convex update); also when euler's
+//      sub-steps at that limit are at most kEulerPerRkl2Stage x the rkl2 stages (an rkl2 stage
+//      costs about two in-place euler sweeps: it keeps three more fields; measured on the
+//      2000-particle poured bed, dt = 4 dt_stable: euler 5 sweeps 4x faster than auto's rkl2);
 //   2. z^2 / 12 <= tol: a second-order scheme: rkl2 when it needs at most kRkl2MaxStages
 //      sweeps (about the cost of one TR-BDF2 step: two solves of ~16 ILUT-preconditioned
 //      products plus the set-up share; measured 30-60 kernel sweeps per step at grid 32), else
@@ -114,8 +119,11 @@ template <class Real> AdvanceResult advance_be(Stepper<Real>& s, double dt) {
 constexpr double kAutoTolerance = 1e-3;
 constexpr int kRkl2MaxStages = 50;
 
+constexpr double kEulerPerRkl2Stage = 2;
+
 const char* auto_choice(double dt, double dt_explicit, double dt_stable, double rate) {
     if (dt <= dt_explicit) return "euler";
+    if (std::ceil(dt / dt_explicit) <= kEulerPerRkl2Stage * rkl2_stages(dt / dt_stable)) return "euler";
     const double z = M_PI * M_PI * rate * dt;
     if (z * z / 12.0 > kAutoTolerance) return "implicit-be";
     return rkl2_stages(dt / dt_stable) <= kRkl2MaxStages ? "rkl2" : "trbdf2";

@@ -45,48 +45,53 @@ void apply_residual(const OperatorView<Real>& op, const Real* t, Real* g, Real* 
 }
 
 namespace {
-// Calls fn(d, side, i, j, k) for every boundary face, (i, j, k) the adjacent cell.
-template <class Fn> void for_each_boundary_face(int n, Fn&& fn) {
-    for (int d = 0; d < 3; ++d)
-        for (int side = 0; side < 2; ++side)
+// Every boundary face in the order (d, side, pe, pf) of ibd_bface, with the index arithmetic of
+// ibd_cell_boundary_flux hoisted out of the loops: fn(bf, kdd, cell) with bf the boundary-face
+// index, kdd the offset of its Khat_dd in kface and cell the adjacent cell. The fix evaluates
+// the sums below for every particle and thermal step (its heat-rate and surface columns).
+template <class Fn> void for_each_boundary_face_indexed(int n, Fn&& fn) {
+    const std::size_t block = static_cast<std::size_t>(n + 1) * n * n;
+    const std::size_t nn = static_cast<std::size_t>(n) * n;
+    for (int d = 0; d < 3; ++d) {
+        const std::size_t se = kernel_double::ibd_stride(n, (d + 1) % 3);
+        const std::size_t sf = kernel_double::ibd_stride(n, (d + 2) % 3);
+        for (int side = 0; side < 2; ++side) {
+            const std::size_t k0 = (d * 3) * block + side * n * nn;  // ibd_face(n, side n, 0, 0)
+            const std::size_t bf0 = (d * 2 + side) * nn;
+            const std::size_t c0 = side ? (n - 1) * kernel_double::ibd_stride(n, d) : 0;
             for (int pe = 0; pe < n; ++pe)
                 for (int pf = 0; pf < n; ++pf) {
-                    int p[3];
-                    p[d] = side ? n - 1 : 0;
-                    p[(d + 1) % 3] = pe;
-                    p[(d + 2) % 3] = pf;
-                    fn(d, side, pe, pf, p[0], p[1], p[2]);
+                    const std::size_t tangential = pe * static_cast<std::size_t>(n) + pf;
+                    fn(bf0 + tangential, k0 + tangential, c0 + pe * se + pf * sf);
                 }
+        }
+    }
 }
 }  // namespace
 
 template <class Real> double boundary_heat_rate(const OperatorView<Real>& op, const Real* t) {
-    double sum = 0;
-    for_each_boundary_face(op.n, [&](int d, int side, int, int, int i, int j, int k) {
-        sum += Kernel<Real>::cell_boundary_flux(op.n, d, side, i, j, k, t, op.kface, op.barea,
-                                                op.bpatch, op.patch, op.flux_scale,
-                                                op.area_scale);
+    double sum = 0;  // the same faces, order and arithmetic as ibd_cell_boundary_flux: same bits
+    for_each_boundary_face_indexed(op.n, [&](std::size_t bf, std::size_t kdd, std::size_t cell) {
+        const Real* q = op.patch + IBD_PATCH_STRIDE * op.bpatch[bf];
+        sum += Kernel<Real>::boundary_flux(static_cast<int>(q[0]), q[1], q[2], q[3], op.kface[kdd],
+                                           op.barea[bf], t[cell], op.flux_scale, op.area_scale);
     });
     return sum;
 }
 
 template <class Real>
 double surface_mean_temperature(const OperatorView<Real>& op, const Real* t) {
-    const int n = op.n;
-    const std::size_t block = static_cast<std::size_t>(n + 1) * n * n;
     double weighted = 0, area = 0;
-    for_each_boundary_face(n, [&](int d, int side, int pe, int pf, int i, int j, int k) {
-        const int bf = bface_index(n, d, side, pe, pf);
+    for_each_boundary_face_indexed(op.n, [&](std::size_t bf, std::size_t kdd, std::size_t cell) {
         const Real* q = op.patch + IBD_PATCH_STRIDE * op.bpatch[bf];
         const double a = op.barea[bf];
-        const double tp = t[cell_index(n, i, j, k)];
+        const double tp = t[cell];
         double ts = tp;
         if (static_cast<int>(q[0]) == IBD_BC_DIRICHLET) {
             ts = q[1];
         } else if (static_cast<int>(q[0]) == IBD_BC_ROBIN) {
             // Flux continuity G (ts - tp) = hA (t_inf - ts).
-            const double kdd = op.kface[(d * 3) * block + kernel_double::ibd_face(n, side * n, pe, pf)];
-            const double g = 2.0 * op.flux_scale * kdd;
+            const double g = 2.0 * op.flux_scale * op.kface[kdd];
             const double ha = q[2] * op.area_scale * a;
             ts = (g * tp + ha * q[3]) / (g + ha);
         }

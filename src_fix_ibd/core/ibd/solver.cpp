@@ -97,7 +97,7 @@ Stats field_stats(const Metric& metric, const OperatorView<Real>& op, const Real
     st.center_T = centre_value(metric.n(), t);
     st.surface_T = surface_mean_temperature(op, t);
     st.heat_rate_W = boundary_heat_rate(op, t) + source_watts;
-    st.energy_J = field_energy(metric, t, mass_scale);
+    st.energy_J = weighted * mass_scale;  // field_energy's sum, in its order: the same bits
     return st;
 }
 
