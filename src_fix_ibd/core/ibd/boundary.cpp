@@ -170,17 +170,6 @@ std::vector<double> Boundary::packed_for_bound(double h_scale) const {
     return out;
 }
 
-bool Boundary::holds_uniform(double t) const {
-    for (unsigned char id : map->used_ids()) {
-        const PatchBc& v = values[id];
-        const bool still = (v.type == IBD_BC_NEUMANN && v.value == 0) ||
-                           (v.type == IBD_BC_DIRICHLET && v.value == t) ||
-                           (v.type == IBD_BC_ROBIN && (v.h == 0 || v.t_inf == t));
-        if (!still) return false;
-    }
-    return true;
-}
-
 bool Boundary::holds_within(double lo, double hi, double tol) const {
     const auto near = [&](double t) { return std::fabs(t - lo) <= tol && std::fabs(t - hi) <= tol; };
     for (unsigned char id : map->used_ids()) {

@@ -72,12 +72,10 @@ struct Boundary {
     // next power of two (a stiffer face bounds the real one, and the bound's cache stays small).
     std::vector<double> packed_for_bound(double h_scale) const;
     bool has_type(int type) const;
-    // True when a field uniformly at temperature t exchanges no heat through any face.
-    bool holds_uniform(double t) const;
     // True when no face moves heat into a field whose values all lie in [lo, hi] by more than
     // `tol` kelvin of driving difference: zero Neumann flux, and every Dirichlet value / Robin
-    // fluid temperature within `tol` of both lo and hi. With lo == hi and tol == 0 this is
-    // holds_uniform(lo).
+    // fluid temperature within `tol` of both lo and hi. With lo == hi == t and tol == 0: a field
+    // uniformly at t exchanges no heat through any face.
     bool holds_within(double lo, double hi, double tol) const;
 };
 

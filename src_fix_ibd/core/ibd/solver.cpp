@@ -167,7 +167,7 @@ public:
 
     StepPlan plan() const override {
         if (economy_.skip && quiescent(economy_.skip_tolerance)) return StepPlan::Skip;
-        if (economy_.lumped_biot > 0 && biot() < economy_.lumped_biot) return StepPlan::Lumped;
+        if (lumps()) return StepPlan::Lumped;
         return StepPlan::Resolved;
     }
 
@@ -221,9 +221,15 @@ private:
 
     // Lumped capacitance (ibd/lumped.hpp): the field is made uniform at its energy-equivalent
     // temperature and advanced exactly; the ledger books what the field gained.
+    // The lumped mode holds for this boundary (StepEconomy::lumped_biot).
+    bool lumps() const { return economy_.lumped_biot > 0 && biot() < economy_.lumped_biot; }
+
+    // rho c_p V of the grid: the capacity energy() sums cell by cell.
+    double heat_capacity() const { return mass_scale() * metric_->total_volume(); }
+
     AdvanceResult advance_lumped(double dt) {
         const LumpedCoefficients& c = lumped();
-        const double capacity = mass_scale() * metric_->total_volume();
+        const double capacity = heat_capacity();
         double src = 0;
         for (const PointSource& p : sources_) src += p.watts;
         const double e0 = energy();
@@ -248,7 +254,7 @@ private:
     // A field the lumped mode holds (a function of the state alone, so that the columns do not
     // depend on where a particle has been stepped).
     bool lumped_and_uniform() const {
-        if (!(economy_.lumped_biot > 0 && biot() < economy_.lumped_biot)) return false;
+        if (!lumps()) return false;
         const Real t0 = field_.front();
         for (const Real v : field_)
             if (v != t0) return false;
@@ -263,7 +269,7 @@ private:
         st.mean_T = st.min_T = st.max_T = st.center_T = st.surface_T = t;
         const LumpedCoefficients& c = lumped();
         st.heat_rate_W = c.drive + source_watts - c.conductance * t;
-        st.energy_J = mass_scale() * metric_->total_volume() * t;  // informative; energy() sums cells
+        st.energy_J = heat_capacity() * t;  // informative; energy() sums cells
         return st;
     }
 
