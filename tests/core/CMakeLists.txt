@@ -7,3 +7,9 @@ endforeach()
 # ibd-solo's command line: bad arguments exit 2 naming the argument; JSON has its fields.
 add_test(NAME ibd_solo_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_solo_cli.sh $<TARGET_FILE:ibd-solo>)
 set_tests_properties(ibd_solo_cli PROPERTIES LABELS core)
+
+# ibd-bench stops before allocating a pool that cannot fit (1e8 particles at 64^3: ~105 TB).
+add_test(NAME ibd_bench_memory_check
+         COMMAND $<TARGET_FILE:ibd-bench> --particles 100000000 --grid 64 --steps 1)
+set_tests_properties(ibd_bench_memory_check PROPERTIES LABELS core
+                     PASS_REGULAR_EXPRESSION "need [0-9.e+]+ GB, only .* GB available .*stopped before allocating")
