@@ -18,4 +18,15 @@ if(EXISTS /usr/bin/python3)
                    --solo $<TARGET_FILE:ibd-solo> --out ${CMAKE_CURRENT_BINARY_DIR}/error_vs_time)
   set_tests_properties(error_vs_time_quick PROPERTIES LABELS integrators TIMEOUT 120
                        PASS_REGULAR_EXPRESSION "wrote .*error_vs_time_quick.csv")
+  # Particle mode on the unit sphere, whose series solution is known (docs/accuracy.md): the
+  # Richardson reference holds the series centre value within its uncertainty, the observed
+  # spatial orders lie in [1.6, 2.4], and the recommended setting, re-run, meets --tol against the
+  # reference and (centre) against the series. Exit status 1 when any of these fails.
+  add_test(NAME error_vs_time_sphere_check
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/post/error_vs_time.py
+                   --shape 1,1,1,2 --init 1 --bc all:dirichlet:0 --t-end 0.1
+                   --grids 4,6,8 --ref-grids 8,12,16 --tol 0.05 --check --expect-order 1.6,2.4
+                   --solo $<TARGET_FILE:ibd-solo> --out ${CMAKE_CURRENT_BINARY_DIR}/error_vs_time
+                   --name sphere_check)
+  set_tests_properties(error_vs_time_sphere_check PROPERTIES LABELS integrators TIMEOUT 120)
 endif()
