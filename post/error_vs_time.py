@@ -279,6 +279,7 @@ class Particle:
         if a.corner_width is not None:
             self.base += ["--corner-width", repr(a.corner_width)]
         self.series = is_series_sphere(a.shape, a.bc)
+        self.data_range = data_range(a.init, a.bc)
 
     def args(self, grid, scheme, dt, t_end=None, extra=()):
         a = self.base + ["--grid", str(grid), "--scheme", scheme,
@@ -304,6 +305,18 @@ class Particle:
             print("  grid %3d %-12s dt %-10s stopped: %s" % (grid, scheme, dt, why[0]))
             return None
         return res
+
+
+def data_range(init, bcs):
+    """(lo, hi) that every exact temperature stays in (maximum principle: initial value, Dirichlet
+    values, Robin fluid temperatures), or None where a Neumann flux drives the particle."""
+    temps = [init]
+    for bc in bcs:
+        kind = bc.split(":")
+        if kind[1] == "neumann":
+            return None
+        temps.append(float(kind[2] if kind[1] == "dirichlet" else kind[3]))
+    return min(temps), max(temps)
 
 
 def is_series_sphere(shape, bcs):
@@ -422,7 +435,7 @@ def make_row(role, scheme, grid, dt, res, estimated=0, wall=None, steps=None, sw
                linear_iterations=res.get("linear_iterations", 0),
                wall_s=res["wall_s"] if wall is None else wall, estimated=estimated,
                energy_rel_drift=res.get("energy_rel_drift", float("nan")))
-    for q in QUANTITIES:
+    for q in QUANTITIES + ("min_T", "max_T"):
         row[q] = res[q]
     return row
 
@@ -468,12 +481,14 @@ def sweep_grid(case, grid, schemes, dts):
     return rows
 
 
-def score(rows, ref):
+def score(rows, ref, bounds):
     """Errors per quantity against the reference, and the bound a recommendation is judged by:
     max(the run's error, its grid's time-converged error) + the reference uncertainty. The floor
     keeps a run whose time error happens to cancel its grid error at t-end from looking better
-    than its grid is (it would not be at other times)."""
+    than its grid is (it would not be at other times). excursion_K: how far the cells leave the
+    range of the data (bounds), a lower bound of the run's pointwise error."""
     for r in rows:
+        r["excursion_K"] = max(0.0, bounds[0] - r["min_T"], r["max_T"] - bounds[1]) if bounds else 0.0
         for q in ref.quantities:
             r["err_" + q] = abs(r[q] - ref.value[q])
     floor = {}
@@ -490,16 +505,18 @@ def score(rows, ref):
 
 
 def print_row(r):
-    print("  %-9s grid %3d %-12s dt %-10.4g steps %-8d wall %9.3f s  err %.3e K (bound %.2e)%s" % (
+    print("  %-9s grid %3d %-12s dt %-10.4g steps %-8d wall %9.3f s  err %.3e K (bound %.2e)%s%s" % (
         r["role"], r["grid"], r["scheme"], r["dt"], r["steps"], r["wall_s"], r["err_K"],
-        r["err_bound_K"], "  (estimated)" if r["estimated"] else ""), flush=True)
+        r["err_bound_K"], "  leaves the data range by %.2g K" % r["excursion_K"] if r["excursion_K"] else "",
+        "  (estimated)" if r["estimated"] else ""), flush=True)
 
 
 def recommend(rows, ref, tol, quantities):
     """The cheapest measured setting whose bound is within tol on every one of `quantities`, on a
-    grid coarser than the finest reference grid (whose error the reference cannot judge)."""
-    ok = [r for r in rows if not r["estimated"] and r["grid"] < ref.grids[-1] and
-          max(r["bound_" + q] for q in quantities) <= tol]
+    grid coarser than the finest reference grid (whose error the reference cannot judge), whose
+    cells leave the data range by at most tol."""
+    ok = [r for r in rows if not r["estimated"] and r["grid"] < ref.grids[-1] and r["excursion_K"] <= tol
+          and max(r["bound_" + q] for q in quantities) <= tol]
     return min(ok, key=lambda r: r["wall_s"]) if ok else None
 
 
@@ -701,11 +718,11 @@ def particle_main(argv):
     for g in a.grids:
         print("grid %d (%.0f s so far)" % (g, time.time() - start), flush=True)
         new = sweep_grid(case, g, schemes, dts)
-        score(rows + new, ref)
+        score(rows + new, ref, case.data_range)
         for r in new:
             print_row(r)
         rows += new
-    score(rows, ref)
+    score(rows, ref, case.data_range)
     os.makedirs(a.out, exist_ok=True)
     csv_path, png_path = (os.path.join(a.out, a.name + ext) for ext in (".csv", ".png"))
     write_rows(rows, csv_path)
