@@ -278,8 +278,18 @@ class Particle:
             self.base += ["--bc", bc]
         if a.corner_width is not None:
             self.base += ["--corner-width", repr(a.corner_width)]
+        self.check_arguments()
         self.series = is_series_sphere(a.shape, a.bc)
         self.data_range = data_range(a.init, a.bc)
+
+    def check_arguments(self):
+        """ibd-solo judges --shape, --bc, the material and --init itself (one place): a zero-time
+        run on the smallest grid; its ERROR line, naming the argument, ends this script (exit 2)."""
+        r = subprocess.run([self.exe] + self.args(4, "trbdf2", None, t_end=0.0), capture_output=True, text=True)
+        if r.returncode != 0:
+            why = [x for x in r.stderr.splitlines() if x.startswith("ERROR")] or [r.stderr.strip()]
+            print(why[0], file=sys.stderr)
+            sys.exit(2)
 
     def args(self, grid, scheme, dt, t_end=None, extra=()):
         a = self.base + ["--grid", str(grid), "--scheme", scheme,
@@ -643,8 +653,15 @@ def int_list(text):
     return sorted({int(x) for x in text.split(",")})
 
 
+class ParticleArgumentParser(argparse.ArgumentParser):
+    def error(self, message):
+        """The project's form for bad input: `ERROR: argument ...`, exit status 2."""
+        print("ERROR: " + ("argument " + message if message.startswith("--") else message), file=sys.stderr)
+        sys.exit(2)
+
+
 def particle_args(argv):
-    ap = argparse.ArgumentParser(
+    ap = ParticleArgumentParser(
         prog="error_vs_time.py", description="Error against run time for one particle (docs/accuracy.md).")
     ap.add_argument("--shape", required=True, help="a,b,c,m[,n2] as ibd-solo")
     ap.add_argument("--k", type=float, default=1.0)

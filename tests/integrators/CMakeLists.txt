@@ -29,4 +29,10 @@ if(EXISTS /usr/bin/python3)
                    --solo $<TARGET_FILE:ibd-solo> --out ${CMAKE_CURRENT_BINARY_DIR}/error_vs_time
                    --name sphere_check)
   set_tests_properties(error_vs_time_sphere_check PROPERTIES LABELS integrators TIMEOUT 120)
+  # Bad input is judged by ibd-solo itself and reported in its form, naming the argument.
+  add_test(NAME error_vs_time_bad_bc
+           COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/post/error_vs_time.py
+                   --shape 1,1,1,2 --bc all:foo:1 --t-end 1 --solo $<TARGET_FILE:ibd-solo>)
+  set_tests_properties(error_vs_time_bad_bc PROPERTIES LABELS integrators TIMEOUT 30
+                       PASS_REGULAR_EXPRESSION "ERROR: argument --bc unknown condition 'foo'")
 endif()
