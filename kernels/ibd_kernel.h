@@ -101,8 +101,30 @@ IBD_FN ibd_real ibd_boundary_flux(int type, ibd_real value, ibd_real h_conv, ibd
     return value * area_scale * area;
 }
 
-/* Per-index gradient h dT/dxi_e at cell p. Next to the boundary the missing neighbour is the
- * boundary face: a Dirichlet value half a cell away, otherwise the cell itself (one-sided). */
+/* Per-index gradients next to a boundary face, second order in h (docs/method.md section 2.3):
+ * the derivative at the cell centre of the quadratic through the cell and its two inner
+ * neighbours (a flux face: Neumann or Robin), or through the face value half a cell away, the
+ * cell and its inner neighbour (a Dirichlet face). t0 is the boundary cell, t1 (t2) one (two)
+ * cells inward, tb the Dirichlet value; "low" faces sit at index 0, "high" faces at n - 1. The
+ * first-order one-sided difference t1 - t0 these replace made the grid's surface temperature
+ * converge at first order on curved grids (the cross terms read it). */
+IBD_FN ibd_real ibd_gradient_low_flux(ibd_real t0, ibd_real t1, ibd_real t2) {
+    return ((ibd_real)3 * (t1 - t0) - (t2 - t1)) * (ibd_real)0.5;
+}
+IBD_FN ibd_real ibd_gradient_high_flux(ibd_real t0, ibd_real t1, ibd_real t2) {
+    return ((ibd_real)3 * (t0 - t1) - (t1 - t2)) * (ibd_real)0.5;
+}
+IBD_FN ibd_real ibd_gradient_low_dirichlet(ibd_real tb, ibd_real t0, ibd_real t1) {
+    return ((ibd_real)4 * (t0 - tb) + (t1 - t0)) / (ibd_real)3;
+}
+IBD_FN ibd_real ibd_gradient_high_dirichlet(ibd_real tb, ibd_real t0, ibd_real t1) {
+    return ((ibd_real)4 * (tb - t0) + (t0 - t1)) / (ibd_real)3;
+}
+
+/* Per-index gradient h dT/dxi_e at cell p: centred inside; next to a boundary face the
+ * second-order one-sided forms above. Grids of fewer than 3 cells keep the first-order forms
+ * (the missing neighbour is the boundary face: a Dirichlet value half a cell away, otherwise
+ * the cell itself). */
 IBD_FN ibd_real ibd_tangent_gradient(int n, int p0, int p1, int p2, int e,
                                      IBD_GLOBAL const ibd_real* t,
                                      IBD_GLOBAL const unsigned char* bpatch,
@@ -112,6 +134,17 @@ IBD_FN ibd_real ibd_tangent_gradient(int n, int p0, int p1, int p2, int e,
     int c = ibd_cell(n, p0, p1, p2);
     int s = ibd_stride(n, e);
     int pe = p[(e + 1) % 3], pf = p[(e + 2) % 3];
+    if (p[e] > 0 && p[e] < n - 1) return (t[c + s] - t[c - s]) / (ibd_real)2;
+    if (n >= 3) {
+        int side = p[e] == 0 ? 0 : 1;
+        IBD_GLOBAL const ibd_real* q = patch + IBD_PATCH_STRIDE * bpatch[ibd_bface(n, e, side, pe, pf)];
+        int dirichlet = (int)q[0] == IBD_BC_DIRICHLET;
+        if (side == 0)
+            return dirichlet ? ibd_gradient_low_dirichlet(q[1], t[c], t[c + s])
+                             : ibd_gradient_low_flux(t[c], t[c + s], t[c + 2 * s]);
+        return dirichlet ? ibd_gradient_high_dirichlet(q[1], t[c], t[c - s])
+                         : ibd_gradient_high_flux(t[c], t[c - s], t[c - 2 * s]);
+    }
     ibd_real lo, hi, dist = (ibd_real)0;
     if (p[e] > 0) {
         lo = t[c - s]; dist += (ibd_real)1;

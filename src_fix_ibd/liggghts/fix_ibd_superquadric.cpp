@@ -635,12 +635,14 @@ void FixIbdSuperquadric::fill_slot(int i, int c, long partner, const std::array<
                                    double age) {
     const std::array<double, 3> p = ibd::lig::to_body(quat_[i], offset);
     const ibd::ParticleSolver& body = *solvers_[i];
-    patches_[i].push_back(ibd::make_contact_patch(body, {p[0], p[1], p[2]}, std::sqrt(area / ibd::lig::kPairPi)));
+    patches_[i].push_back(ibd::make_contact_patch(body, {p[0], p[1], p[2]}, std::sqrt(area / ibd::lig::kPairPi),
+                                                  model_->patch_rule()));
     const ibd::ContactPatch& patch = patches_[i].back();
     double* s = slots_[i] + 1 + c * kSlotDoubles;
     const double v[kSlotDoubles] = {static_cast<double>(partner), ibd::patch_temperature(body, patch),
                                     body.material().k, body.material().diffusivity(),
-                                    patch.equivalent_radius, ibd::patch_heat_capacity(body, patch), area, age};
+                                    patch.equivalent_radius, ibd::patch_heat_capacity(body, patch), area, age,
+                                    patch.inverse_area, patch.cell_depth};
     std::copy(v, v + kSlotDoubles, s);
     slots_[i][0] = c + 1;
 }
@@ -656,7 +658,7 @@ const double* FixIbdSuperquadric::partner_slot(int j, long tag) const {
 // order (side 1 = lower tag, geometry from side 1), so the heat into one is bitwise the heat
 // out of the other. A pair counts only when each side lists the other.
 void FixIbdSuperquadric::evaluate_contacts(double dt) {
-    auto side = [](const double* s) { return ibd::ContactSide{s[2], s[3], s[1], s[4], s[5]}; };
+    auto side = [](const double* s) { return ibd::ContactSide{s[2], s[3], s[1], s[4], s[5], s[8], s[9]}; };
     for (int i = 0; i < atom->nlocal; ++i) {
         if (!solvers_[i]) continue;
         std::vector<ibd::PointSource> sources;
@@ -689,8 +691,13 @@ void FixIbdSuperquadric::evaluate_contacts(double dt) {
 void FixIbdSuperquadric::check_finite(const std::vector<long>& bad_cell) {
     long local = 0, global = 0;
     int owner = -1;
+    // Temperatures are absolute (inputs are checked >= 0 K): a particle whose minimum (column 2,
+    // from the previous thermal step) went below 0 K is a divergence the per-step guard of the
+    // core cannot see, e.g. Crank-Nicolson's undamped stiff modes fed by explicit contact heat.
+    auto below_zero = [&](int i) { return solvers_[i] && stats_[i][1] < 0; };
     for (int i = 0; i < static_cast<int>(bad_cell.size()); ++i)
-        if (bad_cell[i] >= 0 && (local == 0 || atom->tag[i] < local)) local = atom->tag[i], owner = i;
+        if ((bad_cell[i] >= 0 || below_zero(i)) && (local == 0 || atom->tag[i] < local))
+            local = atom->tag[i], owner = i;
     // Lowest offending id over all ranks (ids are > 0; 0 means none).
     long key = local ? -local : LONG_MIN;
     MPI_Allreduce(&key, &global, 1, MPI_LONG, MPI_MAX, world);
@@ -705,7 +712,14 @@ void FixIbdSuperquadric::check_finite(const std::vector<long>& bad_cell) {
         const std::string why = !r.ok && !r.message.empty()
                                     ? r.message
                                     : "non-finite temperature in cell " + std::to_string(bad_cell[owner]);
-        std::snprintf(reason, sizeof reason, "%s", why.c_str());
+        if (bad_cell[owner] >= 0)
+            std::snprintf(reason, sizeof reason, "%s", why.c_str());
+        else
+            std::snprintf(reason, sizeof reason,
+                          "temperature %g K below absolute zero at the previous thermal step: an "
+                          "undershoot or a divergence of the scheme (Crank-Nicolson, scheme "
+                          "implicit, rings at steps far above the explicit limit and can diverge "
+                          "with explicit contact heat: use trbdf2 or implicit-be)", stats_[owner][1]);
     }
     MPI_Bcast(reason, sizeof reason, MPI_CHAR, root, world);
     char step[64];

@@ -63,10 +63,10 @@ public:
     enum Booked { kSetJ, kGeneratedJ, kConvectiveJ, kBooked };
     // Contacts (docs/contacts.md): at most kMaxContacts per particle. A slot is what a partner's
     // owner needs of this side: partner tag, patch T, k, alpha, patch radius, patch heat
-    // capacity, contact area, effective age.
+    // capacity, contact area, effective age, patch inverse area and cell depth (ContactPatch).
     // Slots travel to ghosts by forward communication.
     static constexpr int kMaxContacts = 16;
-    static constexpr int kSlotDoubles = 8;
+    static constexpr int kSlotDoubles = 10;
     static constexpr int kSlotColumns = 1 + kMaxContacts * kSlotDoubles;  // count, slots
     static constexpr int kContactRecord = 1 + ibd::ContactHistory::kPackedSize;  // tag, history
     static constexpr int kContactBlock = 1 + kMaxContacts * kContactRecord;    // count, records

@@ -2,10 +2,14 @@
 """Head-on impact (liggghts_inputs/in.impact) against Sun & Chen (1988), MATH.md section 4.
 
   impact_check.py --exe LIGGGHTS_IBD --deck in.impact --work DIR [--v 0.5 2.0] [--tol 0.3]
+                  [--grid 8 16 24] [--grid-tol 0.03]
 
 Heat exchanged = m c_p (mean T of the cold sphere after the collision - 300 K); Sun & Chen:
 Q = 0.87 dT pi a_max^2 t_c^(1/2) / (2 (rho c k)^(-1/2)) with the Hertz a_max and t_c of the
-deck's spheres at the impact speed. Exit 0 when every speed is within the tolerance.
+deck's spheres at the impact speed. Exit 0 when every speed and grid is within the tolerance
+and, per speed, the heat changes by at most --grid-tol across the grids (the contact lasts far
+less than a cell's diffusion time, so the heat is the sub-grid model's and must not depend on the
+grid).
 """
 import argparse
 import math
@@ -36,25 +40,35 @@ def main():
     p.add_argument("--work", required=True)
     p.add_argument("--v", type=float, nargs="+", default=[0.5, 2.0])
     p.add_argument("--tol", type=float, default=0.3)
+    p.add_argument("--grid", type=int, nargs="+", default=[8])
+    p.add_argument("--grid-tol", type=float, default=0.03)
     a = p.parse_args()
     ok = True
     for v in a.v:
-        work = os.path.join(a.work, "v%g" % v)
-        os.makedirs(work, exist_ok=True)
-        cmd = [a.exe, "-in", a.deck, "-var", "out", work, "-var", "v", str(v), "-log", os.path.join(work, "log")]
-        run = subprocess.run(cmd, cwd=os.path.dirname(a.deck), capture_output=True, text=True)
-        if run.returncode != 0:
-            print("FAIL: v = %g: liggghts-ibd exited %d" % (v, run.returncode))
-            return 1
-        first, last = (snapshot_columns(s) for s in (read_dump(os.path.join(work, "impact.dump"))[i] for i in (0, -1)))
-        cold = list(last["id"]).index(2)
-        expected, mass = sun_chen(v)
-        exchanged = mass * CP * (last["f_heat[1]"][cold] - first["f_heat[1]"][cold])
-        separating = last["vx"][cold] > 0 and abs(last["f_heat[6]"][cold]) == 0.0
-        ratio = exchanged / expected
-        print("v = %g m/s: exchanged %.4e J, Sun & Chen %.4e J, ratio %.3f, rebound vx %.4f" %
-              (v, exchanged, expected, ratio, last["vx"][cold]))
-        ok &= separating and abs(ratio - 1) <= a.tol
+        ratios = []
+        for grid in a.grid:
+            work = os.path.join(a.work, "v%g_grid%d" % (v, grid))
+            os.makedirs(work, exist_ok=True)
+            cmd = [a.exe, "-in", a.deck, "-var", "out", work, "-var", "v", str(v), "-var", "grid", str(grid),
+                   "-log", os.path.join(work, "log")]
+            run = subprocess.run(cmd, cwd=os.path.dirname(a.deck), capture_output=True, text=True,
+                                 env=dict(os.environ, OMP_NUM_THREADS="1"))
+            if run.returncode != 0:
+                print("FAIL: v = %g grid %d: liggghts-ibd exited %d" % (v, grid, run.returncode))
+                return 1
+            snaps = read_dump(os.path.join(work, "impact.dump"))
+            first, last = snapshot_columns(snaps[0]), snapshot_columns(snaps[-1])
+            cold = list(last["id"]).index(2)
+            expected, mass = sun_chen(v)
+            exchanged = mass * CP * (last["f_heat[1]"][cold] - first["f_heat[1]"][cold])
+            separating = last["vx"][cold] > 0 and abs(last["f_heat[6]"][cold]) == 0.0
+            ratios.append(exchanged / expected)
+            print("v = %g m/s grid %d: exchanged %.4e J, Sun & Chen %.4e J, ratio %.3f, rebound vx %.4f" %
+                  (v, grid, exchanged, expected, ratios[-1], last["vx"][cold]))
+            ok &= separating and abs(ratios[-1] - 1) <= a.tol
+        change = max(ratios) / min(ratios) - 1
+        print("v = %g m/s: change across grids %s: %.2f %%" % (v, a.grid, 100 * change))
+        ok &= change <= a.grid_tol
     print("impact: %d passed, %d failed" % ((1, 0) if ok else (0, 1)))
     return 0 if ok else 1
 

@@ -2,6 +2,10 @@
 """Runs the contact-heat decks for the ctests of tests/contacts and checks their numbers.
 
   run_contacts.py static   --exe E --deck D --work W --aR 0.05 0.1 0.2 [--tol 0.25]
+  run_contacts.py convergence --exe E --deck D --work W --aR 0.05 0.1 0.2 --grids 8 16 24
+                           [--tau 0.03 0.3 1.0] [--reference J] [--tol 0.05] [--coarse-tol 0.10]
+                           [--change-tol 0.03]   (static pair on several grids against the
+                           axisymmetric reference of post/contact_reference.py)
   run_contacts.py ranks    --exe E --deck D --work W --np 1 2 4 [--tol 1e-12] [--var name=value ...]
   run_contacts.py energy   --exe E --deck D --work W --np N [--tol 1e-10] [--var name=value ...]
   run_contacts.py heatgran --exe E --deck D --ref-deck H --work W [--tol 0.02] [--var ...]
@@ -12,6 +16,7 @@
 Reuses tests/liggghts/run_case.py (run_deck: -log, OMP_NUM_THREADS=1, mpirun flags) and dumpcompare.py.
 """
 import argparse
+import json
 import os
 import re
 import subprocess
@@ -61,6 +66,49 @@ def case_static(a):
         print("a/R = %s: Q1 = %.6g W, Q2 = %.6g W (|Q1+Q2|/|Q1| %.2g), dT = %.4f K, "
               "Q / (2 k a dT) = %.4f  %s" % (ar, q[1], q[2], pair, dT, ratio, "ok" if good else "FAIL"))
         ok = ok and good
+    return ok
+
+
+def pair_ratio(snap, ar, k=5.0, radius=1e-3):
+    """Q / (2 k a dT) of the two-sphere deck (dT: difference of the two mean temperatures) and
+    the pairwise imbalance |Q1 + Q2| / |Q1|."""
+    t, q = column(snap, "f_heat[1]"), column(snap, "f_heat[6]")
+    return -q[1] / (2 * k * ar * radius * (t[1] - t[2])), abs(q[1] + q[2]) / abs(q[1])
+
+
+def case_convergence(a):
+    """Two spheres at rest on grids a.grids: Q / (2 k a dT) at alpha t / R^2 = a.tau against the
+    reference (within a.coarse_tol below grid 16, a.tol from 16 on), and its largest change
+    across the grids >= 16 within a.change_tol. One run per a/R and grid (dumps every 50 steps
+    of 1e-4 s: alpha t / R^2 = 0.01 per dump, alpha = 2e-6 m^2/s, R = 1 mm)."""
+    ref = json.load(open(a.reference))["results"]
+    steps = {tau: int(round(tau * 5000)) for tau in a.tau}
+    ok, table = True, {}
+    for ar in a.aR:
+        for grid in a.grids:
+            work = os.path.join(a.work, "aR%s_grid%d" % (ar, grid))
+            _, log = run_deck(a.exe, a.deck, work, "two", 1, [("aR", str(ar)), ("grid", str(grid)),
+                              ("nsteps", str(max(steps.values()))), ("dumpevery", "50")] + variables(a))
+            snaps = {s[0]: s for s in dumpcompare.read_dump(os.path.join(work, "two_spheres.dump"))}
+            ok = check_ledger(log, 1e-10) and ok
+            for tau in a.tau:
+                ratio, pair = pair_ratio(snaps[steps[tau]], ar)
+                table[(ar, tau, grid)] = ratio
+                ok = ok and pair <= 1e-12
+    for ar in a.aR:
+        for tau in a.tau:
+            exact = ref["%g" % ar]["%g" % tau]["extrapolated"]
+            cells = []
+            for grid in a.grids:
+                err = table[(ar, tau, grid)] / exact - 1
+                good = abs(err) <= (a.tol if grid >= 16 else a.coarse_tol)
+                ok = ok and good
+                cells.append("grid %d %.4f (%+.1f %%%s)" % (grid, table[(ar, tau, grid)], 100 * err, "" if good else " FAIL"))
+            fine = [table[(ar, tau, g)] for g in a.grids if g >= 16]
+            change = (max(fine) - min(fine)) / min(fine) if len(fine) > 1 else 0.0
+            ok = ok and change <= a.change_tol
+            print("a/R = %-4g alpha t/R^2 = %-4g reference %.4f: %s; change over grids >= 16: %.1f %%%s" % (
+                ar, tau, exact, ", ".join(cells), 100 * change, "" if change <= a.change_tol else " FAIL"))
     return ok
 
 
@@ -212,19 +260,24 @@ def case_floor(a):
 
 def main():
     p = argparse.ArgumentParser()
-    p.add_argument("case", choices=["static", "ranks", "energy", "discharge", "heatgran", "none", "restart", "chain", "floor"])
+    p.add_argument("case", choices=["static", "convergence", "ranks", "energy", "discharge", "heatgran", "none", "restart", "chain", "floor"])
     p.add_argument("--exe", required=True)
     p.add_argument("--deck", required=True)
     p.add_argument("--ref-deck")
     p.add_argument("--work", required=True)
     p.add_argument("--aR", type=float, nargs="+", default=[0.05, 0.1, 0.2])
     p.add_argument("--np", type=int, nargs="+", default=[1])
+    p.add_argument("--grids", type=int, nargs="+", default=[8, 16, 24])
+    p.add_argument("--tau", type=float, nargs="+", default=[0.03, 0.3, 1.0], help="alpha t / R^2")
+    p.add_argument("--reference", default=os.path.join(HERE, "contact_reference.json"))
+    p.add_argument("--coarse-tol", type=float, default=0.10)
+    p.add_argument("--change-tol", type=float, default=0.03)
     p.add_argument("--tol", type=float)
     p.add_argument("--dump", default="lattice.dump")
     p.add_argument("--var", action="append", default=[])
     p.add_argument("--open", action="store_true", help="ranks: heat enters through walls")
     a = p.parse_args()
-    defaults = {"static": 0.25, "ranks": 1e-12, "energy": 1e-10, "discharge": 1e-10, "heatgran": 0.02, "none": 0, "restart": 0, "chain": 0.01, "floor": 0}
+    defaults = {"static": 0.25, "convergence": 0.05, "ranks": 1e-12, "energy": 1e-10, "discharge": 1e-10, "heatgran": 0.02, "none": 0, "restart": 0, "chain": 0.01, "floor": 0}
     a.tol = defaults[a.case] if a.tol is None else a.tol
     ok = globals()["case_" + a.case](a)
     print("PASS" if ok else "FAIL")

@@ -1,6 +1,7 @@
 // Contact heat between two resolved bodies (MATH.md sections 3 and 4), without LIGGGHTS.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "ibd/contact.hpp"
@@ -44,65 +45,64 @@ TEST(ContactModels, TableHasNoneLiggghtsAndSlab) {
     EXPECT_LT(h.t_contact, 1.0);
 }
 
-// Two equal spheres touching at x = +R of body 1 and x = -R of body 2, contact radius a.
-struct TwoSpheres {
-    std::unique_ptr<ParticleSolver> b1, b2;
-    ContactPatch p1, p2;
-};
-
-TwoSpheres make_pair(int n, double a) {
-    TwoSpheres s;
-    const Material mat{1, 1, 1};
-    s.b1 = make_solver({1, 1, 1, 2}, n, mat, Boundary::adiabatic(n));
-    s.b2 = make_solver({1, 1, 1, 2}, n, mat, Boundary::adiabatic(n));
-    s.b1->fill(1.0);
-    s.b2->fill(0.0);
-    s.p1 = make_contact_patch(*s.b1, {1, 0, 0}, a);
-    s.p2 = make_contact_patch(*s.b2, {-1, 0, 0}, a);
-    return s;
+// One side of a contact as the fix describes it (the slot of fix_ibd_superquadric.cpp).
+ContactSide side_of(const ParticleSolver& b, const ContactPatch& p, double k, double alpha) {
+    return {k, alpha, patch_temperature(b, p), p.equivalent_radius, patch_heat_capacity(b, p), p.inverse_area,
+            p.cell_depth};
 }
 
-// Runs the pair with one contact model, returns heat rate / (2 k a dT_mean) at the end.
+// Two equal unit spheres (k = rho c = 1) at 1 and 0 touching over a disc of radius a around
+// x = +1 of body 1 and x = -1 of body 2 (the contact point a^2 inside, as in the deck), run to
+// t_end with the model's patches and trbdf2 steps of 2e-3: Q / (2 k a dT), dT the difference of
+// the mean temperatures, as tests/contacts/run_contacts.py measures it.
 double run_static_contact(int n, double a, double t_end, double* drift) {
-    TwoSpheres s = make_pair(n, a);
+    const Material mat{1, 1, 1};
+    auto b1 = make_solver({1, 1, 1, 2}, n, mat, Boundary::adiabatic(n));
+    auto b2 = make_solver({1, 1, 1, 2}, n, mat, Boundary::adiabatic(n));
+    b1->fill(1.0);
+    b2->fill(0.0);
     auto model = make_contact_model("slab_pointsource");
-    const double dt = 5 * s.b1->stable_dt();
-    const double e0 = s.b1->energy() + s.b2->energy();
+    const ContactPatch p1 = make_contact_patch(*b1, {1 - a * a, 0, 0}, a, model->patch_rule());
+    const ContactPatch p2 = make_contact_patch(*b2, {-(1 - a * a), 0, 0}, a, model->patch_rule());
+    const double dt = 2e-3;
+    const double e0 = b1->energy() + b2->energy();
     double q = 0, exchanged = 0;
-    for (double t = 0; t < t_end; t += dt) {
-        const ContactSide s1{1, 1, patch_temperature(*s.b1, s.p1), s.p1.equivalent_radius,
-                             patch_heat_capacity(*s.b1, s.p1)};
-        const ContactSide s2{1, 1, patch_temperature(*s.b2, s.p2), s.p2.equivalent_radius,
-                             patch_heat_capacity(*s.b2, s.p2)};
-        const ContactHeat h = model->evaluate({M_PI * a * a, t + 0.5 * dt, dt}, s1, s2);
+    const int steps = static_cast<int>(std::lround(t_end / dt));
+    for (int s = 0; s < steps; ++s) {
+        const ContactHeat h =
+            model->evaluate({M_PI * a * a, (s + 0.5) * dt, dt}, side_of(*b1, p1, 1, 1), side_of(*b2, p2, 1, 1));
         std::vector<PointSource> src1, src2;
-        add_patch_sources(s.p1, h.q1, src1);
-        add_patch_sources(s.p2, -h.q1, src2);
-        s.b1->set_sources(src1);
-        s.b2->set_sources(src2);
-        EXPECT_TRUE(s.b1->advance(dt).ok);
-        EXPECT_TRUE(s.b2->advance(dt).ok);
+        add_patch_sources(p1, h.q1, src1);
+        add_patch_sources(p2, -h.q1, src2);
+        b1->set_sources(src1);
+        b2->set_sources(src2);
+        EXPECT_TRUE(b1->advance(dt, "trbdf2").ok);
+        EXPECT_TRUE(b2->advance(dt, "trbdf2").ok);
         q = h.q1;
         exchanged += h.q1 * dt;
     }
-    const double e1 = s.b1->energy() + s.b2->energy();
+    const double e1 = b1->energy() + b2->energy();
     *drift = std::fabs(e1 - e0) / e0;
-    const double dT = s.b1->stats().mean_T - s.b2->stats().mean_T;
+    const double dT = b1->stats().mean_T - b2->stats().mean_T;
     EXPECT_LT(exchanged, 0.0);  // heat left the hot body 1 (q1 < 0)
     return -q / (2.0 * 1.0 * a * dT);
 }
 
-TEST(StaticContact, BatchelorOBrienWithin25Percent) {
-    // Measured (grid 8 / 12 / 16): a/R 0.05: 1.03 / 1.02 / 1.02; 0.1: 1.06 / 0.98 / 0.95;
-    // 0.2: 1.02 / 0.94 / 0.89.
-    for (int n : {8, 12})
-        for (double a : {0.05, 0.1, 0.2}) {
-            double drift = 1;
-            const double ratio = run_static_contact(n, a, 0.3, &drift);
-            std::printf("grid %d a/R = %.2f: Q / (2 k a dT) = %.3f, pair energy drift %.2e\n", n, a, ratio, drift);
-            EXPECT_NEAR(ratio, 1.0, 0.25) << "grid " << n << " a/R = " << a;
-            EXPECT_LE(drift, 1e-12);
-        }
+TEST(StaticContact, ConvergesToTheAxisymmetricReference) {
+    // post/contact_reference.py --aR 0.1 --tau 0.3 (levels 8 16 32, order 1.97): 0.97883.
+    // Measured (grid 8 / 16 / 24): 1.060 / 1.006 / 0.969 (the former model: 1.058 / 0.954 / 0.893).
+    const double reference = 0.97883;
+    std::vector<double> ratio;
+    for (int n : {8, 16, 24}) {
+        double drift = 1;
+        ratio.push_back(run_static_contact(n, 0.1, 0.3, &drift));
+        std::printf("grid %d a/R = 0.1: Q / (2 k a dT) = %.4f (reference %.4f), pair energy drift %.2e\n", n,
+                    ratio.back(), reference, drift);
+        EXPECT_LE(drift, 1e-12);
+    }
+    EXPECT_NEAR(ratio[0] / reference, 1.0, 0.10) << "grid 8";
+    EXPECT_NEAR(ratio[1] / reference, 1.0, 0.05) << "grid 16";
+    EXPECT_NEAR(ratio[2] / reference, 1.0, 0.05) << "grid 24";
 }
 
 }  // namespace
@@ -113,7 +113,7 @@ namespace {
 
 // Head-on impact of two equal spheres (MATH.md section 4, Sun & Chen 1988): heat exchanged
 // during one Hertz collision against Q = 0.87 dT pi a_max^2 t_c^(1/2) / (2 (rho c k)^(-1/2)).
-double impact_heat(double velocity, double* sun_chen) {
+double impact_heat(int n, double velocity, double* sun_chen) {
     const double radius = 1e-3, rho = 2500, cp = 800, k = 2.0, youngs = 5e7, poisson = 0.3;
     const double alpha = k / (rho * cp);
     // Hertz: R* = R/2, E* = E / (2 (1 - nu^2)), m* = m/2.
@@ -124,15 +124,14 @@ double impact_heat(double velocity, double* sun_chen) {
     const double a_max = std::sqrt(r_eff * delta_max);
     *sun_chen = 0.87 * 1.0 * M_PI * a_max * a_max * std::sqrt(t_c) / (2.0 / std::sqrt(rho * cp * k));
 
-    const int n = 8;
     const Material mat{k, rho, cp};
     auto b1 = make_solver({radius, radius, radius, 2}, n, mat, Boundary::adiabatic(n));
     auto b2 = make_solver({radius, radius, radius, 2}, n, mat, Boundary::adiabatic(n));
     b1->fill(1.0);
     b2->fill(0.0);
-    const ContactPatch p1 = make_contact_patch(*b1, {radius, 0, 0}, a_max);
-    const ContactPatch p2 = make_contact_patch(*b2, {-radius, 0, 0}, a_max);
     auto model = make_contact_model("slab_pointsource");
+    const ContactPatch p1 = make_contact_patch(*b1, {radius, 0, 0}, a_max, model->patch_rule());
+    const ContactPatch p2 = make_contact_patch(*b2, {-radius, 0, 0}, a_max, model->patch_rule());
     const int steps = 400;
     const double dt = t_c / steps;
     double exchanged = 0;
@@ -142,9 +141,8 @@ double impact_heat(double velocity, double* sun_chen) {
         // Hertz overlap history, close to a half sine: delta = delta_max sin(pi t / t_c).
         history.update(s * dt, M_PI * r_eff * delta_max * std::sin(M_PI * t_mid / t_c));
         const double area = history.area();
-        const ContactSide s1{k, alpha, patch_temperature(*b1, p1), p1.equivalent_radius, patch_heat_capacity(*b1, p1)};
-        const ContactSide s2{k, alpha, patch_temperature(*b2, p2), p2.equivalent_radius, patch_heat_capacity(*b2, p2)};
-        const ContactHeat h = model->evaluate({area, history.effective_age(t_mid), dt}, s1, s2);
+        const ContactHeat h =
+            model->evaluate({area, history.effective_age(t_mid), dt}, side_of(*b1, p1, k, alpha), side_of(*b2, p2, k, alpha));
         std::vector<PointSource> src1, src2;
         add_patch_sources(p1, h.q1, src1);
         add_patch_sources(p2, -h.q1, src2);
@@ -175,12 +173,20 @@ TEST(ContactHistory, EffectiveAgeWeightsAnnuliByTheirOwnAge) {
     EXPECT_EQ(copy.effective_age(50.0), h.effective_age(50.0));
 }
 
-TEST(ImpactContact, SunChenWithin30Percent) {
+TEST(ImpactContact, SunChenOnEveryGrid) {
+    // The contact lasts t_c ~ 1e-4 s, sqrt(alpha t_c) ~ 0.01 R: all below the grid, so the heat
+    // must not depend on it. Measured (grid 8 / 16 / 24): REPLACE_IMPACT.
     for (double v : {0.5, 2.0}) {
-        double expected = 0;
-        const double q = impact_heat(v, &expected);
-        std::printf("impact %.1f m/s: exchanged %.4e J, Sun & Chen %.4e J, ratio %.3f\n", v, q, expected, q / expected);
-        EXPECT_NEAR(q / expected, 1.0, 0.3);
+        std::vector<double> ratio;
+        for (int n : {8, 16, 24}) {
+            double expected = 0;
+            const double q = impact_heat(n, v, &expected);
+            ratio.push_back(q / expected);
+            std::printf("impact %.1f m/s grid %d: exchanged %.4e J, Sun & Chen %.4e J, ratio %.3f\n", v, n, q, expected,
+                        ratio.back());
+            EXPECT_NEAR(ratio.back(), 1.0, 0.3);
+        }
+        EXPECT_LE(*std::max_element(ratio.begin(), ratio.end()) / *std::min_element(ratio.begin(), ratio.end()) - 1, 0.03);
     }
 }
 
@@ -227,6 +233,110 @@ TEST(ContactHistory, BoundedMemoryErrorIsSmall) {
                 "grow-hold-shrink %.2e\n", ContactHistory::kSlots, impact, plateau);
     EXPECT_LE(impact, 0.05);  // measured 4.5e-2 with 16 annuli (7.6e-2 with 8)
     EXPECT_LE(plateau, 0.05);  // measured 2.7e-2
+}
+
+}  // namespace
+}  // namespace ibd
+
+namespace ibd {
+namespace {
+
+// The patch disc on a unit sphere: the faces' overlaps add up to the cap of base radius b
+// (area 2 pi (1 - sqrt(1 - b^2))) wherever the disc lies on the cube map, even across cube edges
+// and near the singular corners; both weight sets sum to 1.
+TEST(ContactPatch, OverlapsAddUpToTheCap) {
+    auto body = make_solver({1, 1, 1, 2}, 16, Material{1, 1, 1}, Boundary::adiabatic(16));
+    const std::array<Vec3, 4> points = {Vec3{1, 0, 0}, Vec3{1, 0.3, 0.1}, Vec3{1, 0.95, 0.2}, Vec3{1, 1, 0.9}};
+    for (const Vec3& q : points) {
+        const double len = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
+        const Vec3 x{q[0] / len, q[1] / len, q[2] / len};
+        for (double b : {0.02, 0.2}) {
+            const ContactPatch p = make_contact_patch(*body, x, b, PatchRule{0, true});
+            const double cap = 2 * M_PI * (1 - std::sqrt(1 - b * b));
+            double w = 0, t = 0;
+            for (double v : p.weights) w += v;
+            for (double v : p.probe) t += v;
+            std::printf("point (%.2f %.2f %.2f) b %.2f: %zu faces, overlap %.5f, cap %.5f\n", x[0], x[1], x[2], b,
+                        p.cells.size(), p.area, cap);
+            EXPECT_NEAR(p.area / cap, 1.0, 0.01);
+            EXPECT_NEAR(w, 1.0, 1e-12);
+            EXPECT_NEAR(t, 1.0, 1e-12);
+            EXPECT_DOUBLE_EQ(p.equivalent_radius, b);
+        }
+    }
+    // A disc well inside one face: that face alone, its weight 1, area the cap's (face areas by
+    // the metric's midpoint rule).
+    const ContactPatch tiny = make_contact_patch(*body, {1, 0.03, 0.03}, 1e-3);
+    ASSERT_EQ(tiny.cells.size(), 1u);
+    EXPECT_NEAR(tiny.area / (M_PI * 1e-6), 1.0, 3e-3);
+    // The spread: b = 2 h with h = sqrt(area) of the face under the point.
+    const ContactPatch spread = make_contact_patch(*body, {1, 0.03, 0.03}, 1e-3, PatchRule{2, true});
+    EXPECT_GT(spread.equivalent_radius, 0.15);
+    EXPECT_GT(spread.cells.size(), 8u);
+}
+
+// A partial face counts with its overlap: moving the disc by a fraction of a face moves the
+// weights by a fraction too (no face enters or leaves with a jump).
+TEST(ContactPatch, WeightsMoveContinuouslyWithThePoint) {
+    auto body = make_solver({1, 1, 1, 2}, 16, Material{1, 1, 1}, Boundary::adiabatic(16));
+    auto weight_of = [&](double y, std::size_t cell) {
+        const ContactPatch p = make_contact_patch(*body, {std::sqrt(1 - y * y), y, 0.0}, 0.1);
+        double w = 0;
+        for (std::size_t i = 0; i < p.cells.size(); ++i)
+            if (p.cells[i] == cell) w += p.weights[i];
+        return w;
+    };
+    const ContactPatch p0 = make_contact_patch(*body, {1, 0, 0}, 0.1);
+    double worst = 0;
+    for (std::size_t cell : p0.cells)
+        for (double y = 0; y < 0.02; y += 0.002) worst = std::max(worst, std::fabs(weight_of(y + 0.002, cell) - weight_of(y, cell)));
+    std::printf("largest weight change per 0.002 R of displacement: %.3g\n", worst);
+    EXPECT_LT(worst, 0.01);
+}
+
+TEST(ContactFormulas, LimitsOfTheHalfSpaceSolutions) {
+    // Isothermal disc: f -> pi/4 (1 + 1/sqrt(pi tau)) early, 1 + 2/(pi^1.5 sqrt tau) late; and
+    // post/contact_reference.py --far (a/R = 0.001, level 24) at tau = 0.1 and 1: 2.2460, 1.3646.
+    EXPECT_NEAR(contact::disc_conductance_factor(1e-4) / (M_PI / 4 * (1 + 1 / std::sqrt(M_PI * 1e-4))), 1.0, 2e-3);
+    EXPECT_NEAR(contact::disc_conductance_factor(1e3) / (1 + 2 / (std::pow(M_PI, 1.5) * std::sqrt(1e3))), 1.0, 1e-3);
+    EXPECT_NEAR(contact::disc_conductance_factor(0.1) / 2.2460, 1.0, 3e-3);
+    EXPECT_NEAR(contact::disc_conductance_factor(1.0) / 1.3646, 1.0, 3e-3);
+    // Uniform flux read with the isothermal weight: pi/4 late (reciprocity: the isothermal disc's
+    // 1/(4 k b)), pi/4 - 1/(2 sqrt(pi tau)) on the way; one-dimensional 2 sqrt(tau/pi) early less
+    // the rim's lateral loss; scipy quadrature at tau = 1: 0.5273255.
+    EXPECT_NEAR(contact::probe_integral(1e4), M_PI / 4 - 1 / (2 * std::sqrt(M_PI * 1e4)), 1e-5);
+    EXPECT_NEAR(contact::probe_integral(1e9), M_PI / 4, 1e-5);
+    EXPECT_NEAR(contact::probe_integral(1.0), 0.5273255, 1e-6);
+    const double early = contact::probe_integral(1e-6) / (2 * std::sqrt(1e-6 / M_PI));
+    EXPECT_GT(early, contact::probe_integral(1e-4) / (2 * std::sqrt(1e-4 / M_PI)));
+    EXPECT_NEAR(early, 1.0, 0.02);
+    EXPECT_NEAR(contact::probe_integral(1e-4 * (1 - 1e-9)), contact::probe_integral(1e-4 * (1 + 1e-9)), 1e-9);
+    EXPECT_NEAR(contact::resolved_resistance(2.0, 1.0, 0.1, 1e9), 1 / (4 * 2.0 * 0.1), 1e-5);
+    // The probe lag: 3H/8 late; surface rise less (9/8) of the first layer's lumped rise early;
+    // continuous where the evaluation switches to the series.
+    EXPECT_NEAR(contact::probe_lag(1.0, 1e9, 0.1), 0.375 * 0.1, 1e-7);
+    EXPECT_NEAR(contact::probe_lag(1.0, 1e-6, 1.0), 2 * std::sqrt(1e-6 / M_PI) - 1.125e-6, 1e-12);
+    const double t_switch = std::pow(0.1 / (2 * 0.05), 2);  // z = H / (2 sqrt(alpha t)) = 0.05
+    EXPECT_NEAR(contact::probe_lag(1.0, t_switch * (1 - 1e-9), 0.1), contact::probe_lag(1.0, t_switch * (1 + 1e-9), 0.1), 1e-8);
+}
+
+// The model's sub-grid part vanishes once the contact spans the patch's cells (b = a), leaving
+// only the cell lag, which shrinks with the cells; a wall side (nothing resolved) keeps the
+// whole constriction.
+TEST(ContactModels, SubGridPartHandsOverToTheGrid) {
+    auto model = make_contact_model("slab_pointsource");
+    const double a = 0.1, area = M_PI * a * a, age = 1e6;
+    ContactSide coarse{1, 1, 1, 2 * a, 1, 1 / (M_PI * 4 * a * a), 0.1};
+    ContactSide fine{1, 1, 1, a, 1, 1 / (M_PI * a * a), 0.01};
+    ContactSide wall{1, 1, 0, a, 1e100};
+    const ContactHeat hc = model->evaluate({area, age, 0}, coarse, wall);
+    const ContactHeat hf = model->evaluate({area, age, 0}, fine, wall);
+    EXPECT_NEAR(hc.r2, 1 / (4 * a), 1e-3);  // the wall: the steady constriction 1/(4 k a)
+    EXPECT_NEAR(hc.r1, 1 / (4 * a) - 1 / (8 * a) + 0.375 * 0.1 / (M_PI * 4 * a * a), 1e-3);
+    EXPECT_NEAR(hf.r1, 0.375 * 0.01 / (M_PI * a * a), 1e-3);
+    EXPECT_EQ(model->patch_rule().spread, 2.0);
+    EXPECT_TRUE(model->patch_rule().isothermal_probe);
+    EXPECT_EQ(make_contact_model("liggghts")->patch_rule().spread, 0.0);
 }
 
 }  // namespace

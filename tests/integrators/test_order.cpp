@@ -88,5 +88,40 @@ TEST(SpatialOrder, SphereCooling16To32) {
     EXPECT_LE(e32, 1.5e-3);
 }
 
+
+// Sphere (R = k = alpha = rho c_p = 1) heated by a uniform surface flux q = 1 from T = 0: after
+// the transients (the slowest decays as exp(-20.19 t)) the field is the mean plus
+// q R / k (r^2 / (2 R^2) - 3/10) (Carslaw & Jaeger 9.3). The flux faces' cross terms read the
+// second-order one-sided gradients next to the boundary (docs/method.md section 2.3).
+// Measured: 3.0e-3, 1.08e-3, 3.2e-4 (orders 1.49, 1.75); with the first-order one-sided
+// differences the cells at the cube edges ran hot by at least 9e-3, 4.3e-3, 1.6e-3 (order ~1.2).
+double sphere_flux_error(int n) {
+    const Boundary bc = Boundary::from_rules(n, {{PatchSelector::All, PatchBc::neumann(1.0)}});
+    auto s = make_solver(Shape{1, 1, 1, 2}, n, Material{}, bc);
+    s->fill(0);
+    EXPECT_TRUE(test::run(*s, "trbdf2", 1.0, 20));
+    double mean = 0, volume = 0;
+    for (std::size_t c = 0; c < s->cells(); ++c) {
+        mean += s->value(c) * s->metric().volume()[c];
+        volume += s->metric().volume()[c];
+    }
+    mean /= volume;
+    double m = 0;
+    for (std::size_t c = 0; c < s->cells(); ++c) {
+        const Vec3 x = s->cell_position(c);
+        const double r2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+        m = std::max(m, std::fabs(s->value(c) - mean - (0.5 * r2 - 0.3)));
+    }
+    return m;
+}
+
+TEST(SpatialOrder, SphereSurfaceFlux8To16To32) {
+    const double e8 = sphere_flux_error(8), e16 = sphere_flux_error(16), e32 = sphere_flux_error(32);
+    std::printf("sphere under uniform surface flux, max |T - mean - exact profile|: grid 8 %.4e, "
+                "16 %.4e, 32 %.4e, orders %.3f %.3f\n", e8, e16, e32, std::log2(e8 / e16),
+                std::log2(e16 / e32));
+    EXPECT_GE(std::log2(e16 / e32), 1.6);
+}
+
 }  // namespace
 }  // namespace ibd

@@ -13,18 +13,44 @@
 
 namespace ibd {
 
-// The grid cells of one body that receive a contact's heat: the boundary faces whose centres
-// lie within `radius` of the contact point (at least the face the point falls on), weighted by
-// face area.
-struct ContactPatch {
-    std::vector<std::size_t> cells;
-    std::vector<double> weights;  // sum 1
-    double area = 0;              // m^2, the patch's boundary area
-    double equivalent_radius = 0; // sqrt(area / pi), m
+// How a model wants its patch built (ContactModel::patch_rule).
+struct PatchRule {
+    // The patch disc has radius max(a, spread * h), h = sqrt(area) of the boundary face the
+    // contact point falls on: heat is spread over a disc the grid resolves and the model
+    // supplies the constriction from a to that radius (docs/contacts.md, grid-converged heat).
+    double spread = 0;
+    // Patch temperature weighted by the flux density of an isothermal disc, 1/sqrt(b^2 - r^2),
+    // and extrapolated to the surface (ContactPatch), instead of the area-weighted cells behind
+    // the faces: with uniform flux in, that weighting reads the temperature an isothermal contact
+    // would have (reciprocity), so the grid converges to it.
+    bool isothermal_probe = false;
 };
-ContactPatch make_contact_patch(const ParticleSolver& body, const Vec3& body_point, double radius);
 
-// Area-weighted temperature of a patch, and its heat capacity rho c_p V (J/K).
+// The grid cells of one body that receive a contact's heat: the boundary faces that overlap the
+// disc of radius b (PatchRule) around the contact point, in the plane tangent to the surface
+// there. Heat enters uniformly over the disc (`weights`: overlap area of each face over the
+// disc's, into the cell behind the face). With PatchRule::isothermal_probe the patch temperature
+// is the surface temperature extrapolated from the two cell layers under the faces
+// (`probe_cells`, `probe`; the part that depends on the face flux, the lag, is the model's);
+// otherwise the area-weighted cells behind the faces.
+struct ContactPatch {
+    std::vector<std::size_t> cells;        // behind each face of the patch
+    std::vector<double> weights;           // flux share per face, sum 1
+    std::vector<std::size_t> probe_cells;  // the cells the patch temperature reads
+    std::vector<double> probe;             // their weights, sum 1
+    double area = 0;                       // m^2, the disc's area on the surface (sum of overlaps)
+    double equivalent_radius = 0;          // b, the disc's radius, m
+    // The lag between the surface and the extrapolated cell temperatures: sum_f t_f w_f / A_f
+    // (1/m^2; t_f the face's temperature weight, w_f its flux share, A_f its area) and the depth
+    // of the first cell layer (twice the centre-to-face distance of the finite-volume Dirichlet
+    // face, m), averaged with those same weights.
+    double inverse_area = 0;
+    double cell_depth = 0;
+};
+ContactPatch make_contact_patch(const ParticleSolver& body, const Vec3& body_point, double radius,
+                                const PatchRule& rule = {});
+
+// The patch temperature (ContactPatch::probe), and its heat capacity rho c_p V (J/K).
 double patch_temperature(const ParticleSolver& body, const ContactPatch& p);
 double patch_heat_capacity(const ParticleSolver& body, const ContactPatch& p);
 
@@ -37,6 +63,10 @@ struct ContactSide {
     double t_near = 0;           // patch temperature, K
     double patch_radius = 0;     // equivalent radius of the patch, m
     double heat_capacity = 0;    // of the patch cells, J/K (bounds the explicit exchange)
+    // ContactPatch::inverse_area and cell_depth; inverse_area 0: no grid behind this side (a
+    // wall at a prescribed temperature), the model supplies the whole constriction.
+    double inverse_area = 0;     // 1/m^2
+    double cell_depth = 0;       // m
 };
 
 struct ContactGeometry {
@@ -56,6 +86,8 @@ public:
     virtual ~ContactModel() = default;
     virtual ContactHeat evaluate(const ContactGeometry& g, const ContactSide& s1,
                                  const ContactSide& s2) const = 0;
+    // How make_contact_patch should build this model's patches.
+    virtual PatchRule patch_rule() const { return {}; }
 };
 
 struct ContactModelEntry {
@@ -99,6 +131,24 @@ double slab_shape(double xi, double tau);
 // Conductance per area of the slab near the contact, W/(m^2 K): k S / dx with the gradient
 // sample distance dx = 0.5 sqrt(alpha t) (dx / (2 sqrt(alpha t)) = 0.25), capped at the slab width.
 double slab_conductance(double k, double alpha, double age, double slab_width);
+
+// Isothermal disc of radius a on a half-space at rest, raised suddenly t ago: resistance from
+// the disc to the far field, 1 / (4 k a f(alpha t / a^2)) with f the correlation of
+// docs/contacts.md (exact at both ends: pi/4 (1 + 1/sqrt(pi tau)) and 1 + 2/(pi^1.5 sqrt tau)).
+double disc_conductance_factor(double tau);
+double disc_resistance(double k, double alpha, double a, double t);
+// Uniform flux over a disc of radius b on a half-space, switched on t ago, its surface
+// temperature read with the isothermal-disc weight 1/(2 pi b sqrt(b^2 - r^2)): resistance
+// K(alpha t / b^2) / (pi k b), K(tau) = int_0^inf J1(x) sin(x) erf(x sqrt(tau)) / x^2 dx
+// (-> pi/4: the isothermal disc's 1/(4 k b), by reciprocity; -> 2 sqrt(tau/pi): one-dimensional).
+double probe_integral(double tau);
+double resolved_resistance(double k, double alpha, double b, double t);
+// The lag of the patch temperature behind the surface, per unit flux, times k (m): a half-space
+// under a constant surface flux switched on t ago, surface temperature minus the extrapolation
+// T1 + (T1 - T2)/8 from the means T1, T2 over the first two layers of depth H (the quadratic
+// through the surface flux and the cell centres H/2, 3H/2). 3H/8 late (a linear profile gives
+// T1 + (T1 - T2)/8 = T_s - (3/4) q H / (2k)); 2 sqrt(alpha t/pi) - (9/8) alpha t / H early.
+double probe_lag(double alpha, double t, double depth);
 }  // namespace contact
 
 }  // namespace ibd

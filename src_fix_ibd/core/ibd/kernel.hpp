@@ -23,7 +23,11 @@ template <class Real> struct Kernel;
     static constexpr auto face_flux_at = &NS::ibd_face_flux_at;                \
     static constexpr auto cell_boundary_flux = &NS::ibd_cell_boundary_flux;    \
     static constexpr auto boundary_flux = &NS::ibd_boundary_flux;              \
-    static constexpr auto tangent_gradient = &NS::ibd_tangent_gradient;
+    static constexpr auto tangent_gradient = &NS::ibd_tangent_gradient;        \
+    static constexpr auto gradient_low_flux = &NS::ibd_gradient_low_flux;      \
+    static constexpr auto gradient_high_flux = &NS::ibd_gradient_high_flux;    \
+    static constexpr auto gradient_low_dirichlet = &NS::ibd_gradient_low_dirichlet; \
+    static constexpr auto gradient_high_dirichlet = &NS::ibd_gradient_high_dirichlet;
 
 template <> struct Kernel<double> { IBD_KERNEL_TABLE(kernel_double) };
 template <> struct Kernel<float> { IBD_KERNEL_TABLE(kernel_float) };

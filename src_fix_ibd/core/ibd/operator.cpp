@@ -111,8 +111,10 @@ void SparseOperator::multiply(const double* x, double* y) const {
 
 SparseOperator assemble(const OperatorView<double>& op) {
     // Coefficients are read off the kernel itself (one formula): with the boundary data set to
-    // zero the residual is linear, and the column of cell j is the residual of a unit field at j,
-    // which touches at most the 19 cells of j's stencil.
+    // zero the residual is linear, and the column of cell j is the residual of a unit field at j.
+    // A unit value at j changes the gradients of the cells up to two away along one axis (the
+    // second-order one-sided gradients next to the boundary) and the residuals of their face
+    // neighbours: offsets up to 2 per axis and 3 in all.
     const int n = op.n;
     const int cells = n * n * n;
     SparseOperator out;
@@ -129,11 +131,11 @@ SparseOperator assemble(const OperatorView<double>& op) {
 
     std::vector<double> unit(cells, 0.0), grad(3 * static_cast<std::size_t>(cells), 0.0);
     std::vector<std::vector<std::pair<int, double>>> rows(cells);
-    auto neighbourhood = [n](int i, int j, int k, auto&& fn) {  // the 19-point stencil
-        for (int di = -1; di <= 1; ++di)
-            for (int dj = -1; dj <= 1; ++dj)
-                for (int dk = -1; dk <= 1; ++dk) {
-                    if (std::abs(di) + std::abs(dj) + std::abs(dk) == 3) continue;
+    auto neighbourhood = [n](int i, int j, int k, auto&& fn) {
+        for (int di = -2; di <= 2; ++di)
+            for (int dj = -2; dj <= 2; ++dj)
+                for (int dk = -2; dk <= 2; ++dk) {
+                    if (std::abs(di) + std::abs(dj) + std::abs(dk) > 3) continue;
                     const int a = i + di, b = j + dj, c = k + dk;
                     if (a < 0 || b < 0 || c < 0 || a >= n || b >= n || c >= n) continue;
                     fn(a, b, c);

@@ -95,6 +95,7 @@ inline int bslot(int n, int d, int side, int pe, int pf) {
 template <class Real> struct Workspace {
     int n = 0;
     AlignedVector<Real> g;       // gradients of two planes: [parity][gx, gy, gz][n^2]
+    AlignedVector<Real> gxlast;  // x gradients of plane n-1, taken before planes n-3.. advance
     AlignedVector<Real> fx;      // x-face fluxes of the low and high face of a plane: [2][n^2]
     AlignedVector<Real> zero;    // n^2 zeros (boundary x faces)
     AlignedVector<Real> fy;      // y-face fluxes of a plane, low face of cell c at c: (n+1) n
@@ -122,6 +123,7 @@ template <class Real> struct Workspace {
         n = grid;
         const std::size_t nn = static_cast<std::size_t>(n) * n;
         g.assign(6 * nn, Real(0));
+        gxlast.assign(nn, Real(0));
         fx.assign(2 * nn, Real(0));
         zero.assign(nn, Real(0));
         fy.assign((n + 1) * n, Real(0));  // faces 0 and n stay 0
@@ -207,8 +209,35 @@ template <class Real> struct SweepArgs {
     Workspace<Real>* ws;
 };
 
+// One boundary cell's per-index gradient (ibd_tangent_gradient), t0 the cell, t1 and t2 one and
+// two cells inward, Dirichlet faces at `tb`; first order below 3 cells (bd = distance).
+template <class Real>
+IBD_ALWAYS_INLINE Real low_gradient(int n, bool dirichlet, Real tb, Real bd, Real t0, Real t1, Real t2) {
+    if (n < 3) return (t1 - (dirichlet ? tb : t0)) / bd;
+    return dirichlet ? Kernel<Real>::gradient_low_dirichlet(tb, t0, t1) : Kernel<Real>::gradient_low_flux(t0, t1, t2);
+}
+template <class Real>
+IBD_ALWAYS_INLINE Real high_gradient(int n, bool dirichlet, Real tb, Real bd, Real t0, Real t1, Real t2) {
+    if (n < 3) return ((dirichlet ? tb : t0) - t1) / bd;
+    return dirichlet ? Kernel<Real>::gradient_high_dirichlet(tb, t0, t1)
+                     : Kernel<Real>::gradient_high_flux(t0, t1, t2);
+}
+
+// x gradients of the last plane (n - 1). They read planes n-2 and n-3, which the in-place
+// sweep has advanced by the time plane n-1 is reached, so they are taken at the start.
+template <class Real> IBD_ALWAYS_INLINE void last_plane_x_gradients(const SweepArgs<Real>& a) {
+    const int n = a.n, nn = n * n;
+    Workspace<Real>& ws = *a.ws;
+    const Real* __restrict tq = a.t + static_cast<std::size_t>(n - 1) * nn;
+    const Real* __restrict tm = n >= 2 ? tq - nn : tq;
+    const Real* __restrict tmm = n >= 3 ? tq - 2 * nn : tq;
+    const int b0 = kernel_double::ibd_bface(n, 0, 1, 0, 0);
+    for (int c = 0; c < nn; ++c)
+        ws.gxlast[c] = high_gradient(n, ws.bdir[b0 + c] != 0, ws.btarget[b0 + c], ws.bdist[b0 + c], tq[c], tm[c], tmm[c]);
+}
+
 // Gradients of plane q (ibd_cell_gradients): centred differences inside, the boundary faces'
-// one-sided or Dirichlet differences next to them.
+// second-order one-sided or Dirichlet differences next to them.
 template <class Real> IBD_ALWAYS_INLINE void plane_gradients(const SweepArgs<Real>& a, int q) {
     const int n = a.n, nn = n * n;
     Workspace<Real>& ws = *a.ws;
@@ -220,48 +249,35 @@ template <class Real> IBD_ALWAYS_INLINE void plane_gradients(const SweepArgs<Rea
     const Real* __restrict bd = ws.bdist.data();
     const unsigned char* __restrict dir = ws.bdir.data();
     const Real half = Real(0.5);
+    // Neighbours two cells inward exist from 3 cells on; below, t2 is not read.
+    const int two = n >= 3 ? 2 : 0;
     if (q > 0 && q < n - 1) {
 #pragma omp simd
         for (int c = 0; c < nn; ++c) gx[c] = (tq[c + nn] - tq[c - nn]) * half;
     } else if (q == 0) {
         const int b0 = kernel_double::ibd_bface(n, 0, 0, 0, 0);
-#pragma omp simd
-        for (int c = 0; c < nn; ++c) {
-            const Real lo = dir[b0 + c] ? bt[b0 + c] : tq[c];
-            gx[c] = (tq[c + nn] - lo) / bd[b0 + c];
-        }
+        for (int c = 0; c < nn; ++c)
+            gx[c] = low_gradient(n, dir[b0 + c] != 0, bt[b0 + c], bd[b0 + c], tq[c], tq[c + nn], tq[c + two * nn]);
     } else {
-        const int b0 = kernel_double::ibd_bface(n, 0, 1, 0, 0);
-#pragma omp simd
-        for (int c = 0; c < nn; ++c) {
-            const Real hi = dir[b0 + c] ? bt[b0 + c] : tq[c];
-            gx[c] = (hi - tq[c - nn]) / bd[b0 + c];
-        }
+        for (int c = 0; c < nn; ++c) gx[c] = ws.gxlast[c];
     }
 #pragma omp simd
     for (int c = n; c < nn - n; ++c) gy[c] = (tq[c + n] - tq[c - n]) * half;
     {  // rows 0 and n-1: the y boundary faces
         const int fl = bslot(n, 1, 0, 0, q), fh = bslot(n, 1, 1, 0, q), ch = nn - n;
-#pragma omp simd
-        for (int k = 0; k < n; ++k) {
-            const Real lo = dir[fl + k] ? bt[fl + k] : tq[k];
-            gy[k] = (tq[k + n] - lo) / bd[fl + k];
-        }
-#pragma omp simd
-        for (int k = 0; k < n; ++k) {
-            const Real hi = dir[fh + k] ? bt[fh + k] : tq[ch + k];
-            gy[ch + k] = (hi - tq[ch + k - n]) / bd[fh + k];
-        }
+        for (int k = 0; k < n; ++k)
+            gy[k] = low_gradient(n, dir[fl + k] != 0, bt[fl + k], bd[fl + k], tq[k], tq[k + n], tq[k + two * n]);
+        for (int k = 0; k < n; ++k)
+            gy[ch + k] = high_gradient(n, dir[fh + k] != 0, bt[fh + k], bd[fh + k], tq[ch + k], tq[ch + k - n],
+                                       tq[ch + k - two * n]);
     }
 #pragma omp simd
     for (int c = 1; c < nn - 1; ++c) gz[c] = (tq[c + 1] - tq[c - 1]) * half;
     for (int j = 0; j < n; ++j) {
         const int c0 = j * n, lo_f = kernel_double::ibd_bface(n, 2, 0, q, j);
-        const Real lo = dir[lo_f] ? bt[lo_f] : tq[c0];
-        gz[c0] = (tq[c0 + 1] - lo) / bd[lo_f];
+        gz[c0] = low_gradient(n, dir[lo_f] != 0, bt[lo_f], bd[lo_f], tq[c0], tq[c0 + 1], tq[c0 + two]);
         const int c1 = j * n + n - 1, hi_f = kernel_double::ibd_bface(n, 2, 1, q, j);
-        const Real hi = dir[hi_f] ? bt[hi_f] : tq[c1];
-        gz[c1] = (hi - tq[c1 - 1]) / bd[hi_f];
+        gz[c1] = high_gradient(n, dir[hi_f] != 0, bt[hi_f], bd[hi_f], tq[c1], tq[c1 - 1], tq[c1 - two]);
     }
 }
 
@@ -422,6 +438,7 @@ IBD_ALWAYS_INLINE void plane(const SweepArgs<Real>& a, int p, const Real* __rest
 // The whole sweep: plane p needs the gradients of planes p and p+1 and the x fluxes of its two
 // faces; after it, nothing reads its old values any more, so it is advanced in place.
 template <class Real> IBD_ALWAYS_INLINE void sweep_begin(const SweepArgs<Real>& a) {
+    last_plane_x_gradients(a);
     plane_gradients(a, 0);
     a.ws->fxl = a.ws->zero.data();
     a.ws->next_src = 0;
