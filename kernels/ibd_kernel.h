@@ -121,10 +121,18 @@ IBD_FN ibd_real ibd_gradient_high_dirichlet(ibd_real tb, ibd_real t0, ibd_real t
     return ((ibd_real)4 * (tb - t0) + (t0 - t1)) / (ibd_real)3;
 }
 
+/* Is the one-sided gradient along e at cell p second order? Yes next to one boundary face;
+ * cells on a cube edge or corner (a boundary face also across e's tangential directions), the
+ * most skewed cells of the map, and grids of fewer than 3 cells keep the first-order forms: the
+ * second-order ones there made RKL2 leave its stability region (docs/method.md section 2.3). */
+IBD_FN int ibd_second_order_gradient(int n, int pe, int pf) {
+    return n >= 3 && pe > 0 && pe < n - 1 && pf > 0 && pf < n - 1;
+}
+
 /* Per-index gradient h dT/dxi_e at cell p: centred inside; next to a boundary face the
- * second-order one-sided forms above. Grids of fewer than 3 cells keep the first-order forms
- * (the missing neighbour is the boundary face: a Dirichlet value half a cell away, otherwise
- * the cell itself). */
+ * second-order one-sided forms above, or (ibd_second_order_gradient false) the first-order ones:
+ * the missing neighbour is the boundary face, a Dirichlet value half a cell away, otherwise the
+ * cell itself. */
 IBD_FN ibd_real ibd_tangent_gradient(int n, int p0, int p1, int p2, int e,
                                      IBD_GLOBAL const ibd_real* t,
                                      IBD_GLOBAL const unsigned char* bpatch,
@@ -135,7 +143,7 @@ IBD_FN ibd_real ibd_tangent_gradient(int n, int p0, int p1, int p2, int e,
     int s = ibd_stride(n, e);
     int pe = p[(e + 1) % 3], pf = p[(e + 2) % 3];
     if (p[e] > 0 && p[e] < n - 1) return (t[c + s] - t[c - s]) / (ibd_real)2;
-    if (n >= 3) {
+    if (ibd_second_order_gradient(n, pe, pf)) {
         int side = p[e] == 0 ? 0 : 1;
         IBD_GLOBAL const ibd_real* q = patch + IBD_PATCH_STRIDE * bpatch[ibd_bface(n, e, side, pe, pf)];
         int dirichlet = (int)q[0] == IBD_BC_DIRICHLET;

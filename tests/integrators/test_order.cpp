@@ -93,8 +93,9 @@ TEST(SpatialOrder, SphereCooling16To32) {
 // the transients (the slowest decays as exp(-20.19 t)) the field is the mean plus
 // q R / k (r^2 / (2 R^2) - 3/10) (Carslaw & Jaeger 9.3). The flux faces' cross terms read the
 // second-order one-sided gradients next to the boundary (docs/method.md section 2.3).
-// Measured: 3.0e-3, 1.08e-3, 3.2e-4 (orders 1.49, 1.75); with the first-order one-sided
-// differences the cells at the cube edges ran hot by at least 9e-3, 4.3e-3, 1.6e-3 (order ~1.2).
+// Measured: 8.3e-3, 1.35e-3, 3.2e-4 (orders 2.63, 2.09; the cube-edge cells keep first-order
+// gradients, ibd_second_order_gradient); with first-order one-sided differences everywhere the
+// cells at the cube edges ran hot by at least 9e-3, 4.3e-3, 1.6e-3 (order ~1.2).
 double sphere_flux_error(int n) {
     const Boundary bc = Boundary::from_rules(n, {{PatchSelector::All, PatchBc::neumann(1.0)}});
     auto s = make_solver(Shape{1, 1, 1, 2}, n, Material{}, bc);
@@ -120,7 +121,7 @@ TEST(SpatialOrder, SphereSurfaceFlux8To16To32) {
     std::printf("sphere under uniform surface flux, max |T - mean - exact profile|: grid 8 %.4e, "
                 "16 %.4e, 32 %.4e, orders %.3f %.3f\n", e8, e16, e32, std::log2(e8 / e16),
                 std::log2(e16 / e32));
-    EXPECT_GE(std::log2(e16 / e32), 1.6);
+    EXPECT_GE(std::log2(e16 / e32), 1.8);
 }
 
 }  // namespace

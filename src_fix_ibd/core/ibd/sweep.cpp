@@ -210,15 +210,16 @@ template <class Real> struct SweepArgs {
 };
 
 // One boundary cell's per-index gradient (ibd_tangent_gradient), t0 the cell, t1 and t2 one and
-// two cells inward, Dirichlet faces at `tb`; first order below 3 cells (bd = distance).
+// two cells inward, Dirichlet faces at `tb`; first order (bd = distance) where
+// ibd_second_order_gradient says so (cube edges, grids below 3 cells).
 template <class Real>
-IBD_ALWAYS_INLINE Real low_gradient(int n, bool dirichlet, Real tb, Real bd, Real t0, Real t1, Real t2) {
-    if (n < 3) return (t1 - (dirichlet ? tb : t0)) / bd;
+IBD_ALWAYS_INLINE Real low_gradient(bool second, bool dirichlet, Real tb, Real bd, Real t0, Real t1, Real t2) {
+    if (!second) return (t1 - (dirichlet ? tb : t0)) / bd;
     return dirichlet ? Kernel<Real>::gradient_low_dirichlet(tb, t0, t1) : Kernel<Real>::gradient_low_flux(t0, t1, t2);
 }
 template <class Real>
-IBD_ALWAYS_INLINE Real high_gradient(int n, bool dirichlet, Real tb, Real bd, Real t0, Real t1, Real t2) {
-    if (n < 3) return ((dirichlet ? tb : t0) - t1) / bd;
+IBD_ALWAYS_INLINE Real high_gradient(bool second, bool dirichlet, Real tb, Real bd, Real t0, Real t1, Real t2) {
+    if (!second) return ((dirichlet ? tb : t0) - t1) / bd;
     return dirichlet ? Kernel<Real>::gradient_high_dirichlet(tb, t0, t1)
                      : Kernel<Real>::gradient_high_flux(t0, t1, t2);
 }
@@ -233,7 +234,8 @@ template <class Real> IBD_ALWAYS_INLINE void last_plane_x_gradients(const SweepA
     const Real* __restrict tmm = n >= 3 ? tq - 2 * nn : tq;
     const int b0 = kernel_double::ibd_bface(n, 0, 1, 0, 0);
     for (int c = 0; c < nn; ++c)
-        ws.gxlast[c] = high_gradient(n, ws.bdir[b0 + c] != 0, ws.btarget[b0 + c], ws.bdist[b0 + c], tq[c], tm[c], tmm[c]);
+        ws.gxlast[c] = high_gradient(kernel_double::ibd_second_order_gradient(n, c / n, c % n), ws.bdir[b0 + c] != 0,
+                                     ws.btarget[b0 + c], ws.bdist[b0 + c], tq[c], tm[c], tmm[c]);
 }
 
 // Gradients of plane q (ibd_cell_gradients): centred differences inside, the boundary faces'
@@ -257,7 +259,8 @@ template <class Real> IBD_ALWAYS_INLINE void plane_gradients(const SweepArgs<Rea
     } else if (q == 0) {
         const int b0 = kernel_double::ibd_bface(n, 0, 0, 0, 0);
         for (int c = 0; c < nn; ++c)
-            gx[c] = low_gradient(n, dir[b0 + c] != 0, bt[b0 + c], bd[b0 + c], tq[c], tq[c + nn], tq[c + two * nn]);
+            gx[c] = low_gradient(kernel_double::ibd_second_order_gradient(n, c / n, c % n), dir[b0 + c] != 0,
+                                 bt[b0 + c], bd[b0 + c], tq[c], tq[c + nn], tq[c + two * nn]);
     } else {
         for (int c = 0; c < nn; ++c) gx[c] = ws.gxlast[c];
     }
@@ -265,19 +268,22 @@ template <class Real> IBD_ALWAYS_INLINE void plane_gradients(const SweepArgs<Rea
     for (int c = n; c < nn - n; ++c) gy[c] = (tq[c + n] - tq[c - n]) * half;
     {  // rows 0 and n-1: the y boundary faces
         const int fl = bslot(n, 1, 0, 0, q), fh = bslot(n, 1, 1, 0, q), ch = nn - n;
+        // y faces: tangential directions z (k) and x (q)
         for (int k = 0; k < n; ++k)
-            gy[k] = low_gradient(n, dir[fl + k] != 0, bt[fl + k], bd[fl + k], tq[k], tq[k + n], tq[k + two * n]);
+            gy[k] = low_gradient(kernel_double::ibd_second_order_gradient(n, k, q), dir[fl + k] != 0, bt[fl + k],
+                                 bd[fl + k], tq[k], tq[k + n], tq[k + two * n]);
         for (int k = 0; k < n; ++k)
-            gy[ch + k] = high_gradient(n, dir[fh + k] != 0, bt[fh + k], bd[fh + k], tq[ch + k], tq[ch + k - n],
-                                       tq[ch + k - two * n]);
+            gy[ch + k] = high_gradient(kernel_double::ibd_second_order_gradient(n, k, q), dir[fh + k] != 0,
+                                       bt[fh + k], bd[fh + k], tq[ch + k], tq[ch + k - n], tq[ch + k - two * n]);
     }
 #pragma omp simd
     for (int c = 1; c < nn - 1; ++c) gz[c] = (tq[c + 1] - tq[c - 1]) * half;
-    for (int j = 0; j < n; ++j) {
+    for (int j = 0; j < n; ++j) {  // z faces: tangential directions x (q) and y (j)
+        const bool second = kernel_double::ibd_second_order_gradient(n, q, j);
         const int c0 = j * n, lo_f = kernel_double::ibd_bface(n, 2, 0, q, j);
-        gz[c0] = low_gradient(n, dir[lo_f] != 0, bt[lo_f], bd[lo_f], tq[c0], tq[c0 + 1], tq[c0 + two]);
+        gz[c0] = low_gradient(second, dir[lo_f] != 0, bt[lo_f], bd[lo_f], tq[c0], tq[c0 + 1], tq[c0 + two]);
         const int c1 = j * n + n - 1, hi_f = kernel_double::ibd_bface(n, 2, 1, q, j);
-        gz[c1] = high_gradient(n, dir[hi_f] != 0, bt[hi_f], bd[hi_f], tq[c1], tq[c1 - 1], tq[c1 - two]);
+        gz[c1] = high_gradient(second, dir[hi_f] != 0, bt[hi_f], bd[hi_f], tq[c1], tq[c1 - 1], tq[c1 - two]);
     }
 }
 
