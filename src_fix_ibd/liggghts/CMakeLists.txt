@@ -22,7 +22,7 @@ target_include_directories(ibd_liggghts SYSTEM PUBLIC ${LIGGGHTS_INCLUDE_DIR})
 # Generated style_*.h headers that fix_wall_gran.h includes but the Debian package lacks.
 target_include_directories(ibd_liggghts PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/stubs)
 target_link_libraries(ibd_liggghts PUBLIC ibd_liggghts_args ibd_core ibd_io ${LIGGGHTS_LIBRARY}
-                      MPI::MPI_CXX PRIVATE ibd_warnings)
+                      MPI::MPI_CXX ${CMAKE_DL_LIBS} PRIVATE ibd_warnings)
 
 if(TARGET ibd_opencl)  # backend opencl of the fix
   target_link_libraries(ibd_liggghts PUBLIC ibd_opencl)

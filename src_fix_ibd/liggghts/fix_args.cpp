@@ -106,12 +106,22 @@ bool shape_group(const std::vector<std::string>& words, std::size_t from, std::s
     return Shape{v[0], v[1], v[2], v[3], v[4]}.validate().empty() && (len == 5 || v[4] >= 2);
 }
 
-// Whether words[from, end) splits into whole shape groups.
+// Whether words[from, end) splits into whole shape groups. Decided from the end backwards
+// (splits[i]: words[i, end) splits), so each start is tried once: linear in the word count,
+// where trying both group lengths recursively would be exponential (a long run of numbers
+// ending in a bad word).
 bool shape_groups(const std::vector<std::string>& words, std::size_t from, int ntypes) {
-    if (from == words.size()) return true;
-    for (std::size_t len : {std::size_t{5}, std::size_t{6}})
-        if (shape_group(words, from, len, ntypes) && shape_groups(words, from + len, ntypes)) return true;
-    return false;
+    const std::size_t end = words.size();
+    if (from >= end) return from == end;
+    std::vector<char> splits(end + 1, 0);
+    splits[end] = 1;
+    for (std::size_t i = end; i-- > from;)
+        for (std::size_t len : {std::size_t{5}, std::size_t{6}})
+            if (i + len <= end && splits[i + len] && shape_group(words, i, len, ntypes)) {
+                splits[i] = 1;
+                break;
+            }
+    return splits[from] != 0;
 }
 
 // After TYPE a b c n1: is the next word n2? Only when it is a number that does not start the next

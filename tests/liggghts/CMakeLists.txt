@@ -99,6 +99,13 @@ add_test(NAME liggghts.schemes_vs_ibd_solo
                  --work ${work}/schemes)
 set_tests_properties(liggghts.schemes_vs_ibd_solo PROPERTIES LABELS liggghts TIMEOUT 120)
 
+# `clear` keeps fix ibd/superquadric registered: one deck defines and runs it twice with `clear`
+# in between; both passes run and keep the ledger closed (|f_heat[6]| <= 1e-10).
+add_test(NAME liggghts.clear_keeps_style
+         COMMAND ${run} ledger ${exe} --deck ${CMAKE_CURRENT_SOURCE_DIR}/decks/in.clear_keeps_style
+                 --work ${work}/clear_keeps_style --np 1 --tol 1e-10 --static)
+set_tests_properties(liggghts.clear_keeps_style PROPERTIES LABELS liggghts TIMEOUT 120)
+
 # A fix heat/gran deck (f_Temp / f_heatFlux dumps, `set ... Temp` mid-run, `set ... heatSource`)
 # with only its thermal fix line replaced: dumped properties equal the fix's columns, the set
 # particles become uniform, heatSource raises stored heat by N Q t, the ledger closes.

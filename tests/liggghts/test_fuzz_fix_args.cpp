@@ -205,3 +205,18 @@ TEST(FuzzFixArgs, LimitsAreRefusedByName) {
         EXPECT_NE(why.find("keyword '" + key + "'"), std::string::npos) << extra << " -> '" << why << "'";
     }
 }
+
+// A long run of numbers that split into shape groups of 5 and of 6 in many ways, ending in a
+// word that is no number: the parser must decide in time linear in the words (a search over
+// both group lengths would try ~1.3^N splits and never finish) and name the keyword.
+TEST(FuzzFixArgs, LongShapeRunEndingInABadWordIsRefused) {
+    for (std::size_t count : {std::size_t{120}, std::size_t{1000}}) {
+        std::vector<std::string> w = {"grid", "6", "initial_temperature", "300", "shape"};
+        for (std::size_t i = 0; i < count; ++i) w.push_back("2");  // type 2, a = b = c = 2, m = n2 = 2
+        w.push_back("bad");
+        FixConfig cfg;
+        const std::string why = ibd::lig::parse_fix_args(w, 2, cfg);
+        EXPECT_NE(why.find("keyword 'shape'"), std::string::npos) << count << " -> '" << why << "'";
+        EXPECT_NE(why.find("'bad'"), std::string::npos) << count << " -> '" << why << "'";
+    }
+}
