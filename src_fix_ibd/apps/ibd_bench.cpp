@@ -8,6 +8,7 @@
 #include <cstring>
 #include <iostream>
 #include <memory>
+#include <new>
 #include <stdexcept>
 #include <vector>
 
@@ -72,7 +73,10 @@ double copy_gbps(std::size_t mib, int threads) {
     return best;
 }
 
+// VmHWM of this process; ru_maxrss only where /proc is missing: across execve it keeps the
+// high-water mark of the process image that ran before (a Python parent's ~10 MB, say).
 long peak_rss_bytes() {
+    if (const std::size_t hwm = ibd::peak_resident_memory_bytes(); hwm > 0) return static_cast<long>(hwm);
     rusage u{};
     getrusage(RUSAGE_SELF, &u);
     return u.ru_maxrss * 1024L;  // Linux: KiB
@@ -86,6 +90,7 @@ struct Settings {
     double swap_memory;
     long copy_mib;
     bool poison;
+    std::size_t baseline_rss;  // resident bytes before anything is allocated
 };
 
 template <class Real> std::unique_ptr<ibd::ParticlePool<Real>> build_pool(const Settings& s) {
@@ -100,6 +105,7 @@ template <class Real> std::unique_ptr<ibd::ParticlePool<Real>> build_pool(const 
         ibd::MetricCache::global().get(ss.unit, n), b.map);
     const ibd::Material mat{2.0, 2500.0, 800.0};
     const std::size_t cells = pool->cells();
+    pool->reserve(static_cast<std::size_t>(s.particles));
     for (long i = 0; i < s.particles; ++i) {
         const std::size_t k = pool->add(ss.scale, mat, b.values);
         pool->fill(k, 300.0 + static_cast<double>(i % 10));
@@ -133,10 +139,21 @@ std::unique_ptr<ibd::PoolEngine<Real>> build_engine(const Settings& s, ibd::Json
 #endif
 }
 
+// What the run holds: one shape, the pool's fields, the CPU engine's sweep table and per-thread
+// scratch (forward Euler); the OpenCL engine's host buffers are not counted.
+template <class Real> ibd::MemoryRun memory_run(const Settings& s) {
+    ibd::MemoryRun m;
+    m.grid = static_cast<int>(s.grid);
+    m.real_size = sizeof(Real);
+    m.particles = static_cast<double>(s.particles);
+    m.threads = static_cast<double>(s.threads);
+    m.pool = true;
+    return m;
+}
+
 template <class Real> ibd::JsonObject run(const Settings& s) {
     ibd::JsonObject out;
-    const std::string too_big = ibd::check_fits(static_cast<double>(s.particles), static_cast<int>(s.grid),
-                                                sizeof(Real), "--particles " + std::to_string(s.particles));
+    const std::string too_big = ibd::check_fits(memory_run<Real>(s), "--particles " + std::to_string(s.particles));
     if (!too_big.empty()) throw std::runtime_error(too_big);
     std::cerr << "ibd-bench: building " << s.particles << " particles, grid " << s.grid << "\n";
     auto pool = build_pool<Real>(s);
@@ -197,6 +214,8 @@ template <class Real> ibd::JsonObject run(const Settings& s) {
         .add("gflops", ups * ibd::kSweepFlopsPerCell / 1e9)
         .add("ns_per_update_per_thread", 1e9 * static_cast<double>(s.threads) / ups)
         .add("peak_rss_bytes", rss)
+        .add("baseline_rss_bytes", static_cast<double>(s.baseline_rss))
+        .add("memory_estimate_bytes", ibd::estimate_memory(memory_run<Real>(s)).peak())
         .add("pool_field_bytes", static_cast<double>(pool->field_bytes()))
         .add("bytes_per_particle", static_cast<long>(pool->bytes_per_particle()))
         .add("ok", rep.ok)
@@ -218,6 +237,7 @@ Settings parse(int argc, char** argv) {
                                "--copy-mib"},
                               {"--poison"}, kUsage);
     Settings s;
+    s.baseline_rss = ibd::resident_memory_bytes();
     s.particles = args.integer("--particles", 100, 1, kMaxInt);
     s.grid = args.integer("--grid", 16, 4, kMaxGrid);
     s.steps = args.integer("--steps", 10, 1, kMaxInt);
@@ -266,6 +286,11 @@ int main(int argc, char** argv) {
     try {
         const ibd::JsonObject out = s.precision == "double" ? run<double>(s) : run<float>(s);
         std::printf("%s\n", out.str().c_str());
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "ERROR: out of memory (std::bad_alloc): the particles need more memory than "
+                             "this process could get (peak resident so far %.3g GB)\n",
+                     static_cast<double>(ibd::peak_resident_memory_bytes()) / 1e9);
+        return 4;
     } catch (const std::exception& e) {
         std::fprintf(stderr, "ERROR: %s\n", e.what());
         return 1;

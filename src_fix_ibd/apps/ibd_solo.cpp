@@ -4,12 +4,14 @@
 #include <cstdio>
 #include <algorithm>
 #include <fstream>
+#include <new>
 #include <sstream>
 #include <stdexcept>
 
 #include "apps/cli.hpp"
 #include "ibd/integrator.hpp"
 #include "ibd/json.hpp"
+#include "ibd/memory.hpp"
 #include "ibd/reference.hpp"
 #include "ibd/solver.hpp"
 #include "io/slice.hpp"
@@ -105,8 +107,9 @@ void write_slice(const ibd::cli::Args& args, const std::string& path, const ibd:
 
 }  // namespace
 
-int main(int argc, char** argv) {
+int run_solo(int argc, char** argv) {
     using namespace ibd;
+    const std::size_t baseline_rss = resident_memory_bytes();  // before any grid exists
     const cli::Args args(argc, argv,
                          {"--shape", "--grid", "--k", "--rho", "--cp", "--init", "--t-end", "--dt",
                           "--scheme", "--bc", "--precision", "--reference", "--vtk", "--slice",
@@ -159,6 +162,16 @@ int main(int argc, char** argv) {
         rules.emplace_back(p, bc);
     }
     const Reference ref = reference_for(args, shape, rules, mat);
+
+    MemoryRun memory_run;
+    memory_run.grid = n;
+    memory_run.real_size = precision == Precision::Double ? sizeof(double) : sizeof(float);
+    memory_run.scheme = scheme;
+    const MemoryEstimate memory = estimate_memory(memory_run);
+    if (const std::string why = check_fits(memory_run, "--grid " + std::to_string(n)); !why.empty()) {
+        std::fprintf(stderr, "ERROR: %s\n", why.c_str());
+        return 4;
+    }
 
     auto solver = make_solver(shape, n, mat, Boundary::from_rules(n, rules, corner_width), precision);
     solver->set_parallel_inside(n >= 24);  // below that, thread start-up costs more than it saves
@@ -239,6 +252,10 @@ int main(int argc, char** argv) {
         .add("t_end", t_end).add("cells", static_cast<long>(solver->cells()))
         .add("bytes_per_particle", static_cast<long>(solver->bytes()));
 
+    out.add("memory_estimate_bytes", memory.peak())
+        .add("baseline_rss_bytes", static_cast<double>(baseline_rss))
+        .add("peak_rss_bytes", static_cast<double>(peak_resident_memory_bytes()));
+
     if (ref.enabled) {
         const double alpha = mat.diffusivity(), radius = shape.a;
         const std::vector<double>& vol = solver->metric().volume();
@@ -278,4 +295,20 @@ int main(int argc, char** argv) {
         std::printf("  %s\n", out.str().c_str());
     }
     return 0;
+}
+
+// Memory that runs out after the estimate said it fits (other processes, limits the estimate
+// cannot see) ends with a message, not an abort.
+int main(int argc, char** argv) {
+    try {
+        return run_solo(argc, argv);
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "ERROR: out of memory (std::bad_alloc): the grid and scheme need more "
+                             "memory than this process could get (peak resident so far %.3g GB)\n",
+                     static_cast<double>(ibd::peak_resident_memory_bytes()) / 1e9);
+        return 4;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "ERROR: %s\n", e.what());
+        return 1;
+    }
 }

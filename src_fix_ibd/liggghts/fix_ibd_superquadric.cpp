@@ -12,6 +12,9 @@
 #include <stdexcept>
 
 #include <unistd.h>
+#ifdef _OPENMP
+#include <omp.h>
+#endif
 
 #include "atom.h"
 #include "comm.h"
@@ -69,6 +72,27 @@ void rotate_by(std::array<double, 4>& q, const double* w, double dt) {
          dw * p[2] - dx * p[3] + dy * p[0] + dz * p[1], dw * p[3] + dx * p[2] - dy * p[1] + dz * p[0]};
     const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
     for (double& v : q) v /= n;
+}
+
+// What `count` new particles on this rank add (ibd/memory.hpp): their fields, and while no
+// metric exists yet the tables of every shape, the stable-step assembly, the scheme's scratch per
+// thread and, for an implicit scheme, the systems of up to `count` particle sizes.
+ibd::MemoryRun memory_run(const ibd::lig::FixConfig& cfg, bool sq_atoms, int count) {
+    ibd::MemoryRun m;
+    m.grid = cfg.grid;
+    m.real_size = cfg.precision == ibd::Precision::Double ? sizeof(double) : sizeof(float);
+    m.particles = count;
+    const bool first = ibd::MetricCache::global().size() == 0;
+    m.shapes = first ? (sq_atoms ? std::min<double>(count, 16) : static_cast<double>(cfg.shapes.size())) : 0;
+    m.scheme = cfg.scheme;
+#ifdef _OPENMP
+    m.threads = first ? omp_get_max_threads() : 0;
+#else
+    m.threads = first ? 1 : 0;
+#endif
+    m.implicit_sizes = first ? count : 0;
+    m.pool = cfg.backend != "cpu";
+    return m;
 }
 
 }  // namespace
@@ -293,12 +317,11 @@ void FixIbdSuperquadric::create_missing() {
 // Stop before allocating grids for `count` new particles on this rank that would not fit
 // (collective: every rank learns the fullest rank's need and stops with the same message).
 void FixIbdSuperquadric::check_memory(int count) {
-    const std::size_t real = cfg_.precision == ibd::Precision::Double ? sizeof(double) : sizeof(float);
-    const std::string mine = ibd::check_fits(count, cfg_.grid, real, "");
+    const std::string mine = ibd::check_fits(memory_run(cfg_, sq_, count), "");
     int worst[2] = {mine.empty() ? 0 : count, comm->me}, global[2];
     MPI_Allreduce(worst, global, 1, MPI_2INT, MPI_MAXLOC, world);
     if (!global[0]) return;
-    const std::string why = ibd::check_fits(global[0], cfg_.grid, real, "");
+    const std::string why = ibd::check_fits(memory_run(cfg_, sq_, global[0]), "");
     fail("keyword 'grid " + std::to_string(cfg_.grid) + "'" +
          (why.empty() ? ": too little memory on rank " + std::to_string(global[1]) : why) +
          " (on rank " + std::to_string(global[1]) + ")");

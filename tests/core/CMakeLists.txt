@@ -12,4 +12,22 @@ set_tests_properties(ibd_solo_cli PROPERTIES LABELS core)
 add_test(NAME ibd_bench_memory_check
          COMMAND $<TARGET_FILE:ibd-bench> --particles 100000000 --grid 64 --steps 1)
 set_tests_properties(ibd_bench_memory_check PROPERTIES LABELS core
-                     PASS_REGULAR_EXPRESSION "need [0-9.e+]+ GB, only .* GB available .*stopped before allocating")
+                     PASS_REGULAR_EXPRESSION "need [0-9.e+]+ GB \\(metric .*\\), only .* GB available .*stopped before allocating")
+
+# The memory estimate (ibd/memory.hpp) against the measured peak resident memory, small grids:
+# ibd-solo (euler, implicit) and ibd-bench (1 and 100 particles) at grids 16 and 24, each within
+# 25 % (post/memory_table.py; grids 32-96 and 1000 particles: docs/hardening.md).
+add_test(NAME memory_estimate_vs_rss
+         COMMAND ${IBD_NUMPY_PYTHON} ${PROJECT_SOURCE_DIR}/post/memory_table.py --build ${PROJECT_BINARY_DIR}
+                 --grids 16 24 --particles 1 100 --tol 0.25)
+# ibd-solo refuses a grid that cannot fit before allocating (grid 600, double: ~200 GB) and
+# turns a std::bad_alloc that the check could not foresee (an address-space limit) into an ERROR.
+add_test(NAME ibd_solo_memory_check
+         COMMAND $<TARGET_FILE:ibd-solo> --shape 1,1,1,2 --grid 600 --init 1 --t-end 1)
+add_test(NAME ibd_solo_bad_alloc_caught
+         COMMAND bash -c "ulimit -v 200000 && exec $<TARGET_FILE:ibd-solo> --shape 1,1,1,2 --grid 64 --init 1 --t-end 1e-9")
+set_tests_properties(memory_estimate_vs_rss ibd_solo_memory_check ibd_solo_bad_alloc_caught PROPERTIES LABELS core TIMEOUT 120)
+set_tests_properties(ibd_solo_memory_check PROPERTIES
+                     PASS_REGULAR_EXPRESSION "ERROR: --grid 600: .*need [0-9.e+]+ GB \\(metric .*stopped before allocating")
+set_tests_properties(ibd_solo_bad_alloc_caught PROPERTIES
+                     PASS_REGULAR_EXPRESSION "ERROR: out of memory \\(std::bad_alloc\\)")

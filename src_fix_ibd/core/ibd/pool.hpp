@@ -64,6 +64,12 @@ public:
 
     // New particle with field 0; `values` has patch_count() entries (index 0: no rule).
     std::size_t add(double scale, const Material& material, const std::vector<PatchBc>& values);
+    // Room for `particles` fields in place: adding up to that many then never reallocates (a
+    // reallocation holds the old and the new array at once, up to twice the fields).
+    void reserve(std::size_t particles) {
+        field_.reserve(particles * cells_);
+        patch_.reserve(particles * patch_count() * IBD_PATCH_STRIDE);
+    }
     // Moves the last particle into slot i; returns the index that moved (size() before - 1).
     std::size_t remove(std::size_t i);
     void clear();
