@@ -7,6 +7,7 @@
 #include <cstdint>
 #include <climits>
 #include <cstring>
+#include <set>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
@@ -76,8 +77,8 @@ void rotate_by(std::array<double, 4>& q, const double* w, double dt) {
 
 // What `count` new particles on this rank add (ibd/memory.hpp): their fields, and while no
 // metric exists yet the tables of every shape, the stable-step assembly, the scheme's scratch per
-// thread and, for an implicit scheme, the systems of up to `count` particle sizes.
-ibd::MemoryRun memory_run(const ibd::lig::FixConfig& cfg, bool sq_atoms, int count) {
+// thread; for an implicit scheme the systems of `sizes` particle sizes.
+ibd::MemoryRun memory_run(const ibd::lig::FixConfig& cfg, bool sq_atoms, int count, double sizes) {
     ibd::MemoryRun m;
     m.grid = cfg.grid;
     m.real_size = cfg.precision == ibd::Precision::Double ? sizeof(double) : sizeof(float);
@@ -90,7 +91,7 @@ ibd::MemoryRun memory_run(const ibd::lig::FixConfig& cfg, bool sq_atoms, int cou
 #else
     m.threads = first ? 1 : 0;
 #endif
-    m.implicit_sizes = first ? count : 0;
+    m.implicit_sizes = sizes;  // new sizes may need new systems even after the first
     m.pool = cfg.backend != "cpu";
     return m;
 }
@@ -317,11 +318,16 @@ void FixIbdSuperquadric::create_missing() {
 // Stop before allocating grids for `count` new particles on this rank that would not fit
 // (collective: every rank learns the fullest rank's need and stops with the same message).
 void FixIbdSuperquadric::check_memory(int count) {
-    const std::string mine = ibd::check_fits(memory_run(cfg_, sq_, count), "");
+    // Distinct (type, radius) of the new particles: each needs its own implicit system.
+    std::set<std::pair<int, double>> sizes;
+    for (int i = 0; i < atom->nlocal && sizes.size() < 16; ++i)
+        if ((atom->mask[i] & groupbit) && !solvers_[i]) sizes.insert({atom->type[i], atom->radius[i]});
+    const double nsizes = static_cast<double>(std::max<std::size_t>(sizes.size(), 1));
+    const std::string mine = ibd::check_fits(memory_run(cfg_, sq_, count, nsizes), "");
     int worst[2] = {mine.empty() ? 0 : count, comm->me}, global[2];
     MPI_Allreduce(worst, global, 1, MPI_2INT, MPI_MAXLOC, world);
     if (!global[0]) return;
-    const std::string why = ibd::check_fits(memory_run(cfg_, sq_, global[0]), "");
+    const std::string why = ibd::check_fits(memory_run(cfg_, sq_, global[0], nsizes), "");
     fail("keyword 'grid " + std::to_string(cfg_.grid) + "'" +
          (why.empty() ? ": too little memory on rank " + std::to_string(global[1]) : why) +
          " (on rank " + std::to_string(global[1]) + ")");
