@@ -255,3 +255,21 @@ IBD_FN ibd_real ibd_cell_residual(int n, int p0, int p1, int p2,
     }
     return flux_scale * interior + boundary;
 }
+
+/*
+ * Heat generated inside the particle (docs/method.md, "Heat generated inside particles"), W/m^3:
+ * a constant part q0 plus a zero-order Arrhenius part rho Q A exp(-E / (R T)), passed as
+ * rho_qa = rho Q A (W/m^3) and e_over_r = E / R_gas (K). At T <= 0 K the Arrhenius part is 0.
+ * The slope d q'''/dT is what the implicit schemes linearise with and what bounds the step.
+ */
+IBD_FN ibd_real ibd_arrhenius_rate(ibd_real rho_qa, ibd_real e_over_r, ibd_real t) {
+    return t > (ibd_real)0 ? rho_qa * exp(-e_over_r / t) : (ibd_real)0;
+}
+
+IBD_FN ibd_real ibd_generation_rate(ibd_real q0, ibd_real rho_qa, ibd_real e_over_r, ibd_real t) {
+    return q0 + ibd_arrhenius_rate(rho_qa, e_over_r, t);
+}
+
+IBD_FN ibd_real ibd_generation_slope(ibd_real rho_qa, ibd_real e_over_r, ibd_real t) {
+    return t > (ibd_real)0 ? ibd_arrhenius_rate(rho_qa, e_over_r, t) * e_over_r / (t * t) : (ibd_real)0;
+}

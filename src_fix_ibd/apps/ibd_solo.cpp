@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <algorithm>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 
@@ -28,6 +29,7 @@ const char* kUsage =
     "                [--corner-width W] [--reference sphere] [--vtk FILE]\n"
     "                [--slice FILE [--slice-times t1,t2,...]] [--threads N] [--json]\n"
     "                [--max-sweeps N]\n"
+    "                [--source Q] [--source-total W] [--arrhenius Q,A,E] [--stop-above T]\n"
     "  --shape: (|x/a|^n2 + |y/b|^n2)^(m/n2) + |z/c|^m = 1 (LIGGGHTS blockiness n1 = m, n2; default n2 = m).\n"
     "  PATCH: all +x -x +y -y +z -z corners rest; later --bc rules override earlier ones,\n"
     "  'rest' takes only faces no earlier rule took; unassigned faces are adiabatic.\n"
@@ -38,7 +40,11 @@ const char* kUsage =
     "  --reference sphere: error against the series solution (a = b = c, m = 2, one 'all'\n"
     "  rule, dirichlet or robin).\n"
     "  --slice: central slice z = 0 as JSON at --t-end, or with --slice-times one file per time,\n"
-    "  FILE with '%d' replaced by the time's index (FILE_%d.json when it has no '%d').\n";
+    "  FILE with '%d' replaced by the time's index (FILE_%d.json when it has no '%d').\n"
+    "  Heat generated inside (docs/sources.md): --source Q W/m^3 (constant), --source-total W\n"
+    "  (spread over the volume), --arrhenius Q,A,E: rho Q A exp(-E/(R T)), Q J/kg, A 1/s,\n"
+    "  E J/mol (rho from --rho). --stop-above T: stop (exit 0, \"stopped\": true) once the\n"
+    "  hottest cell exceeds T K after an output interval (runaway detection).\n";
 
 constexpr long kMaxGrid = 1024;          // n^3 < 2^31: the kernels index cells with int
 constexpr long kMaxThreads = 4096;
@@ -48,6 +54,27 @@ std::string number_text(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%g", v);
     return buf;
+}
+
+// --source, --source-total, --arrhenius Q,A,E (docs/sources.md); a bad value names its flag.
+ibd::HeatGeneration generation_from(const ibd::cli::Args& args) {
+    ibd::HeatGeneration g;
+    g.q_vol = args.number("--source", 0);
+    if (!std::isfinite(g.q_vol)) args.fail("--source", number_text(g.q_vol) + " W/m^3 must be finite");
+    g.total_W = args.number("--source-total", 0);
+    if (!std::isfinite(g.total_W)) args.fail("--source-total", number_text(g.total_W) + " W must be finite");
+    if (args.has("--arrhenius")) {
+        const std::vector<double> qae = args.numbers("--arrhenius", 3);
+        const char* names[3] = {"Q", "A", "E"};
+        for (int i = 0; i < 3; ++i)
+            if (!(qae[i] >= 0) || !std::isfinite(qae[i]))
+                args.fail("--arrhenius", std::string(names[i]) + " = " + number_text(qae[i]) +
+                                             " must be finite and >= 0 (Q J/kg, A 1/s, E J/mol)");
+        g.arrhenius_Q = qae[0];
+        g.arrhenius_A = qae[1];
+        g.arrhenius_E = qae[2];
+    }
+    return g;
 }
 
 struct Reference {
@@ -110,7 +137,8 @@ int main(int argc, char** argv) {
     const cli::Args args(argc, argv,
                          {"--shape", "--grid", "--k", "--rho", "--cp", "--init", "--t-end", "--dt",
                           "--scheme", "--bc", "--precision", "--reference", "--vtk", "--slice",
-                          "--corner-width", "--threads", "--slice-times", "--max-sweeps"},
+                          "--corner-width", "--threads", "--slice-times", "--max-sweeps",
+                          "--source", "--source-total", "--arrhenius", "--stop-above"},
                          {"--json"}, kUsage);
     for (const char* req : {"--shape", "--grid", "--init", "--t-end"})
         if (!args.has(req)) args.fail(req, "is required");
@@ -163,6 +191,10 @@ int main(int argc, char** argv) {
     auto solver = make_solver(shape, n, mat, Boundary::from_rules(n, rules, corner_width), precision);
     solver->set_parallel_inside(n >= 24);  // below that, thread start-up costs more than it saves
     solver->set_max_sweeps(args.integer("--max-sweeps", kDefaultMaxSweeps, 1, kDefaultMaxSweeps));
+    solver->set_generation(generation_from(args));
+    const double stop_above = args.has("--stop-above") ? args.temperature("--stop-above", 0)
+                                                       : std::numeric_limits<double>::infinity();
+    bool stopped = false;
     solver->fill(t0);
 
     std::vector<double> slice_times;
@@ -220,6 +252,10 @@ int main(int argc, char** argv) {
         // implicit scheme build a new matrix).
         t = (dt == t_end - t || t_end - (t + dt) <= 1e-9 * dt) ? t_end : t + dt;
         write_slices_due(t);
+        if (std::isfinite(stop_above) && solver->stats().max_T > stop_above) {
+            stopped = true;
+            break;
+        }
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -238,6 +274,14 @@ int main(int argc, char** argv) {
         .add("precision", precision == Precision::Double ? "double" : "float").add("grid", n)
         .add("t_end", t_end).add("cells", static_cast<long>(solver->cells()))
         .add("bytes_per_particle", static_cast<long>(solver->bytes()));
+    {  // heat generated inside (docs/sources.md) and the body's size
+        const double l = solver->scale();
+        double area = 0;
+        for (const double a : solver->metric().barea<double>()) area += a;
+        out.add("generated_J", solver->ledger().generated_J).add("generated_W", solver->generated_rate())
+            .add("volume_m3", solver->metric().total_volume() * l * l * l).add("surface_m2", area * l * l)
+            .add("t_reached", t).add("stopped", stopped);
+    }
 
     if (ref.enabled) {
         const double alpha = mat.diffusivity(), radius = shape.a;

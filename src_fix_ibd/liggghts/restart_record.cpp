@@ -86,7 +86,7 @@ std::string body_values(const double* body, long cells, Precision precision) {
     for (long c = 0; c < cells; ++c)
         if (!(std::fabs(body[c]) <= limit))
             return "holds temperature " + num(body[c]) + " in cell " + std::to_string(c) + " (damaged restart file)";
-    for (int k = 0; k < 3; ++k)
+    for (std::size_t k = 0; k < ParticleSolver::kLedgerDoubles; ++k)
         if (!std::isfinite(body[cells + k]))
             return "holds a non-finite energy ledger entry (damaged restart file)";
     return "";
@@ -124,7 +124,7 @@ std::uint32_t model_id(const std::string& contact_model) {
 int length(const Definition& d, bool with_body) {
     if (!with_body) return kHeader;
     const long cells = static_cast<long>(d.grid) * d.grid * d.grid;
-    return static_cast<int>(kHeader + cells + 3 + (d.contact_model == "none" ? 0 : contact_block(d.max_contacts)));
+    return static_cast<int>(kHeader + cells + ParticleSolver::kLedgerDoubles + (d.contact_model == "none" ? 0 : contact_block(d.max_contacts)));
 }
 
 void write_header(double* buf, const Definition& d, bool with_body, const std::array<double, 4>& q) {
@@ -169,7 +169,7 @@ bool length_consistent(const double* buf, long room, int max_contacts) {
     if (room < kHeader || !whole(buf[0], kHeader, static_cast<double>(room), n)) return false;
     if (buf[kFlag] == 0) return n == kHeader;
     if (buf[kFlag] != 1 || !whole(buf[kGrid], 1, 2048, grid) || !std::isfinite(buf[kModel])) return false;
-    return n == kHeader + grid * grid * grid + 3 + (buf[kModel] == 0 ? 0 : contact_block(max_contacts));
+    return n == kHeader + grid * grid * grid + ParticleSolver::kLedgerDoubles + (buf[kModel] == 0 ? 0 : contact_block(max_contacts));
 }
 
 std::string check(const double* buf, long room, const Definition& now) {
@@ -201,7 +201,7 @@ std::string check(const double* buf, long room, const Definition& now) {
     const long cells = static_cast<long>(now.grid) * now.grid * now.grid;
     if (std::string bad = body_values(buf + kHeader, cells, now.precision); !bad.empty()) return bad;
     if (now.contact_model == "none") return "";
-    return contact_values(buf + kHeader + cells + 3, now.max_contacts);
+    return contact_values(buf + kHeader + cells + ParticleSolver::kLedgerDoubles, now.max_contacts);
 }
 
 }  // namespace ibd::lig::record

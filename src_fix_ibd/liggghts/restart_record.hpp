@@ -13,7 +13,8 @@
 //   6..10   shape: a, b, c (m), n1, n2 (the exponent of the x-y cross-section)
 //   11..14  orientation quaternion w, x, y, z
 //   15, 16  checksum of the record (these two entries read as 0) in two 32-bit halves
-//   17...   with a body: ParticleSolver::pack (grid^3 temperatures, 3 ledger entries), then, with a
+//   17...   with a body: ParticleSolver::pack (grid^3 temperatures, 4 ledger entries:
+//           initial, boundary, source, generated), then, with a
 //           contact model, the contact block: count, max_contacts x (partner key, ContactHistory).
 #pragma once
 #include <array>
@@ -27,7 +28,7 @@
 namespace ibd::lig::record {
 
 constexpr int kHeader = 17;
-constexpr double kFormat = 466616321.0;  // 0x1BD00001: "ibd", version 1
+constexpr double kFormat = 466616322.0;  // 0x1BD00002: "ibd", version 2 (4 ledger entries)
 constexpr int kContactRecord = 1 + ContactHistory::kPackedSize;  // partner key, history
 constexpr int contact_block(int max_contacts) { return 1 + max_contacts * kContactRecord; }
 

@@ -19,7 +19,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from run_case import run_deck  # noqa: E402
 
-FORMAT_TAG = 466616321.0  # record::kFormat
+FORMAT_TAG = 466616322.0  # record::kFormat
 HEADER = 17               # record::kHeader
 AVEC = 17                 # atom_style granular: length, x, tag, type, mask, image, v, radius, rmass, density, omega
 GRID = 6                  # the deck's default grid
@@ -78,7 +78,7 @@ def flip_bit(data, rec, k, bit):
 
 
 LEDGER = HEADER + CELLS          # initial_J, boundary_J, source_J
-CONTACTS = HEADER + CELLS + 3    # contact count, then the records
+CONTACTS = HEADER + CELLS + 4    # contact count, then the records
 
 # name, {atom tag: edit(data, rec)}, extra deck variables, ranks reading, expected text
 CASES = [

@@ -339,7 +339,7 @@ TEST(RestartRecord, FuzzedRecordsEndInErrorOrAWorkingSolver) {
             }
         } else {  // a huge or negative length / contact count
             const long k = rng.below(2) == 0 || !c.body || c.d.contact_model == "none"
-                               ? 0 : rec::kHeader + c.d.grid * c.d.grid * c.d.grid + 3;
+                               ? 0 : rec::kHeader + c.d.grid * c.d.grid * c.d.grid + ibd::ParticleSolver::kLedgerDoubles;
             buf[k] = special[3 + rng.below(6)];
         }
         // Two flips of one bit, or a value put back, leave the record as it was.

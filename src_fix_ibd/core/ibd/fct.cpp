@@ -123,6 +123,7 @@ template <class Real> struct FctStep {
                     }
         }
         for (const PointSource& p : *s.sources) r[p.cell] += p.watts;
+        if (s.generates()) add_generation(s.generation, t, s.inv_vol, cells, s.volume_scale, r);
         for (std::size_t c = 0; c < cells; ++c) low[c] = static_cast<Real>(t[c] + h * r[c] / mass(c));
         limit_and_apply(h);
         return h * boundary_rate;
@@ -190,7 +191,7 @@ template <class Real> struct FctStep {
 template <class Real> AdvanceResult advance_euler_fct(Stepper<Real>& s, double dt) {
     FctStep<Real> fct(s);
     AdvanceResult res;
-    const double limit = std::min(fct.low_order_limit(), s.dt_stable);
+    const double limit = std::min({fct.low_order_limit(), s.dt_stable, s.dt_source});
     const double need = std::max(1.0, std::ceil(dt / limit * (1.0 - 1e-12)));
     std::ostringstream what;
     what << "euler-fct sub-steps of at most " << limit << " s";
@@ -198,6 +199,7 @@ template <class Real> AdvanceResult advance_euler_fct(Stepper<Real>& s, double d
     const long steps = static_cast<long>(need);
     const double h = dt / steps;
     for (long k = 0; k < steps; ++k) {
+        s.ledger->generated_J += h * s.generated_rate(s.t);  // the field step() starts from
         s.ledger->boundary_J += fct.step(h);
         s.ledger->source_J += h * s.source_rate();
     }

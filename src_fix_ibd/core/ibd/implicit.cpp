@@ -18,6 +18,13 @@
 //     c (sum M - dt theta q1) = dt [(1 - theta) B(T^n) + S + theta B(T^n + d)] - sum M d.
 // The ledger then books trapezoidal (CN) or end-of-step (BE) boundary heat.
 //
+// Generated heat (docs/method.md, "Heat generated inside particles") is linearised about the
+// field each step (or stage) starts from: G(T) ~ G(T^n) + D (T - T^n), D = diag(V_c dq'''/dT),
+// so the system is (M/tau - A - D) d = (r(T^n) + G(T^n)) / theta and the step books
+// dt (G(T^n) + theta D d) as generated heat, the heat of the update it makes (the ledger closes
+// exactly). With D != 0 the matrix depends on the field and is factorised for the step, not
+// cached; a constant source only enters the right-hand side.
+//
 // Robustness (docs/integrators.md, "Implicit solves"): a solve that breaks down or does not reach
 // kAcceptTolerance is retried with a stronger ILUT, then the step is split into sub-steps; what
 // was done is reported in AdvanceResult (linear_recoveries, message) with the residual reached.
@@ -121,9 +128,11 @@ template <class Real> Key make_key(const Stepper<Real>& s, const std::vector<dou
                s.inv_mass_scale, tau, level};
 }
 
+// `source_slope` (W/K per cell, the linearised generated heat D) enters as -D on the diagonal
+// and in q1 = 1^T (A + D) 1; null for none.
 template <class Real>
 std::shared_ptr<const LinearSystem> build_system(const Stepper<Real>& s, const DoubleOperator& d,
-                                                 double tau, int level) {
+                                                 double tau, int level, const Vec* source_slope = nullptr) {
     auto sys = std::make_shared<LinearSystem>();
     sys->level = level;
     const SparseOperator a = assemble(d.view);
@@ -133,7 +142,8 @@ std::shared_ptr<const LinearSystem> build_system(const Stepper<Real>& s, const D
     std::vector<Eigen::Triplet<double>> trip;
     trip.reserve(a.val.size() + s.cells);
     for (int r = 0; r < a.rows; ++r) {
-        trip.emplace_back(r, r, sys->mass[r] / tau);
+        trip.emplace_back(r, r, sys->mass[r] / tau - (source_slope ? (*source_slope)[r] : 0.0));
+        if (source_slope) sys->q1 += (*source_slope)[r];
         for (int p = a.row_ptr[r]; p < a.row_ptr[r + 1]; ++p) {
             trip.emplace_back(r, a.col[p], -a.val[p]);
             sys->q1 += a.val[p];
@@ -281,9 +291,10 @@ KrylovResult bicgstab(const LinearSystem& sys, const Vec& rhs, Vec& x, int max_i
     return out;
 }
 
-// Uniform shift that makes the step's heat balance exact (see the file comment).
+// Uniform shift that makes the step's heat balance exact (see the file comment); `gen` is the
+// generated heat rate of the step before the shift, G(T^n) + theta D d (sys.q1 holds 1^T D 1).
 double balance_shift(const LinearSystem& sys, const OperatorView<double>& op, const Vec& tn,
-                     const Vec& d, double b0, double src, double dt, double theta) {
+                     const Vec& d, double b0, double src, double gen, double dt, double theta) {
     const Vec t1 = tn + d;
     const double b1 = boundary_heat_rate(op, t1.data());
     double md = 0, msum = 0;
@@ -291,16 +302,17 @@ double balance_shift(const LinearSystem& sys, const OperatorView<double>& op, co
         md += sys.mass[c] * d[c];
         msum += sys.mass[c];
     }
-    const double want = dt * ((1.0 - theta) * b0 + src + theta * b1);
+    const double want = dt * ((1.0 - theta) * b0 + src + gen + theta * b1);
     return (want - md) / (msum - dt * theta * sys.q1);
 }
 
 // Heat booked by one step, split as the ledger keeps it.
 struct StepHeat {
-    double boundary = 0, source = 0;
+    double boundary = 0, source = 0, generated = 0;
     StepHeat& operator+=(const StepHeat& o) {
         boundary += o.boundary;
         source += o.source;
+        generated += o.generated;
         return *this;
     }
 };
@@ -327,10 +339,10 @@ bool accepted(const KrylovResult& kr) {
 // reaches kAcceptTolerance (delta then holds the best iterate).
 template <class Real>
 bool solve(const Stepper<Real>& s, const DoubleOperator& d, double tau, const Vec& rhs, Vec& delta,
-           std::shared_ptr<const LinearSystem>& sys, SolveLog& log) {
+           std::shared_ptr<const LinearSystem>& sys, SolveLog& log, const Vec* source_slope) {
     delta = Vec::Zero(rhs.size());
     for (int level = 0; level < kLevelCount; ++level) {
-        sys = cached_system(s, d, tau, level);
+        sys = source_slope ? build_system(s, d, tau, level, source_slope) : cached_system(s, d, tau, level);
         const KrylovResult kr = bicgstab(*sys, rhs, delta, kMaxIterations * (level + 1));
         log.sweeps += kr.matvecs;
         log.iterations += kr.iterations;
@@ -347,6 +359,20 @@ bool solve(const Stepper<Real>& s, const DoubleOperator& d, double tau, const Ve
     return false;
 }
 
+// 1 / unit cell volume in double (the solves run in double for both field precisions).
+template <class Real> std::vector<double> inv_volume_double(const Stepper<Real>& s) {
+    return std::vector<double>(s.inv_vol, s.inv_vol + s.cells);
+}
+
+// D = V_c dq'''/dT at the field t, W/K per cell (the linearised generated heat).
+template <class Real> Vec source_slope(const Stepper<Real>& s, const Vec& t) {
+    Vec slope(t.size());
+    for (Eigen::Index c = 0; c < t.size(); ++c)
+        slope[c] = Kernel<double>::generation_slope(s.generation.rho_qa, s.generation.e_over_r, t[c]) *
+                   s.volume_scale / double(s.inv_vol[c]);
+    return slope;
+}
+
 // One theta step of the double field t (in place); false when its solve failed (t unchanged).
 template <class Real>
 bool theta_step(const Stepper<Real>& s, const DoubleOperator& d, Vec& t, double dt, double theta,
@@ -360,14 +386,25 @@ bool theta_step(const Stepper<Real>& s, const DoubleOperator& d, Vec& t, double 
     const double src = s.source_rate();
     for (const PointSource& p : *s.sources) rhs[p.cell] += p.watts;
     const double b0 = boundary_heat_rate(d.view, t.data());
+    double g0 = 0;
+    Vec slope;  // D: W/K per cell, when the source depends on T
+    if (s.generates()) {
+        const std::vector<double> inv_vol = inv_volume_double(s);
+        add_generation(s.generation, t.data(), inv_vol.data(), s.cells, s.volume_scale, rhs.data());
+        g0 = generated_rate(s.generation, t.data(), inv_vol.data(), s.cells, s.volume_scale);
+        if (s.generation.varies()) slope = source_slope(s, t);
+    }
     rhs /= theta;
     std::shared_ptr<const LinearSystem> sys;
-    if (!solve(s, d, theta * dt, rhs, delta, sys, log)) return false;
-    delta.array() += balance_shift(*sys, d.view, t, delta, b0, src, dt, theta);
+    const Vec* d_slope = slope.size() ? &slope : nullptr;
+    if (!solve(s, d, theta * dt, rhs, delta, sys, log, d_slope)) return false;
+    const double gen = g0 + (d_slope ? theta * slope.dot(delta) : 0.0);
+    delta.array() += balance_shift(*sys, d.view, t, delta, b0, src, gen, dt, theta);
     t += delta;
     const double b1 = boundary_heat_rate(d.view, t.data());
     heat.boundary = dt * ((1.0 - theta) * b0 + theta * b1);
     heat.source = dt * src;
+    heat.generated = dt * (g0 + (d_slope ? theta * slope.dot(delta) : 0.0));
     return true;
 }
 
@@ -390,7 +427,8 @@ bool trbdf2_step(const Stepper<Real>& s, const DoubleOperator& d, Vec& t, double
     u = c1 * u - c2 * tn;
     if (!theta_step(s, d, u, c3 * dt, 1.0, h2, log)) return false;
     t = u;
-    heat = {c1 * h1.boundary + h2.boundary, c1 * h1.source + h2.source};
+    heat = {c1 * h1.boundary + h2.boundary, c1 * h1.source + h2.source,
+            c1 * h1.generated + h2.generated};
     return true;
 }
 
@@ -404,6 +442,7 @@ template <class Real> void store(const Vec& t, Stepper<Real>& s, const StepHeat&
     for (std::size_t c = 0; c < s.cells; ++c) s.t[c] = static_cast<Real>(t[c]);
     s.ledger->boundary_J += heat.boundary;
     s.ledger->source_J += heat.source;
+    s.ledger->generated_J += heat.generated;
 }
 
 // Advances by dt in `steps` equal steps of `one_step`; false (t as it was) when a solve failed.
@@ -433,7 +472,9 @@ AdvanceResult run_implicit(Stepper<Real>& s, double dt, const OneStep& one_step)
     Vec t = field_copy(s);
     StepHeat heat;
     SolveLog log;
-    long steps = 1;
+    // Steps also resolve a T-dependent source's growth (Stepper::dt_source): the linearised
+    // system stays positive definite and the source's growth is followed.
+    long steps = static_cast<long>(std::min(1e9, std::max(1.0, std::ceil(dt / s.dt_source * (1.0 - 1e-12)))));
     bool ok = false;
     for (int split = 0; split <= kMaxSplits && !ok; ++split, steps *= kSplitFactor) {
         if (split > 0) log.note("step split into " + std::to_string(steps) + " sub-steps");

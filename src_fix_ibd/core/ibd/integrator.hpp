@@ -21,6 +21,13 @@ template <class Real> struct Stepper {
     double inv_mass_scale = 0;      // 1 / (rho c_p L^3)
     const std::vector<PointSource>* sources = nullptr;
     Ledger* ledger = nullptr;
+    // Heat generated inside (generation.hpp), inactive by default; cell c has the volume
+    // volume_scale / inv_vol[c] (volume_scale = L^3).
+    GenerationCoefficients generation;
+    double volume_scale = 0;
+    // Step limit of a T-dependent source (source_step_limit at the field the advance starts
+    // from); every scheme sub-steps below it. Infinite without one.
+    double dt_source = std::numeric_limits<double>::infinity();
     double dt_stable = 0;    // forward Euler limit 2 / Gershgorin rate, s
     double dt_positive = 0;  // limit below which explicit updates are convex combinations, s
     bool parallel = false;   // OpenMP inside one particle (ibd-solo); off inside the fix
@@ -35,13 +42,16 @@ template <class Real> struct Stepper {
     double allowed_lo = -std::numeric_limits<double>::infinity();
     double allowed_hi = std::numeric_limits<double>::infinity();
 
-    // r = heat gained per cell, W, sources included.
+    // r = heat gained per cell, W, point sources and generated heat included.
     void residual(const Real* field, Real* r) const;
     // out = dT/dt.
     void rate(const Real* field, Real* out) const;
     // Heat entering through boundary and sources, W.
     double heat_in_rate(const Real* field) const;
     double source_rate() const;
+    // Heat generated inside at `field`, W (0 without generation).
+    double generated_rate(const Real* field) const;
+    bool generates() const { return generation.active(); }
     // Thread-local scratch array number `slot` (cells long), reused across particles.
     Real* scratch(int slot) const;
     Real* gradient_scratch() const;  // 3 cells, used by residual()

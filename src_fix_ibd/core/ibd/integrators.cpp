@@ -92,7 +92,7 @@ AdvanceResult finish_euler(long n, long step, double h, AdvanceResult& res) {
 template <class Real> AdvanceResult advance_euler(Stepper<Real>& s, double dt) {
     AdvanceResult res;
     if (!check_step(dt, res)) return res;
-    const double limit = std::min(s.dt_stable, s.dt_positive);
+    const double limit = std::min({s.dt_stable, s.dt_positive, s.dt_source});
     const double need = std::max(1.0, std::ceil(dt / limit * (1.0 - 1e-12)));
     std::ostringstream what;
     what << "euler sub-steps of at most " << limit << " s";
@@ -101,7 +101,7 @@ template <class Real> AdvanceResult advance_euler(Stepper<Real>& s, double dt) {
     const double h = dt / n;
     const Real scale = static_cast<Real>(s.inv_mass_scale * h);
     long step = 0;
-    if (s.sweep && !s.parallel) {  // fused in-place sweep, same numbers (sweep.hpp)
+    if (s.sweep && !s.parallel && !s.generates()) {  // fused in-place sweep, same numbers (sweep.hpp)
         EulerSweep<Real> sweep(*s.sweep, s.op, s.sweep->inv_volume(), scale, *s.sources);
         const double source_rate = s.source_rate();
         for (; step < n; ++step) {
@@ -116,6 +116,7 @@ template <class Real> AdvanceResult advance_euler(Stepper<Real>& s, double dt) {
         s.residual(s.t, r);
         s.ledger->boundary_J += h * boundary_heat_rate(s.op, s.t);
         s.ledger->source_J += h * s.source_rate();
+        s.ledger->generated_J += h * s.generated_rate(s.t);  // at the field the residual saw
         for (std::size_t c = 0; c < s.cells; ++c) s.t[c] += scale * r[c] * s.inv_vol[c];
         if ((step + 1) % kNanCheckInterval == 0 && !check_finite(s, step, res)) break;
     }
@@ -190,6 +191,11 @@ template <class Real> bool set_envelope(Stepper<Real>& s, double dt, double excu
         source_down = std::max(source_down, -rate);
         i = j;
     }
+    // Generated heat: the constant part and the Arrhenius rate's supremum rho Q A (T -> inf).
+    const GenerationCoefficients& g = s.generation;
+    const double per_watt_m3 = s.inv_mass_scale * s.volume_scale;  // 1 / (rho c_p)
+    source_up += std::max(0.0, g.q0 + g.rho_qa) * per_watt_m3;
+    source_down += std::max(0.0, -g.q0) * per_watt_m3;
     lo -= dt * (3 * face_down + source_down);
     hi += dt * (3 * face_up + source_up);
     const double range = hi - lo;
@@ -212,7 +218,7 @@ template <class Real> bool check_result(const Stepper<Real>& s, long substep, Ad
     if (!inside) return check_finite(s, substep, res);
     stored /= s.inv_mass_scale;
     const Ledger& l = *s.ledger;
-    const double in = l.boundary_J + l.source_J;
+    const double in = l.heat_in();
     const double scale = std::max({std::fabs(l.initial_J), std::fabs(stored), std::fabs(in), 1e-300});
     const double drift = (stored - l.initial_J - in) / scale;
     if (std::fabs(drift) <= kLedgerTolerance<Real>) return true;

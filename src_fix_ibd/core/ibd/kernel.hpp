@@ -2,14 +2,17 @@
 // ibd::kernel<double>::cell_residual(...) and ibd::kernel<float>::... call the very same
 // expressions the OpenCL kernels compile.
 #pragma once
+#include <cmath>
 
 namespace ibd {
 namespace kernel_double {
+using std::exp;
 #define ibd_real double
 #include "ibd_kernel.h"
 #undef ibd_real
 }  // namespace kernel_double
 namespace kernel_float {
+using std::exp;
 #define ibd_real float
 #include "ibd_kernel.h"
 #undef ibd_real
@@ -23,7 +26,9 @@ template <class Real> struct Kernel;
     static constexpr auto face_flux_at = &NS::ibd_face_flux_at;                \
     static constexpr auto cell_boundary_flux = &NS::ibd_cell_boundary_flux;    \
     static constexpr auto boundary_flux = &NS::ibd_boundary_flux;              \
-    static constexpr auto tangent_gradient = &NS::ibd_tangent_gradient;
+    static constexpr auto tangent_gradient = &NS::ibd_tangent_gradient;         \
+    static constexpr auto generation_rate = &NS::ibd_generation_rate;          \
+    static constexpr auto generation_slope = &NS::ibd_generation_slope;
 
 template <> struct Kernel<double> { IBD_KERNEL_TABLE(kernel_double) };
 template <> struct Kernel<float> { IBD_KERNEL_TABLE(kernel_float) };

@@ -181,6 +181,7 @@ template <class Real> void ParticlePool<Real>::pack(std::size_t i, double* out) 
     out[cells_ + 0] = ledger_[i].initial_J;
     out[cells_ + 1] = ledger_[i].boundary_J;
     out[cells_ + 2] = ledger_[i].source_J;
+    out[cells_ + 3] = ledger_[i].generated_J;
 }
 
 template <class Real> void ParticlePool<Real>::unpack(std::size_t i, const double* in) {
@@ -189,6 +190,7 @@ template <class Real> void ParticlePool<Real>::unpack(std::size_t i, const doubl
     ledger_[i].initial_J = in[cells_ + 0];
     ledger_[i].boundary_J = in[cells_ + 1];
     ledger_[i].source_J = in[cells_ + 2];
+    ledger_[i].generated_J = in[cells_ + 3];
 }
 
 template <class Real> PoolPlan<Real> ParticlePool<Real>::plan(double dt) const {

@@ -104,7 +104,7 @@ public:
     const Ledger& ledger(std::size_t i) const { return ledger_[i]; }
 
     // Migration / restart: field + ledger as doubles (same layout as ParticleSolver::pack).
-    std::size_t state_size() const { return cells_ + 3; }
+    std::size_t state_size() const { return cells_ + ParticleSolver::kLedgerDoubles; }
     void pack(std::size_t i, double* out) const;
     void unpack(std::size_t i, const double* in);
 

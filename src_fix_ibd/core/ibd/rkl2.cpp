@@ -23,7 +23,7 @@ double rkl2_b(int j) { return j < 2 ? 1.0 / 3.0 : (j * j + j - 2.0) / (2.0 * j *
 // Heat entered by the current stage, tracked with the stage recurrence itself so that the ledger
 // matches the update exactly (the stage is an affine combination of fields and rates).
 struct StageHeat {
-    double boundary = 0, source = 0;
+    double boundary = 0, source = 0, generated = 0;
 };
 
 // The stages are kept as increments D_j = Y_j - Y_0 (the recurrence is the same with the Y_0
@@ -40,10 +40,12 @@ template <class Real> struct Rkl2Step {
             out[c] = c1 * d1[c] + c2 * d2[c] + e1 * rate[c] + e0 * m0[c];
     }
 
-    // rate = M(Y0 + d); returns the boundary heat rate of that field.
-    double stage_rate(const Real* d) const {
+    // rate = M(Y0 + d); returns the boundary heat rate of that field (and its generated heat
+    // rate in `generated`).
+    double stage_rate(const Real* d, double& generated) const {
         for (std::size_t c = 0; c < s.cells; ++c) field[c] = y0[c] + d[c];
         s.rate(field, rate);
+        generated = s.generated_rate(field);
         return boundary_heat_rate(s.op, field);
     }
 
@@ -53,24 +55,26 @@ template <class Real> struct Rkl2Step {
         const double src = s.source_rate();
         std::memcpy(y0, s.t, s.cells * sizeof(Real));
         s.rate(y0, m0);
-        const double b_y0 = boundary_heat_rate(s.op, y0);
+        const double b_y0 = boundary_heat_rate(s.op, y0), g_y0 = s.generated_rate(y0);
         // Stage 1: D1 = mu~_1 tau M(Y0); D0 = 0.
         const double mut1 = rkl2_b(1) * w1;
         Real* prev2 = buf[2];
         Real* prev1 = buf[0];
         std::fill(prev2, prev2 + s.cells, Real(0));
         for (std::size_t c = 0; c < s.cells; ++c) prev1[c] = Real(mut1 * tau) * m0[c];
-        StageHeat h2{}, h1{mut1 * tau * b_y0, mut1 * tau * src};
+        StageHeat h2{}, h1{mut1 * tau * b_y0, mut1 * tau * src, mut1 * tau * g_y0};
         for (int j = 2; j <= stages; ++j) {
             const double bj = rkl2_b(j), bj1 = rkl2_b(j - 1), bj2 = rkl2_b(j - 2);
             const double mu = (2.0 * j - 1.0) / j * bj / bj1;
             const double nu = -(j - 1.0) / j * bj / bj2;
             const double mut = mu * w1, gat = -(1.0 - bj1) * mut;
-            const double b_prev = stage_rate(prev1);
+            double g_prev = 0;
+            const double b_prev = stage_rate(prev1, g_prev);
             Real* out = buf[(j - 1) % 3];
             combine(out, prev1, prev2, mu, nu, mut, gat, tau);
             const StageHeat hj{mu * h1.boundary + nu * h2.boundary + mut * tau * b_prev + gat * tau * b_y0,
-                               mu * h1.source + nu * h2.source + (mut + gat) * tau * src};
+                               mu * h1.source + nu * h2.source + (mut + gat) * tau * src,
+                               mu * h1.generated + nu * h2.generated + mut * tau * g_prev + gat * tau * g_y0};
             h2 = h1;
             h1 = hj;
             prev2 = prev1;
@@ -95,7 +99,8 @@ template <class Real> AdvanceResult advance_rkl2(Stepper<Real>& s, double dt) {
     constexpr double kStages = kRkl2StableStages;
     const double max_ratio = (kStages * kStages + kStages - 2.0) / 4.0;
     const double ratio = dt / s.dt_stable;
-    const double need = std::max(1.0, std::ceil(ratio / max_ratio));
+    // Super-steps also resolve a T-dependent source's growth (Stepper::dt_source).
+    const double need = std::max({1.0, std::ceil(ratio / max_ratio), std::ceil(dt / s.dt_source * (1.0 - 1e-12))});
     // Sweeps estimated before any work, in double: n super-steps of at most kStages stages.
     if (!check_sweeps(s, dt, need * std::min(double(rkl2_stages(ratio)), kStages),
                       "rkl2 super-steps of at most 32 stages", res))
@@ -109,6 +114,7 @@ template <class Real> AdvanceResult advance_rkl2(Stepper<Real>& s, double dt) {
         const StageHeat heat = step.run(stages, tau);
         s.ledger->boundary_J += heat.boundary;
         s.ledger->source_J += heat.source;
+        s.ledger->generated_J += heat.generated;
         res.substeps += 1;
         res.sweeps += stages;
         if (!check_finite(s, k, res)) break;

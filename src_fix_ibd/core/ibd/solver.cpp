@@ -41,6 +41,17 @@ const LumpedCoefficients& ParticleSolver::lumped() const {
 
 double ParticleSolver::biot() const { return lumped().biot(material_.k); }
 
+void ParticleSolver::set_generation(const HeatGeneration& g) {
+    const std::string bad = g.validate();
+    if (!bad.empty()) throw std::invalid_argument(bad);
+    generation_ = g;
+}
+
+GenerationCoefficients ParticleSolver::generation_coefficients() const {
+    const double volume = metric_->total_volume() * scale_ * scale_ * scale_;
+    return ibd::generation_coefficients(generation_, material_.rho, volume);
+}
+
 bool parse_precision(const std::string& word, Precision& out) {
     if (word == "double") out = Precision::Double;
     else if (word == "float") out = Precision::Float;
@@ -60,7 +71,7 @@ double ParticleSolver::stable_dt() const {
 
 double ParticleSolver::energy_rel_drift() const {
     const double stored = energy();
-    const double in = ledger_.boundary_J + ledger_.source_J;
+    const double in = ledger_.heat_in();
     const double ref = std::max({std::fabs(ledger_.initial_J), std::fabs(stored), std::fabs(in),
                                  std::numeric_limits<double>::min()});
     return (stored - ledger_.initial_J - in) / ref;
@@ -184,11 +195,19 @@ public:
 
     double energy() const override { return field_energy(*metric_, field_.data(), mass_scale()); }
 
+    double generated_rate() const override {
+        const GenerationCoefficients g = generation_coefficients();
+        if (!g.active()) return 0;
+        return ibd::generated_rate(g, field_.data(), metric_->inv_volume<Real>().data(), field_.size(),
+                                   scale_ * scale_ * scale_);
+    }
+
     void pack(double* out) const override {
         for (std::size_t c = 0; c < field_.size(); ++c) out[c] = field_[c];
         out[field_.size() + 0] = ledger_.initial_J;
         out[field_.size() + 1] = ledger_.boundary_J;
         out[field_.size() + 2] = ledger_.source_J;
+        out[field_.size() + 3] = ledger_.generated_J;
     }
 
     void unpack(const double* in) override {
@@ -196,6 +215,7 @@ public:
         ledger_.initial_J = in[field_.size() + 0];
         ledger_.boundary_J = in[field_.size() + 1];
         ledger_.source_J = in[field_.size() + 2];
+        ledger_.generated_J = in[field_.size() + 3];
     }
 
     std::size_t bytes() const override {
@@ -212,6 +232,7 @@ private:
     bool quiescent(double tol) const {
         for (const PointSource& p : sources_)
             if (p.watts != 0) return false;
+        if (generation_.active()) return false;
         // Necessary (lo <= front <= hi), and it spares the pass over a field in a driving boundary.
         if (!boundary_.holds_within(field_.front(), field_.front(), tol)) return false;
         Real lo = field_.front(), hi = lo;
@@ -226,7 +247,10 @@ private:
     // Lumped capacitance (ibd/lumped.hpp): the field is made uniform at its energy-equivalent
     // temperature and advanced exactly; the ledger books what the field gained.
     // The lumped mode holds for this boundary (StepEconomy::lumped_biot).
-    bool lumps() const { return economy_.lumped_biot > 0 && biot() < economy_.lumped_biot; }
+    // A T-dependent source is never lumped: its runaway starts at the centre (docs/sources.md).
+    bool lumps() const {
+        return economy_.lumped_biot > 0 && !generation_.arrhenius() && biot() < economy_.lumped_biot;
+    }
 
     // rho c_p V of the grid: the capacity energy() sums cell by cell.
     double heat_capacity() const { return mass_scale() * metric_->total_volume(); }
@@ -236,8 +260,10 @@ private:
         const double capacity = heat_capacity();
         double src = 0;
         for (const PointSource& p : sources_) src += p.watts;
+        // A constant generated rate (lumps() excludes T-dependent ones): the same in every cell.
+        const double generated = generated_rate();
         const double e0 = energy();
-        const double t1 = lumped_step(c, capacity, src, e0 / capacity, dt);
+        const double t1 = lumped_step(c, capacity, src + generated, e0 / capacity, dt);
         AdvanceResult r;
         r.lumped = true;
         r.dt_sub = dt;
@@ -250,7 +276,8 @@ private:
         }
         std::fill(field_.begin(), field_.end(), static_cast<Real>(t1));
         ledger_.source_J += src * dt;
-        ledger_.boundary_J += energy() - e0 - src * dt;
+        ledger_.generated_J += generated * dt;
+        ledger_.boundary_J += energy() - e0 - src * dt - generated * dt;
         r.substeps = 1;
         return r;
     }
@@ -299,6 +326,10 @@ private:
         s.inv_mass_scale = 1.0 / mass_scale();
         s.sources = &sources_;
         s.ledger = &ledger_;
+        s.generation = generation_coefficients();
+        s.volume_scale = scale_ * scale_ * scale_;
+        s.dt_source = source_step_limit(max_generation_slope(s.generation, field_.data(), field_.size()),
+                                        material_.rho * material_.cp);
         const StepLimits lim =
             step_limits(*metric_, boundary_, material_.k, material_.diffusivity(), scale_);
         s.dt_stable = lim.stable;

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "ibd/boundary.hpp"
+#include "ibd/generation.hpp"
 #include "ibd/lumped.hpp"
 #include "ibd/metric.hpp"
 
@@ -37,6 +38,8 @@ struct Ledger {
     double initial_J = 0;   // stored heat when the field was set
     double boundary_J = 0;  // entered through the boundary
     double source_J = 0;    // entered through point sources
+    double generated_J = 0; // generated inside (HeatGeneration: volumetric and Arrhenius)
+    double heat_in() const { return boundary_J + source_J + generated_J; }
 };
 
 // Most kernel sweeps (sub-steps x stages) one advance may take. A step that would need more is
@@ -109,6 +112,14 @@ public:
     double biot() const;
     void set_sources(std::vector<PointSource> s) { sources_ = std::move(s); }
     const std::vector<PointSource>& sources() const { return sources_; }
+    // Heat generated inside (generation.hpp); booked in Ledger::generated_J. Throws
+    // std::invalid_argument on invalid values (HeatGeneration::validate).
+    void set_generation(const HeatGeneration& g);
+    const HeatGeneration& generation() const { return generation_; }
+    // The kernel operands of generation() for this particle's density and volume.
+    GenerationCoefficients generation_coefficients() const;
+    // Heat generated per second at the current field, W.
+    virtual double generated_rate() const = 0;
 
     // Set the field (and restart the ledger).
     virtual void fill(double t0) = 0;
@@ -138,11 +149,12 @@ public:
     virtual Stats stats() const = 0;
     virtual double energy() const = 0;
     const Ledger& ledger() const { return ledger_; }
-    // (stored - initial - boundary - source) / scale, scale = max(|initial|, |stored|, heat in).
+    // (stored - initial - boundary - source - generated) / scale, scale = max(|initial|, |stored|, heat in).
     double energy_rel_drift() const;
 
     // State for migration and restart: the field and the ledger, as doubles.
-    std::size_t state_size() const { return cells() + 3; }
+    std::size_t state_size() const { return cells() + kLedgerDoubles; }
+    static constexpr std::size_t kLedgerDoubles = 4;  // initial, boundary, source, generated
     virtual void pack(double* out) const = 0;
     virtual void unpack(const double* in) = 0;
     // Bytes this particle owns (field + its small tables), metric not included.
@@ -157,6 +169,7 @@ protected:
     Material material_;
     Boundary boundary_;
     std::vector<PointSource> sources_;
+    HeatGeneration generation_;
     Ledger ledger_;
     StepEconomy economy_;
     mutable LumpedCoefficients lumped_cache_;

@@ -9,6 +9,11 @@ template <class Real> void Stepper<Real>::residual(const Real* field, Real* r) c
     if (sweep && !parallel) sweep_residual(*sweep, op, field, r);  // same numbers, fused pass
     else apply_residual(op, field, gradient_scratch(), r, parallel);
     for (const PointSource& s : *sources) r[s.cell] += static_cast<Real>(s.watts);
+    if (generates()) add_generation(generation, field, inv_vol, cells, volume_scale, r);
+}
+
+template <class Real> double Stepper<Real>::generated_rate(const Real* field) const {
+    return generates() ? ibd::generated_rate(generation, field, inv_vol, cells, volume_scale) : 0.0;
 }
 
 template <class Real> void Stepper<Real>::rate(const Real* field, Real* out) const {
@@ -24,7 +29,7 @@ template <class Real> double Stepper<Real>::source_rate() const {
 }
 
 template <class Real> double Stepper<Real>::heat_in_rate(const Real* field) const {
-    return boundary_heat_rate(op, field) + source_rate();
+    return boundary_heat_rate(op, field) + source_rate() + generated_rate(field);
 }
 
 namespace {
