@@ -20,7 +20,7 @@ const std::set<std::string> kKeywords = {
     "orientation", "surface_temperature", "surface_flux", "convection", "vtk_every",
     "vtk_prefix", "density", "corner_width", "contact_model", "contact_area", "wall_temperature",
     "backend", "device", "swap_memory", "backend_option", "skip", "skip_tolerance", "lumped_biot",
-    "area_correction"};
+    "area_correction", "heat_generation"};
 
 constexpr long kMaxGrid = 1024;  // n^3 < 2^31: the kernels index cells with int
 
@@ -274,6 +274,47 @@ bool parse_choice(Cursor& c, const std::string& key, const std::vector<std::stri
     return c.fail("keyword '" + key + "': '" + w + "' is not " + all);
 }
 
+// heat_generation TYPE constant QVOL | TYPE arrhenius Q A E (docs/sources.md); TYPE is an atom
+// type or * (every type); repeated keywords add up (a constant and an Arrhenius part per type).
+bool parse_heat_generation(Cursor& c, int ntypes, FixConfig& cfg) {
+    const std::string key = "heat_generation";
+    std::string type_word, kind;
+    if (!c.word(key, "atom type or *", type_word)) return false;
+    long type = 0;
+    if (type_word != "*" && (!to_integer(type_word, type) || type < 1 || type > ntypes))
+        return c.fail("keyword 'heat_generation': '" + type_word + "' is not an atom type in 1.." +
+                      std::to_string(ntypes) + " or *");
+    if (!c.word(key, "constant QVOL or arrhenius Q A E", kind)) return false;
+    HeatGeneration add;
+    if (kind == "constant") {
+        if (!c.number(key, "QVOL W/m^3", add.q_vol)) return false;
+    } else if (kind == "arrhenius") {
+        if (!c.number(key, "Q J/kg", add.arrhenius_Q) || !c.number(key, "A 1/s", add.arrhenius_A) ||
+            !c.number(key, "E J/mol", add.arrhenius_E))
+            return false;
+        for (const auto& [what, v] : {std::pair{"Q", add.arrhenius_Q}, std::pair{"A", add.arrhenius_A},
+                                      std::pair{"E", add.arrhenius_E}})
+            if (!(v >= 0))
+                return c.fail("keyword 'heat_generation': arrhenius " + std::string(what) + " = " +
+                              std::to_string(v) + " must be >= 0");
+    } else {
+        return c.fail("keyword 'heat_generation': '" + kind + "' is not constant|arrhenius");
+    }
+    for (long t = type_word == "*" ? 1 : type; t <= (type_word == "*" ? ntypes : type); ++t) {
+        HeatGeneration& g = cfg.generation[static_cast<int>(t)];
+        g.q_vol += add.q_vol;
+        if (kind == "arrhenius") {
+            if (g.arrhenius())
+                return c.fail("keyword 'heat_generation': type " + std::to_string(t) +
+                              " has two arrhenius rates (one per type)");
+            g.arrhenius_Q = add.arrhenius_Q;
+            g.arrhenius_A = add.arrhenius_A;
+            g.arrhenius_E = add.arrhenius_E;
+        }
+    }
+    return true;
+}
+
 bool parse_keyword(Cursor& c, const std::string& key, int ntypes, FixConfig& cfg) {
     long v = 0;
     int choice = 0;
@@ -330,6 +371,8 @@ bool parse_keyword(Cursor& c, const std::string& key, int ntypes, FixConfig& cfg
         cfg.area_correction = choice == 0;
     } else if (key == "wall_temperature") {
         return parse_wall_temperature(c, cfg);
+    } else if (key == "heat_generation") {
+        return parse_heat_generation(c, ntypes, cfg);
     } else if (key == "backend") {
         if (!parse_choice(c, key, {"cpu", "opencl"}, choice)) return false;
         cfg.backend = choice == 0 ? "cpu" : "opencl";

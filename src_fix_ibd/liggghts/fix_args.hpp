@@ -65,6 +65,9 @@ struct FixConfig {
     // skip yes|no, skip_tolerance DT, lumped_biot BI: what a particle may leave out
     // (ibd::StepEconomy; docs/performance.md).
     StepEconomy economy;
+    // heat_generation TYPE constant QVOL | TYPE arrhenius Q A E: heat generated inside the
+    // particles of a type (ibd::HeatGeneration; docs/sources.md). Types not listed generate none.
+    std::map<int, HeatGeneration> generation;
 };
 
 // args: the words after the style name. Returns "" on success, else a message that names the

@@ -107,7 +107,7 @@ void FixIbdSuperquadric::apply_external_temperatures() {
         s.fill(t);
         const double e_after = s.energy();
         pending_.initial += before.initial_J - e_after;
-        pending_.boundary += before.boundary_J + before.source_J;
+        pending_.boundary += before.heat_in();
         booked_J_[kSetJ] += e_after - e_before;
         refresh_stats(i);
         if (i < static_cast<int>(restat_.size())) restat_[i] = 1;

@@ -77,7 +77,7 @@ void FixIbdSuperquadric::Tally::add(const ibd::ParticleSolver& s, double sign) {
     const ibd::Ledger& l = s.ledger();
     energy += sign * s.energy();
     initial += sign * l.initial_J;
-    boundary += sign * (l.boundary_J + l.source_J);
+    boundary += sign * l.heat_in();
 }
 
 FixIbdSuperquadric::FixIbdSuperquadric(LAMMPS* lammps, int narg, char** arg) : Fix(lammps, narg, arg) {
@@ -141,7 +141,7 @@ void FixIbdSuperquadric::fail(const std::string& msg) {
 int FixIbdSuperquadric::setmask() { return FixConst::END_OF_STEP; }
 
 int FixIbdSuperquadric::state_doubles() const {
-    return record::kHeader + cfg_.grid * cfg_.grid * cfg_.grid + 3 + contact_doubles();
+    return record::kHeader + cfg_.grid * cfg_.grid * cfg_.grid + static_cast<int>(ibd::ParticleSolver::kLedgerDoubles) + contact_doubles();
 }
 
 // One value per atom type from `fix property/global NAME peratomtype ...` (as fix heat/gran).
@@ -255,6 +255,8 @@ std::unique_ptr<ibd::ParticleSolver> FixIbdSuperquadric::build_solver(int i) {
         auto solver = ibd::make_solver(shape, cfg_.grid, material_of(i, shape),
                                        boundary_for(region_mask(i)).boundary, cfg_.precision);
         solver->set_economy(cfg_.economy);
+        if (const auto g = cfg_.generation.find(atom->type[i]); g != cfg_.generation.end())
+            solver->set_generation(g->second);  // heat_generation (docs/sources.md)
         return solver;
     } catch (const std::exception& e) {
         error_text_ = "fix ibd/superquadric: atom " + std::to_string(atom->tag[i]) + ": " + e.what();
@@ -349,6 +351,7 @@ void FixIbdSuperquadric::thermal_step() {
     gather_sources();
     plan_counts_ = {0, 0, 0};
     std::vector<long> bad_cell(n, -1);
+    const std::vector<double> generated_before = generated_heat();
     if (engine_double_) {
         advance_on_engine(*engine_double_, dt, bad_cell);
     } else if (engine_float_) {
@@ -365,11 +368,26 @@ void FixIbdSuperquadric::thermal_step() {
         }
     }
     check_finite(bad_cell);
+    book_generated_heat(generated_before);
     // A skipped particle's field, sources and boundary are as they were: its columns stand.
     for (int i = 0; i < n; ++i)
         if (restat_[i]) refresh_stats(i);
     comm->forward_comm_fix(this);
     if (fix_temp_) fix_temp_->do_forward_comm();
+}
+
+// Heat generated inside (heat_generation) goes into f_ID[12] with heatSource's, as the solvers
+// booked it in their ledgers (Ledger::generated_J) during the step.
+std::vector<double> FixIbdSuperquadric::generated_heat() const {
+    std::vector<double> g(atom->nlocal, 0.0);
+    for (int i = 0; i < atom->nlocal; ++i)
+        if (solvers_[i]) g[i] = solvers_[i]->ledger().generated_J;
+    return g;
+}
+
+void FixIbdSuperquadric::book_generated_heat(const std::vector<double>& before) {
+    for (int i = 0; i < atom->nlocal; ++i)
+        if (solvers_[i]) booked_J_[kGeneratedJ] += solvers_[i]->ledger().generated_J - before[i];
 }
 
 void FixIbdSuperquadric::count_plan(const ibd::AdvanceResult& r, int i) {
@@ -402,8 +420,11 @@ void FixIbdSuperquadric::advance_on_engine(ibd::PoolEngine<Real>& engine, double
     std::map<std::pair<const ibd::Metric*, const ibd::PatchMap*>, std::vector<int>> groups;
     for (int i = 0; i < atom->nlocal; ++i) {
         if (!solvers_[i]) continue;
-        if (solvers_[i]->plan() != ibd::ParticleSolver::StepPlan::Resolved) {
-            const ibd::AdvanceResult r = solvers_[i]->advance(dt, "euler");
+        // Particles generating heat inside (heat_generation) stay on the host: the engines run
+        // the diffusion kernel without it.
+        const bool generates = solvers_[i]->generation().active();
+        if (generates || solvers_[i]->plan() != ibd::ParticleSolver::StepPlan::Resolved) {
+            const ibd::AdvanceResult r = solvers_[i]->advance(dt, generates ? cfg_.scheme : "euler");
             if (!r.ok) bad_cell[i] = 0;
             count_plan(r, i);
             continue;
@@ -742,11 +763,11 @@ double FixIbdSuperquadric::compute_scalar() {
     return sum;
 }
 
-// 1 stored, 2 added through the surface (boundary rules, wall contacts) and sources (heatSource,
-// convectiveHeatFlux), 3 removed with deleted/lost particles, 4 imbalance, 5 inserted (initial
+// 1 stored, 2 added through the surface (boundary rules, wall contacts), sources (heatSource,
+// convectiveHeatFlux) and generated inside (heat_generation), 3 removed with deleted/lost particles, 4 imbalance, 5 inserted (initial
 // heat of created particles), 6 imbalance / largest term; 7-9 particles resolved / skipped /
 // lumped at the last thermal step, 10 resident bytes per particle; 11 stored heat changed by
-// `set ... Temp`; of 2: 12 from heatSource, 13 from convectiveHeatFlux, 14 + w through wall w
+// `set ... Temp`; of 2: 12 generated inside (heatSource, heat_generation), 13 from convectiveHeatFlux, 14 + w through wall w
 // (docs/liggghts.md). stored = inserted + 2 + 11 - removed, to round-off.
 double FixIbdSuperquadric::compute_vector(int k) {
     if (k >= kVector) {
@@ -766,7 +787,7 @@ double FixIbdSuperquadric::compute_vector(int k) {
         if (!solvers_[i]) continue;
         local[0] += solvers_[i]->energy();
         local[1] += solvers_[i]->ledger().initial_J;
-        local[2] += solvers_[i]->ledger().boundary_J + solvers_[i]->ledger().source_J;
+        local[2] += solvers_[i]->ledger().heat_in();
     }
     local[3] = pending_.energy;
     local[1] += pending_.initial;

@@ -58,7 +58,8 @@ public:
     // resident bytes per particle (docs/performance.md).
     static constexpr int kVector = kLedger + 4;
     // f_ID[11]: stored heat changed by `set ... property/atom Temp` (docs/liggghts.md); parts of
-    // f_ID[2]: [12] from `heatSource`, [13] from `convectiveHeatFlux`, [14 + w] in through the
+    // f_ID[2]: [12] heat generated inside the particles (`heatSource` and `heat_generation`),
+    // [13] from `convectiveHeatFlux`, [14 + w] in through the
     // w-th fix wall/gran of the deck.
     enum Booked { kSetJ, kGeneratedJ, kConvectiveJ, kBooked };
     // Contacts (docs/contacts.md): at most kMaxContacts per particle. A slot is what a partner's
@@ -145,6 +146,8 @@ private:
     void create_engine();
     template <class Real>
     void advance_on_engine(ibd::PoolEngine<Real>& engine, double dt, std::vector<long>& bad_cell);
+    std::vector<double> generated_heat() const;                 // Ledger::generated_J per atom
+    void book_generated_heat(const std::vector<double>& before);  // into f_ID[12]
     void rotate_orientations();
     void refresh_stats(int i);
     void fold_tallies();

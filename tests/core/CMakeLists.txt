@@ -14,3 +14,10 @@ add_test(NAME ibd_bench_memory_check
          COMMAND $<TARGET_FILE:ibd-bench> --particles 100000000 --grid 64 --steps 1)
 set_tests_properties(ibd_bench_memory_check PROPERTIES LABELS core
                      PASS_REGULAR_EXPRESSION "need [0-9.e+]+ GB, only .* GB available .*stopped before allocating")
+
+# Thermal runaway of a sphere with a zero-order Arrhenius source (post/runaway_map.py --quick,
+# docs/sources.md): delta_c with a Dirichlet surface within 2 % of Frank-Kamenetskii's 3.322, and
+# at Bi = 0.01 within 3 % of the lumped (Semenov) 3 Bi / e.
+add_test(NAME runaway_map_quick
+         COMMAND ${IBD_NUMPY_PYTHON} ${PROJECT_SOURCE_DIR}/post/runaway_map.py --solo $<TARGET_FILE:ibd-solo> --quick)
+set_tests_properties(runaway_map_quick PROPERTIES LABELS core TIMEOUT 120)

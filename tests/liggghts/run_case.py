@@ -10,6 +10,7 @@
   run_case.py float    --exe E --solo S --deck D --work W
   run_case.py schemes  --exe E --solo S --deck D --work W
   run_case.py economy  --exe E --deck D --work W   (in.quiescent_bed: skip / skip_tolerance / lumped_biot)
+  run_case.py generation --exe E --deck D --work W  (in.generation_bed: heat generated inside)
 Every deck runs with -log (errors are read from the log file, docs/liggghts.md) and OMP_NUM_THREADS=1.
 """
 import argparse
@@ -142,6 +143,52 @@ def case_ledger(a):
         return dumpcompare.main([dump, a.ref, "--default-tol", "1e-10", "--tol", "z=1e-8:1e-12",
                                  "--tol", "f_heat[6]=1e-8:1e-12"])
     return 0
+
+
+def case_generation(a):
+    """in.generation_bed (docs/sources.md): a constant volumetric source in adiabatic particles
+    -> every mean temperature rises by q t / (rho c_p) and f_heat[12] = stored change = f_heat[2];
+    with the Arrhenius part (QR 1e6) the ledger closes on np 1 and np 2 and both agree."""
+    status = 0
+    rho, cp, q = 2500.0, {1: 1000.0, 2: 800.0}, {1: 2e6, 2: 5e5}
+    _, log = run_deck(a.exe, a.deck, os.path.join(a.work, "constant"), "np1", 1)
+    rows = thermo_rows(log)
+    first, last = rows[0], rows[-1]
+    t = (last["Step"] - first["Step"]) * 1e-3
+    stored = last["heat[1]"] - first["heat[1]"]
+    snap = dumpcompare.read_dump(os.path.join(a.work, "constant", "generation.dump"))[-1]
+    cols = snap[1]
+    worst_rise = 0.0
+    for atom in snap[2]:
+        row = dict(zip(cols, atom))
+        want = q[int(row["type"])] * t / (rho * cp[int(row["type"])])
+        worst_rise = max(worst_rise, abs(row["f_heat[1]"] - 300.0 - want) / want)
+    gen_err = abs(last["heat[12]"] - stored) / stored
+    bnd_err = abs(last["heat[2]"] - last["heat[12]"]) / stored
+    worst = max(abs(r["heat[6]"]) for r in rows)
+    print("constant source: %d atoms, t = %g s, mean-T rise vs q t/(rho c_p): worst rel %.3g; "
+          "generated %.10g J vs stored change %.10g J (rel %.3g), f_heat[2] - f_heat[12] rel %.3g, "
+          "ledger %.3g" % (len(snap[2]), t, worst_rise, last["heat[12]"], stored, gen_err, bnd_err, worst))
+    if worst_rise > 1e-9 or gen_err > 1e-10 or bnd_err > 1e-10 or worst > 1e-10:
+        status = 1
+    stored_np = {}
+    for np_ in (1, 2):
+        _, log = run_deck(a.exe, a.deck, os.path.join(a.work, "arrhenius_np%d" % np_), "np%d" % np_, np_,
+                          [("QR", "1e6")])
+        rows = thermo_rows(log)
+        worst = max(abs(r["heat[6]"]) for r in rows)
+        last = rows[-1]
+        stored_np[np_] = last["heat[1]"]
+        change = last["heat[1]"] - rows[0]["heat[1]"]
+        print("arrhenius np %d: generated %.10g J, stored change %.10g J, ledger %.3g"
+              % (np_, last["heat[12]"], change, worst))
+        if worst > 1e-10 or abs(last["heat[12]"] - change) > 1e-10 * abs(change):
+            status = 1
+    if abs(stored_np[2] - stored_np[1]) > 1e-12 * abs(stored_np[1]):
+        print("np 2 stored %.17g vs np 1 %.17g" % (stored_np[2], stored_np[1]))
+        status = 1
+    print("PASS" if status == 0 else "FAIL")
+    return status
 
 
 def case_restart(a):
@@ -344,7 +391,7 @@ def case_bad(a):
 def main():
     p = argparse.ArgumentParser()
     p.add_argument("case", choices=["solo", "ranks", "ledger", "restart", "bad", "vtk", "float", "schemes",
-                                      "economy"])
+                                      "economy", "generation"])
     p.add_argument("--exe", required=True)
     p.add_argument("--solo")
     p.add_argument("--deck", required=True)
@@ -364,7 +411,7 @@ def main():
     a.work = os.path.abspath(a.work)
     return {"solo": case_solo, "ranks": case_ranks, "ledger": case_ledger, "restart": case_restart,
             "bad": case_bad, "vtk": case_vtk, "float": case_float, "schemes": case_schemes,
-            "economy": case_economy}[a.case](a)
+            "economy": case_economy, "generation": case_generation}[a.case](a)
 
 
 if __name__ == "__main__":

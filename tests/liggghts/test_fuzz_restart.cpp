@@ -256,7 +256,7 @@ TEST(RestartRecord, HugeCountsAndBadValuesFail) {
     const rec::Definition d = definition(4, ibd::Precision::Double, "slab_pointsource");
     const std::vector<double> buf = make_record(d, true, 4, rng);
     const long n = static_cast<long>(buf.size());
-    const long block = rec::kHeader + 64 + 3;
+    const long block = rec::kHeader + 64 + static_cast<long>(ibd::ParticleSolver::kLedgerDoubles);
     const double nan = std::numeric_limits<double>::quiet_NaN(), inf = std::numeric_limits<double>::infinity();
     struct Edit {
         long at;

@@ -22,8 +22,8 @@
 // field each step (or stage) starts from: G(T) ~ G(T^n) + D (T - T^n), D = diag(V_c dq'''/dT),
 // so the system is (M/tau - A - D) d = (r(T^n) + G(T^n)) / theta and the step books
 // dt (G(T^n) + theta D d) as generated heat, the heat of the update it makes (the ledger closes
-// exactly). With D != 0 the matrix depends on the field and is factorised for the step, not
-// cached; a constant source only enters the right-hand side.
+// exactly). With D != 0 the matrix is the cached one with D off its diagonal, preconditioned by
+// the cached ILUT; a constant source only enters the right-hand side.
 //
 // Robustness (docs/integrators.md, "Implicit solves"): a solve that breaks down or does not reach
 // kAcceptTolerance is retried with a stronger ILUT, then the step is split into sub-steps; what
@@ -108,7 +108,12 @@ struct LinearSystem {
     std::vector<double> mass;   // M, J/K
     int level = 0;
 
+    // Set for a system shifted by a linearised source (shifted_system): its preconditioner is
+    // the unshifted system's cached ILUT.
+    std::shared_ptr<const LinearSystem> base;
+
     Vec precondition(const Vec& v) const {
+        if (base) return base->precondition(v);
         if (ilu_ok) return ilu.solve(v);
         return inv_diag.cwiseProduct(v);
     }
@@ -128,11 +133,9 @@ template <class Real> Key make_key(const Stepper<Real>& s, const std::vector<dou
                s.inv_mass_scale, tau, level};
 }
 
-// `source_slope` (W/K per cell, the linearised generated heat D) enters as -D on the diagonal
-// and in q1 = 1^T (A + D) 1; null for none.
 template <class Real>
 std::shared_ptr<const LinearSystem> build_system(const Stepper<Real>& s, const DoubleOperator& d,
-                                                 double tau, int level, const Vec* source_slope = nullptr) {
+                                                 double tau, int level) {
     auto sys = std::make_shared<LinearSystem>();
     sys->level = level;
     const SparseOperator a = assemble(d.view);
@@ -142,8 +145,7 @@ std::shared_ptr<const LinearSystem> build_system(const Stepper<Real>& s, const D
     std::vector<Eigen::Triplet<double>> trip;
     trip.reserve(a.val.size() + s.cells);
     for (int r = 0; r < a.rows; ++r) {
-        trip.emplace_back(r, r, sys->mass[r] / tau - (source_slope ? (*source_slope)[r] : 0.0));
-        if (source_slope) sys->q1 += (*source_slope)[r];
+        trip.emplace_back(r, r, sys->mass[r] / tau);
         for (int p = a.row_ptr[r]; p < a.row_ptr[r + 1]; ++p) {
             trip.emplace_back(r, a.col[p], -a.val[p]);
             sys->q1 += a.val[p];
@@ -178,6 +180,22 @@ std::shared_ptr<const LinearSystem> cached_system(const Stepper<Real>& s, const 
         cache.erase(order.front());
         order.pop_front();
     }
+    return sys;
+}
+
+// M/tau - A - D for the linearised generated heat D (W/K per cell): the cached system's matrix
+// with D taken off its diagonal, preconditioned by the cached ILUT of M/tau - A (D tau / M <=
+// kSourceStepFraction, generation.hpp, so the two stay close); q1 = 1^T (A + D) 1.
+std::shared_ptr<const LinearSystem> shifted_system(const std::shared_ptr<const LinearSystem>& base,
+                                                   const Vec& slope) {
+    auto sys = std::make_shared<LinearSystem>();
+    sys->lhs = base->lhs;
+    for (Eigen::Index r = 0; r < slope.size(); ++r) sys->lhs.coeffRef(r, r) -= slope[r];
+    sys->q1 = base->q1 + slope.sum();
+    sys->mass = base->mass;
+    sys->level = base->level;
+    sys->ilu_ok = base->ilu_ok;
+    sys->base = base;
     return sys;
 }
 
@@ -342,7 +360,8 @@ bool solve(const Stepper<Real>& s, const DoubleOperator& d, double tau, const Ve
            std::shared_ptr<const LinearSystem>& sys, SolveLog& log, const Vec* source_slope) {
     delta = Vec::Zero(rhs.size());
     for (int level = 0; level < kLevelCount; ++level) {
-        sys = source_slope ? build_system(s, d, tau, level, source_slope) : cached_system(s, d, tau, level);
+        sys = cached_system(s, d, tau, level);
+        if (source_slope) sys = shifted_system(sys, *source_slope);
         const KrylovResult kr = bicgstab(*sys, rhs, delta, kMaxIterations * (level + 1));
         log.sweeps += kr.matvecs;
         log.iterations += kr.iterations;

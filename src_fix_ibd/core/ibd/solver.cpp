@@ -175,9 +175,62 @@ public:
             return skipped;
         }
         if (how == StepPlan::Lumped) return advance_lumped(dt);
+        if (generation_.arrhenius() && std::isfinite(dt) && dt > 0) return advance_with_source(dt, *entry);
         Stepper<Real> s = stepper();
-        if constexpr (sizeof(Real) == sizeof(double)) return entry->run_double(s, dt);
-        else return entry->run_float(s, dt);
+        return run(*entry, s, dt);
+    }
+
+    static AdvanceResult run(const SchemeEntry& entry, Stepper<Real>& s, double dt) {
+        if constexpr (sizeof(Real) == sizeof(double)) return entry.run_double(s, dt);
+        else return entry.run_float(s, dt);
+    }
+
+    // A T-dependent source (Arrhenius): the advance is cut into pieces no longer than the source
+    // step limit at the field each piece starts from (source_step_limit; docs/method.md, "Heat
+    // generated inside particles"), so that a particle heating up takes ever shorter steps and
+    // the linearised implicit systems stay positive definite. A runaway whose steps would exceed
+    // the sweep limit stops with the hottest cell and its temperature (never with NaN).
+    AdvanceResult advance_with_source(double dt, const SchemeEntry& entry) {
+        AdvanceResult total;
+        double done = 0;
+        long pieces = 0;
+        while (done < dt && total.ok) {
+            Stepper<Real> s = stepper();
+            double h = std::min(dt - done, s.dt_source);
+            if (dt - done - h <= 1e-9 * dt) h = dt - done;  // no sliver at the end
+            if (++pieces > max_sweeps_) return runaway(total, s.dt_source);
+            const AdvanceResult r = run(entry, s, h);
+            const long before = total.substeps;
+            total.substeps += r.substeps;
+            total.sweeps += r.sweeps;
+            total.dt_sub = r.dt_sub;
+            total.linear_iterations += r.linear_iterations;
+            total.linear_rel_residual = std::max(total.linear_rel_residual, r.linear_rel_residual);
+            total.linear_recoveries += r.linear_recoveries;
+            if (!r.message.empty()) total.message = r.message;
+            if (!r.ok) {
+                total.ok = false;
+                total.bad_cell = r.bad_cell;
+                total.bad_substep = r.bad_substep >= 0 ? before + r.bad_substep : -1;
+            }
+            done += h;
+        }
+        return total;
+    }
+
+    AdvanceResult runaway(AdvanceResult total, double step_limit) const {
+        std::size_t hot = 0;
+        for (std::size_t c = 1; c < field_.size(); ++c)
+            if (field_[c] > field_[hot]) hot = c;
+        total.ok = false;
+        total.bad_cell = static_cast<long>(hot);
+        total.bad_substep = total.substeps;
+        std::ostringstream msg;
+        msg << "thermal runaway: the heat source's step limit fell to " << step_limit << " s with "
+            << double(field_[hot]) << " K in cell " << hot << " after " << total.substeps
+            << " sub-steps (more than the sweep limit " << max_sweeps_ << " per step)";
+        total.message = msg.str();
+        return total;
     }
 
     StepPlan plan() const override {
