@@ -35,6 +35,19 @@ expect_bad --reference "${base[@]}" --reference cube
 expect_bad --reference --shape 1,1,2,2 --grid 6 --init 1 --t-end 0.01 --bc all:dirichlet:0 --reference sphere
 expect_bad --bogus "${base[@]}" --bogus 1
 expect_bad --init --shape 1,1,1,2 --grid 6 --t-end 1 --init
+# Heat generated inside (docs/sources.md): bad values name their flag.
+expect_bad --source "${base[@]}" --source inf
+expect_bad --source "${base[@]}" --source hot
+expect_bad --source-total "${base[@]}" --source-total nan
+expect_bad "--arrhenius" "${base[@]}" --arrhenius 1,2
+expect_bad "Q = -1" "${base[@]}" --arrhenius -1,1e10,8e4
+expect_bad "--arrhenius '1,nan,8e4': 'nan' is not a finite number" "${base[@]}" --arrhenius 1,nan,8e4
+expect_bad "E = -8" "${base[@]}" --arrhenius 1,1,-8
+expect_bad --stop-above "${base[@]}" --stop-above -5
+out=$("$solo" "${base[@]}" --source 6 --json 2>&1)
+for key in generated_J generated_W volume_m3 surface_m2 stopped t_reached; do
+    [[ "$out" == *"\"$key\""* ]] || { echo "FAIL: --json lacks $key: $out"; fail=1; }
+done
 # Integers that do not fit are refused, never wrapped; temperatures are absolute (K >= 0).
 expect_bad "--threads '4294967297' is larger than" "${base[@]}" --threads 4294967297
 expect_bad "--grid '99999999999999999999' is larger than" --shape 1,1,1,2 --grid 99999999999999999999 --init 1 --t-end 1

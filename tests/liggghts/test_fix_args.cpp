@@ -201,3 +201,32 @@ TEST(FixArgs, ShapeExponentErrorsNameTheKeywordAndValue) {
         EXPECT_NE(err.find(expect), std::string::npos) << text << " -> " << err;
     }
 }
+
+// heat_generation TYPE constant QVOL | TYPE arrhenius Q A E (docs/sources.md).
+TEST(FixArgs, HeatGeneration) {
+    FixConfig c;
+    ASSERT_EQ(parse("grid 6 shape 1 1 1 1 2 initial_temperature 300 heat_generation 1 constant 2e6 "
+                    "heat_generation * constant 1e5 heat_generation 2 arrhenius 1e6 1e10 8e4", c), "");
+    EXPECT_DOUBLE_EQ(c.generation.at(1).q_vol, 2.1e6);
+    EXPECT_FALSE(c.generation.at(1).arrhenius());
+    EXPECT_DOUBLE_EQ(c.generation.at(2).q_vol, 1e5);
+    EXPECT_DOUBLE_EQ(c.generation.at(2).arrhenius_Q, 1e6);
+    EXPECT_DOUBLE_EQ(c.generation.at(2).arrhenius_A, 1e10);
+    EXPECT_DOUBLE_EQ(c.generation.at(2).arrhenius_E, 8e4);
+    const std::string base = "grid 6 shape 1 1 1 1 2 initial_temperature 300 ";
+    const std::pair<const char*, const char*> bad[] = {
+        {"heat_generation 0 constant 1", "'0' is not an atom type in 1..2 or *"},
+        {"heat_generation 1 cubic 1", "'cubic' is not constant|arrhenius"},
+        {"heat_generation 1 constant inf", "'inf' is not a number"},
+        {"heat_generation 1 arrhenius 1 1 -1", "arrhenius E = -1.000000 must be >= 0"},
+        {"heat_generation 1 arrhenius 1 -2 1", "arrhenius A = -2.000000 must be >= 0"},
+        {"heat_generation 1 arrhenius 1 1", "keyword 'heat_generation' is missing its value (E J/mol)"},
+        {"heat_generation 1 arrhenius 1 1 1 heat_generation 1 arrhenius 1 1 1", "two arrhenius rates"},
+    };
+    for (const auto& [text, want] : bad) {
+        FixConfig d;
+        const std::string why = parse(base + text, d);
+        EXPECT_NE(why.find(want), std::string::npos) << text << " -> " << why;
+        EXPECT_NE(why.find("heat_generation"), std::string::npos) << why;
+    }
+}

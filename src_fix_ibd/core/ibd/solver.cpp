@@ -198,7 +198,7 @@ public:
             Stepper<Real> s = stepper();
             double h = std::min(dt - done, s.dt_source);
             if (dt - done - h <= 1e-9 * dt) h = dt - done;  // no sliver at the end
-            if (++pieces > max_sweeps_) return runaway(total, s.dt_source);
+            if (++pieces > max_sweeps_ || total.sweeps > max_sweeps_) return runaway(total, s.dt_source);
             const AdvanceResult r = run(entry, s, h);
             const long before = total.substeps;
             total.substeps += r.substeps;
@@ -228,7 +228,7 @@ public:
         std::ostringstream msg;
         msg << "thermal runaway: the heat source's step limit fell to " << step_limit << " s with "
             << double(field_[hot]) << " K in cell " << hot << " after " << total.substeps
-            << " sub-steps (more than the sweep limit " << max_sweeps_ << " per step)";
+            << " sub-steps and " << total.sweeps << " sweeps (the limit is " << max_sweeps_ << " per step)";
         total.message = msg.str();
         return total;
     }
