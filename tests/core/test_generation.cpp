@@ -205,8 +205,9 @@ TEST(Generation, StepBoundIncludesTheSourceSlope) {
     EXPECT_LE(e.dt_sub, limit * (1 + 1e-9));
 }
 
-// Lumped mode: a constant source is lumped (booked as generated), an Arrhenius one never is.
-TEST(Generation, LumpedModeBooksConstantSourceAndNeverLumpsArrhenius) {
+// Lumped mode: a constant source is lumped (booked as generated); an Arrhenius one is lumped
+// with the source linearised per piece, and follows the lumped ODE.
+TEST(Generation, LumpedModeBooksConstantAndArrheniusSources) {
     const Material mat{50.0, 1000.0, 1000.0};
     auto s = make_solver({0.01, 0.01, 0.01, 2}, 8, mat,
                          Boundary::from_rules(8, {{PatchSelector::All, PatchBc::robin(1, 300)}}));
@@ -220,11 +221,24 @@ TEST(Generation, LumpedModeBooksConstantSourceAndNeverLumpsArrhenius) {
     EXPECT_TRUE(r.lumped);
     EXPECT_NEAR(s->ledger().generated_J, 1e4 * volume_of(*s), 1e-12 * 1e4 * volume_of(*s));
     EXPECT_LE(std::fabs(s->energy_rel_drift()), 1e-12);
-    s->set_generation(arrhenius_for_delta(0.01, 300, 20, 0.01, mat));
-    r = s->advance(1.0, "trbdf2");
-    ASSERT_TRUE(r.ok) << r.message;
-    EXPECT_FALSE(r.lumped);
+    // delta = 2e-4 (Bi = 2e-4 here): below the Semenov limit 3 Bi / e = 2.2e-4, the slow approach.
+    s->set_generation(arrhenius_for_delta(2e-4, 300, 20, 0.01, mat));
+    s->fill(300);
+    const double t_end = 2000;
+    for (int k = 0; k < 20; ++k) {
+        r = s->advance(t_end / 20, "trbdf2");
+        ASSERT_TRUE(r.ok) << r.message;
+        EXPECT_TRUE(r.lumped);
+    }
+    EXPECT_GT(s->ledger().generated_J, 0);
     EXPECT_LE(std::fabs(s->energy_rel_drift()), 1e-12);
+    double area = 0;
+    for (const double a : s->metric().barea<double>()) area += a;
+    const double v = volume_of(*s);
+    const double ode = lumped_arrhenius(s->generation_coefficients(), mat.rho * mat.cp, v,
+                                        1.0 * area * 1e-4, 300, 300, t_end);
+    std::printf("lumped Arrhenius: T %.9f K vs ODE %.9f K\n", s->stats().mean_T, ode);
+    EXPECT_NEAR(s->stats().mean_T - 300, ode - 300, 1e-3 * (ode - 300));
 }
 
 // pack / unpack carry the generated heat (restart and migration).

@@ -300,10 +300,7 @@ private:
     // Lumped capacitance (ibd/lumped.hpp): the field is made uniform at its energy-equivalent
     // temperature and advanced exactly; the ledger books what the field gained.
     // The lumped mode holds for this boundary (StepEconomy::lumped_biot).
-    // A T-dependent source is never lumped: its runaway starts at the centre (docs/sources.md).
-    bool lumps() const {
-        return economy_.lumped_biot > 0 && !generation_.arrhenius() && biot() < economy_.lumped_biot;
-    }
+    bool lumps() const { return economy_.lumped_biot > 0 && biot() < economy_.lumped_biot; }
 
     // rho c_p V of the grid: the capacity energy() sums cell by cell.
     double heat_capacity() const { return mass_scale() * metric_->total_volume(); }
@@ -313,13 +310,19 @@ private:
         const double capacity = heat_capacity();
         double src = 0;
         for (const PointSource& p : sources_) src += p.watts;
-        // A constant generated rate (lumps() excludes T-dependent ones): the same in every cell.
-        const double generated = generated_rate();
         const double e0 = energy();
-        const double t1 = lumped_step(c, capacity, src + generated, e0 / capacity, dt);
         AdvanceResult r;
         r.lumped = true;
         r.dt_sub = dt;
+        double generated = 0;  // J
+        double t1 = e0 / capacity;
+        if (generation_.arrhenius()) {
+            if (!lumped_with_source(c, capacity, src, dt, t1, generated, r)) return r;
+        } else {  // a constant generated rate, the same in every cell
+            generated = generated_rate() * dt;
+            t1 = lumped_step(c, capacity, src + generated / dt, t1, dt);
+            r.substeps = 1;
+        }
         if (!std::isfinite(t1)) {
             r.ok = false;
             r.bad_cell = 0;
@@ -329,10 +332,47 @@ private:
         }
         std::fill(field_.begin(), field_.end(), static_cast<Real>(t1));
         ledger_.source_J += src * dt;
-        ledger_.generated_J += generated * dt;
-        ledger_.boundary_J += energy() - e0 - src * dt - generated * dt;
-        r.substeps = 1;
+        ledger_.generated_J += generated;
+        ledger_.boundary_J += energy() - e0 - src * dt - generated;
         return r;
+    }
+
+    // Lumped with an Arrhenius source (docs/method.md 2.8, 5.8): pieces no longer than the source
+    // step limit, each exact for the source linearised about the piece's start T0,
+    //     C dT/dt = a C - k C T,  a C = D + S + G(T0) - G'(T0) T0,  k C = G_conv - G'(T0),
+    // T(h) = T0 + (a - k T0) phi, phi = (1 - e^{-k h}) / k; the piece generates
+    // [G(T0) - G'(T0) T0] h + G'(T0) int T dt. `t` enters as the start and leaves as the end.
+    bool lumped_with_source(const LumpedCoefficients& c, double capacity, double src, double dt,
+                            double& t, double& generated, AdvanceResult& r) const {
+        const GenerationCoefficients g = generation_coefficients();
+        const double volume = metric_->total_volume() * scale_ * scale_ * scale_;
+        double done = 0;
+        while (done < dt) {
+            const double rate = volume * Kernel<double>::generation_rate(g.q0, g.rho_qa, g.e_over_r, t);
+            const double slope = volume * Kernel<double>::generation_slope(g.rho_qa, g.e_over_r, t);
+            double h = std::min(dt - done, source_step_limit(slope / volume, capacity / volume));
+            if (dt - done - h <= 1e-9 * dt) h = dt - done;
+            if (++r.substeps > max_sweeps_) {
+                r.ok = false;
+                r.bad_cell = 0;
+                r.bad_substep = r.substeps;
+                std::ostringstream msg;
+                msg << "thermal runaway (lumped): the heat source's step limit fell to " << h << " s at "
+                    << t << " K after " << r.substeps << " sub-steps";
+                r.message = msg.str();
+                return false;
+            }
+            const double a = (c.drive + src + rate - slope * t) / capacity;
+            const double k = (c.conductance - slope) / capacity;
+            const double kh = k * h;
+            const double phi = std::fabs(kh) < 1e-8 ? h * (1 - 0.5 * kh) : -std::expm1(-kh) / k;
+            const double excess = std::fabs(kh) < 1e-6 ? h * h * (0.5 - kh / 6) : (h - phi) / k;  // (h - phi) / k
+            const double integral = t * h + (a - k * t) * excess;  // int T dt over the piece
+            generated += (rate - slope * t) * h + slope * integral;
+            t += (a - k * t) * phi;
+            done += h;
+        }
+        return true;
     }
 
     // A field the lumped mode holds (a function of the state alone, so that the columns do not
