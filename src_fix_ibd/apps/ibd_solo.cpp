@@ -9,6 +9,7 @@
 #include <stdexcept>
 
 #include "apps/cli.hpp"
+#include "ibd/anisotropy.hpp"
 #include "ibd/integrator.hpp"
 #include "ibd/json.hpp"
 #include "ibd/reference.hpp"
@@ -30,6 +31,7 @@ const char* kUsage =
     "                [--slice FILE [--slice-times t1,t2,...]] [--threads N] [--json]\n"
     "                [--max-sweeps N]\n"
     "                [--source Q] [--source-total W] [--arrhenius Q,A,E] [--stop-above T]\n"
+    "                [--k-tensor K11,K22,K33,K12,K13,K23 | 9 entries row by row]\n"
     "  --shape: (|x/a|^n2 + |y/b|^n2)^(m/n2) + |z/c|^m = 1 (LIGGGHTS blockiness n1 = m, n2; default n2 = m).\n"
     "  PATCH: all +x -x +y -y +z -z corners rest; later --bc rules override earlier ones,\n"
     "  'rest' takes only faces no earlier rule took; unassigned faces are adiabatic.\n"
@@ -44,7 +46,9 @@ const char* kUsage =
     "  Heat generated inside (docs/sources.md): --source Q W/m^3 (constant), --source-total W\n"
     "  (spread over the volume), --arrhenius Q,A,E: rho Q A exp(-E/(R T)), Q J/kg, A 1/s,\n"
     "  E J/mol (rho from --rho). --stop-above T: stop (exit 0, \"stopped\": true) once the\n"
-    "  hottest cell exceeds T K after an output interval (runaway detection).\n";
+    "  hottest cell exceeds T K after an output interval (runaway detection).\n"
+    "  --k-tensor: anisotropic conductivity W/(m K) in the body frame (symmetric positive\n"
+    "  definite), replaces --k.\n";
 
 constexpr long kMaxGrid = 1024;          // n^3 < 2^31: the kernels index cells with int
 constexpr long kMaxThreads = 4096;
@@ -54,6 +58,28 @@ std::string number_text(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%g", v);
     return buf;
+}
+
+// --k-tensor (docs/sources.md, "Anisotropic conductivity"): 6 entries K11,K22,K33,K12,K13,K23 or
+// 9 row by row; a tensor that is not symmetric positive definite names the flag.
+ibd::ConductivityTensor conductivity_from(const ibd::cli::Args& args) {
+    ibd::ConductivityTensor out;
+    if (!args.has("--k-tensor")) {
+        out.k = args.positive("--k", 1);
+        return out;
+    }
+    if (args.has("--k")) args.fail("--k-tensor", "replaces --k: give one of them");
+    const std::string text = args.text("--k-tensor", "");
+    const std::vector<double> v =
+        args.numbers("--k-tensor", std::count(text.begin(), text.end(), ',') == 8 ? 9 : 6);
+    ibd::Mat3 k{};
+    if (v.size() == 9) {
+        for (int i = 0; i < 9; ++i) k[i / 3][i % 3] = v[i];
+    } else {
+        k = {{{v[0], v[3], v[4]}, {v[3], v[1], v[5]}, {v[4], v[5], v[2]}}};
+    }
+    if (const std::string bad = ibd::split_conductivity(k, out); !bad.empty()) args.fail("--k-tensor", bad);
+    return out;
 }
 
 // --source, --source-total, --arrhenius Q,A,E (docs/sources.md); a bad value names its flag.
@@ -138,7 +164,7 @@ int main(int argc, char** argv) {
                          {"--shape", "--grid", "--k", "--rho", "--cp", "--init", "--t-end", "--dt",
                           "--scheme", "--bc", "--precision", "--reference", "--vtk", "--slice",
                           "--corner-width", "--threads", "--slice-times", "--max-sweeps",
-                          "--source", "--source-total", "--arrhenius", "--stop-above"},
+                          "--source", "--source-total", "--arrhenius", "--stop-above", "--k-tensor"},
                          {"--json"}, kUsage);
     for (const char* req : {"--shape", "--grid", "--init", "--t-end"})
         if (!args.has(req)) args.fail(req, "is required");
@@ -152,7 +178,8 @@ int main(int argc, char** argv) {
         args.fail("--shape", validate_sharpness("n2", sv[4]));
     if (const std::string bad = shape.validate(); !bad.empty()) args.fail("--shape", bad);
     const int n = static_cast<int>(args.integer("--grid", 16, 4, kMaxGrid));
-    const Material mat{args.positive("--k", 1), args.positive("--rho", 1), args.positive("--cp", 1)};
+    const ConductivityTensor conductivity = conductivity_from(args);
+    const Material mat{conductivity.k, args.positive("--rho", 1), args.positive("--cp", 1)};
     const double t0 = args.temperature("--init", 0);
     const double t_end = args.number("--t-end", 0);
     if (t_end < 0) args.fail("--t-end", "must be >= 0");
@@ -188,7 +215,8 @@ int main(int argc, char** argv) {
     }
     const Reference ref = reference_for(args, shape, rules, mat);
 
-    auto solver = make_solver(shape, n, mat, Boundary::from_rules(n, rules, corner_width), precision);
+    auto solver = make_solver(shape, n, mat, Boundary::from_rules(n, rules, corner_width), precision,
+                              conductivity.ratio);
     solver->set_parallel_inside(n >= 24);  // below that, thread start-up costs more than it saves
     solver->set_max_sweeps(args.integer("--max-sweeps", kDefaultMaxSweeps, 1, kDefaultMaxSweeps));
     solver->set_generation(generation_from(args));

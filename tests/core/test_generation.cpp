@@ -7,6 +7,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "ibd/anisotropy.hpp"
 #include "ibd/generation.hpp"
 #include "ibd/integrator.hpp"
 #include "ibd/solver.hpp"
@@ -280,6 +281,83 @@ TEST(Generation, BadValuesAreRefusedNamingTheQuantity) {
     g = {};
     g.total_W = NAN;
     EXPECT_TRUE(refused(g, "particle source"));
+}
+
+}  // namespace
+}  // namespace ibd
+
+namespace ibd {
+namespace {
+
+// Uniform q''' in a 3:2:1 ellipsoid with a Dirichlet surface at 0, steady:
+// T = C (1 - x^T A x), A = diag(1/a^2, 1/b^2, 1/c^2), C = q / (2 tr(K A)) for any constant K
+// (div K grad T = -2 C tr(K A)). Returns the centre error / C and the L2 error / C.
+struct EllipsoidErrors {
+    double centre = 0, l2 = 0;
+};
+
+EllipsoidErrors steady_ellipsoid(int n, const Mat3& k) {
+    ConductivityTensor split;
+    EXPECT_EQ(split_conductivity(k, split), "");
+    const double q = 1.0, a = 3, b = 2, c = 1;
+    const double tr = k[0][0] / (a * a) + k[1][1] / (b * b) + k[2][2] / (c * c), peak = q / (2 * tr);
+    auto s = make_solver({a, b, c, 2}, n, {split.k, 1, 1},
+                         Boundary::from_rules(n, {{PatchSelector::All, PatchBc::dirichlet(0)}}),
+                         Precision::Double, split.ratio);
+    s->set_generation(constant_source(q));
+    s->fill(0);
+    for (int i = 0; i < 5; ++i) EXPECT_TRUE(s->advance(8.0, "implicit-be").ok);  // ~ 8 slowest-mode times
+    EXPECT_LE(std::fabs(s->energy_rel_drift()), 1e-12);
+    const std::vector<double>& vol = s->metric().volume();
+    double sq = 0, total = 0;
+    for (std::size_t cell = 0; cell < s->cells(); ++cell) {
+        const Vec3 x = s->cell_position(cell);
+        const double exact = peak * (1 - x[0] * x[0] / (a * a) - x[1] * x[1] / (b * b) - x[2] * x[2] / (c * c));
+        sq += vol[cell] * (s->value(cell) - exact) * (s->value(cell) - exact);
+        total += vol[cell];
+    }
+    return {std::fabs(s->stats().center_T - peak) / peak, std::sqrt(sq / total) / peak};
+}
+
+void expect_second_order(const Mat3& k, const char* what) {
+    const EllipsoidErrors e8 = steady_ellipsoid(8, k), e16 = steady_ellipsoid(16, k);
+    const double order = std::log2(e8.centre / e16.centre), l2_order = std::log2(e8.l2 / e16.l2);
+    std::printf("3:2:1 ellipsoid, %s: centre err grid 8 %.3e, 16 %.3e (order %.2f); L2 %.3e -> %.3e (order %.2f)\n",
+                what, e8.centre, e16.centre, order, e8.l2, e16.l2, l2_order);
+    EXPECT_LE(e16.centre, 0.01) << what;
+    EXPECT_GE(order, 1.8) << what;
+    EXPECT_GE(l2_order, 1.8) << what;
+}
+
+TEST(Anisotropy, SteadyEllipsoidWithSourceIsotropic) { expect_second_order(identity3(), "isotropic k = 1"); }
+
+TEST(Anisotropy, SteadyEllipsoidWithSourceRotatedTensor) {
+    // principal values 4, 1, 0.25 along axes rotated by 40 degrees about (1, 2, 3): every
+    // off-diagonal entry non-zero.
+    const double angle = 40 * M_PI / 180, norm = std::sqrt(14.0);
+    const Quaternion q{std::cos(angle / 2), std::sin(angle / 2) / norm, 2 * std::sin(angle / 2) / norm,
+                       3 * std::sin(angle / 2) / norm};
+    const Mat3 k = conductivity_from_principal({4, 1, 0.25}, q);
+    for (int i = 0; i < 3; ++i)
+        for (int j = 0; j < 3; ++j)
+            if (i != j) ASSERT_GT(std::fabs(k[i][j]), 0.05);
+    expect_second_order(k, "rotated 4 / 1 / 0.25");
+}
+
+TEST(Anisotropy, BadTensorsAreRefused) {
+    ConductivityTensor out;
+    Mat3 k = identity3();
+    k[0][1] = 0.5;  // k[1][0] stays 0
+    EXPECT_NE(split_conductivity(k, out).find("not symmetric"), std::string::npos);
+    k = identity3();
+    k[2][2] = -1;
+    EXPECT_NE(split_conductivity(k, out).find("not positive definite (leading minor 3"), std::string::npos);
+    k = identity3();
+    k[0][1] = k[1][0] = 2;  // indefinite
+    EXPECT_NE(split_conductivity(k, out).find("leading minor 2"), std::string::npos);
+    k = identity3();
+    k[1][1] = NAN;
+    EXPECT_NE(split_conductivity(k, out).find("K22 = nan is not finite"), std::string::npos);
 }
 
 }  // namespace

@@ -44,6 +44,10 @@ expect_bad "Q = -1" "${base[@]}" --arrhenius -1,1e10,8e4
 expect_bad "--arrhenius '1,nan,8e4': 'nan' is not a finite number" "${base[@]}" --arrhenius 1,nan,8e4
 expect_bad "E = -8" "${base[@]}" --arrhenius 1,1,-8
 expect_bad --stop-above "${base[@]}" --stop-above -5
+expect_bad "not symmetric" "${base[@]}" --k-tensor 1,0.5,0,0,1,0,0,0,1
+expect_bad "not positive definite" "${base[@]}" --k-tensor 1,1,1,2,0,0
+expect_bad "--k-tensor" "${base[@]}" --k-tensor 1,1
+expect_bad "replaces --k" "${base[@]}" --k 2 --k-tensor 1,1,1,0,0,0
 out=$("$solo" "${base[@]}" --source 6 --json 2>&1)
 for key in generated_J generated_W volume_m3 surface_m2 stopped t_reached; do
     [[ "$out" == *"\"$key\""* ]] || { echo "FAIL: --json lacks $key: $out"; fail=1; }

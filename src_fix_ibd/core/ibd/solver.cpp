@@ -452,11 +452,12 @@ std::unique_ptr<ParticleSolver> ParticleSolver::create(Precision precision,
 }
 
 std::unique_ptr<ParticleSolver> make_solver(const Shape& shape, int n, const Material& material,
-                                            const Boundary& boundary, Precision precision) {
+                                            const Boundary& boundary, Precision precision,
+                                            const Mat3& k_ratio) {
     const std::string bad = shape.validate();
     if (!bad.empty()) throw std::invalid_argument(bad);
     const ScaledShape s = normalise(shape);
-    return ParticleSolver::create(precision, MetricCache::global().get(s.unit, n), s.scale,
+    return ParticleSolver::create(precision, MetricCache::global().get(s.unit, n, k_ratio), s.scale,
                                   material, boundary);
 }
 

@@ -187,9 +187,11 @@ Stats field_stats(const Metric& metric, const OperatorView<Real>& op, const Real
                   double source_watts, double mass_scale);
 template <class Real> double field_energy(const Metric& metric, const Real* t, double mass_scale);
 
-// Solver for a shape (any size): finds or builds the shared metric.
+// Solver for a shape (any size): finds or builds the shared metric. `k_ratio`: an anisotropic
+// conductivity K / material.k in the body frame (anisotropy.hpp), identity when isotropic.
 std::unique_ptr<ParticleSolver> make_solver(const Shape& shape, int n, const Material& material,
                                             const Boundary& boundary,
-                                            Precision precision = Precision::Double);
+                                            Precision precision = Precision::Double,
+                                            const Mat3& k_ratio = identity3());
 
 }  // namespace ibd
