@@ -32,8 +32,7 @@ std::string split_conductivity(const Mat3& k, ConductivityTensor& out) {
     const double minors[3] = {m1, m2, m3};
     for (int i = 0; i < 3; ++i)
         if (!(minors[i] > 0)) {
-            msg << "conductivity tensor is not positive definite (leading minor " << i + 1 << " = " << minors[i]
-                << " W/(m K))";
+            msg << "conductivity tensor is not positive definite (leading minor " << i + 1 << " = " << minors[i] << ")";
             return msg.str();
         }
     out.k = (k[0][0] + k[1][1] + k[2][2]) / 3.0;
