@@ -8,6 +8,7 @@
 #include <set>
 #include <sstream>
 
+#include "ibd/anisotropy.hpp"
 #include "ibd/contact.hpp"
 #include "ibd/integrator.hpp"
 
@@ -20,7 +21,7 @@ const std::set<std::string> kKeywords = {
     "orientation", "surface_temperature", "surface_flux", "convection", "vtk_every",
     "vtk_prefix", "density", "corner_width", "contact_model", "contact_area", "wall_temperature",
     "backend", "device", "swap_memory", "backend_option", "skip", "skip_tolerance", "lumped_biot",
-    "area_correction", "heat_generation"};
+    "area_correction", "heat_generation", "conductivity_tensor"};
 
 constexpr long kMaxGrid = 1024;  // n^3 < 2^31: the kernels index cells with int
 
@@ -315,6 +316,28 @@ bool parse_heat_generation(Cursor& c, int ntypes, FixConfig& cfg) {
     return true;
 }
 
+// conductivity_tensor TYPE K11 K22 K33 K12 K13 K23 (W/(m K), body frame; docs/sources.md).
+bool parse_conductivity_tensor(Cursor& c, int ntypes, FixConfig& cfg) {
+    const std::string key = "conductivity_tensor";
+    std::string type_word;
+    if (!c.word(key, "atom type or *", type_word)) return false;
+    long type = 0;
+    if (type_word != "*" && (!to_integer(type_word, type) || type < 1 || type > ntypes))
+        return c.fail("keyword 'conductivity_tensor': '" + type_word + "' is not an atom type in 1.." +
+                      std::to_string(ntypes) + " or *");
+    double v[6];
+    const char* names[6] = {"K11", "K22", "K33", "K12", "K13", "K23"};
+    for (int i = 0; i < 6; ++i)
+        if (!c.number(key, std::string(names[i]) + " W/(m K)", v[i])) return false;
+    const Mat3 k = {{{v[0], v[3], v[4]}, {v[3], v[1], v[5]}, {v[4], v[5], v[2]}}};
+    ConductivityTensor split;
+    if (const std::string bad = split_conductivity(k, split); !bad.empty())
+        return c.fail("keyword 'conductivity_tensor' (type " + type_word + "): " + bad);
+    for (long t = type_word == "*" ? 1 : type; t <= (type_word == "*" ? ntypes : type); ++t)
+        cfg.conductivity_tensors[static_cast<int>(t)] = k;
+    return true;
+}
+
 bool parse_keyword(Cursor& c, const std::string& key, int ntypes, FixConfig& cfg) {
     long v = 0;
     int choice = 0;
@@ -373,6 +396,8 @@ bool parse_keyword(Cursor& c, const std::string& key, int ntypes, FixConfig& cfg
         return parse_wall_temperature(c, cfg);
     } else if (key == "heat_generation") {
         return parse_heat_generation(c, ntypes, cfg);
+    } else if (key == "conductivity_tensor") {
+        return parse_conductivity_tensor(c, ntypes, cfg);
     } else if (key == "backend") {
         if (!parse_choice(c, key, {"cpu", "opencl"}, choice)) return false;
         cfg.backend = choice == 0 ? "cpu" : "opencl";

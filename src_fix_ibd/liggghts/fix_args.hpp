@@ -68,6 +68,10 @@ struct FixConfig {
     // heat_generation TYPE constant QVOL | TYPE arrhenius Q A E: heat generated inside the
     // particles of a type (ibd::HeatGeneration; docs/sources.md). Types not listed generate none.
     std::map<int, HeatGeneration> generation;
+    // conductivity_tensor TYPE K11 K22 K33 K12 K13 K23: the particle interior's conductivity
+    // tensor (W/(m K), body frame, symmetric positive definite; docs/sources.md). Contacts keep
+    // the type's scalar thermalConductivity.
+    std::map<int, Mat3> conductivity_tensors;
 };
 
 // args: the words after the style name. Returns "" on success, else a message that names the

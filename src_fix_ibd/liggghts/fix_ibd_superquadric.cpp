@@ -1,5 +1,7 @@
 #include "liggghts/fix_ibd_superquadric.h"
 
+#include "ibd/anisotropy.hpp"
+
 #include <mpi.h>
 
 #include <algorithm>
@@ -252,8 +254,14 @@ std::unique_ptr<ibd::ParticleSolver> FixIbdSuperquadric::build_solver(int i) {
             : !ibd::lig::atom_shape(cfg_, atom->type[i], atom->radius[i], shape))
         return nullptr;
     try {
-        auto solver = ibd::make_solver(shape, cfg_.grid, material_of(i, shape),
-                                       boundary_for(region_mask(i)).boundary, cfg_.precision);
+        ibd::Material material = material_of(i, shape);
+        ibd::ConductivityTensor tensor;  // conductivity_tensor (docs/sources.md); else isotropic k
+        if (const auto k = cfg_.conductivity_tensors.find(atom->type[i]); k != cfg_.conductivity_tensors.end()) {
+            ibd::split_conductivity(k->second, tensor);  // validated by the parser
+            material.k = tensor.k;
+        }
+        auto solver = ibd::make_solver(shape, cfg_.grid, material, boundary_for(region_mask(i)).boundary,
+                                       cfg_.precision, tensor.ratio);
         solver->set_economy(cfg_.economy);
         if (const auto g = cfg_.generation.find(atom->type[i]); g != cfg_.generation.end())
             solver->set_generation(g->second);  // heat_generation (docs/sources.md)

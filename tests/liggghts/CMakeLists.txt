@@ -165,3 +165,9 @@ endforeach()
 add_test(NAME liggghts.generation_bed
          COMMAND ${run} generation ${exe} --deck ${decks}/in.generation_bed --work ${work}/generation)
 set_tests_properties(liggghts.generation_bed PROPERTIES LABELS liggghts TIMEOUT 120)
+
+# conductivity_tensor: one anisotropic particle in LIGGGHTS = ibd-solo --k-tensor (per-atom columns).
+add_test(NAME liggghts.conductivity_tensor_vs_ibd_solo
+         COMMAND ${run} solo ${exe} --solo $<TARGET_FILE:ibd-solo> --deck ${decks}/in.single_tensor
+                 --work ${work}/single_tensor --solo-arg=--k-tensor --solo-arg=4,1,0.25,0.5,0.2,0.3)
+set_tests_properties(liggghts.conductivity_tensor_vs_ibd_solo PROPERTIES LABELS liggghts TIMEOUT 120)

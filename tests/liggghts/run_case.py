@@ -64,9 +64,10 @@ def thermo_rows(log):
 
 def case_solo(a):
     run_deck(a.exe, a.deck, a.work, "single", 1, [v.split("=", 1) for v in a.var])
-    solo = [a.solo, "--shape", "1e-3,0.8e-3,0.6e-3,4", "--grid", "8", "--k", "2", "--rho", "2500",
+    k = [] if "--k-tensor" in a.solo_arg else ["--k", "2"]  # a tensor replaces the deck's k
+    solo = [a.solo, "--shape", "1e-3,0.8e-3,0.6e-3,4", "--grid", "8"] + k + ["--rho", "2500",
             "--cp", "1000", "--init", "400", "--t-end", "0.2", "--dt", "1e-3",
-            "--json", "--threads", "1"] + (["--bc", a.bc] if a.bc != "none" else [])
+            "--json", "--threads", "1"] + (["--bc", a.bc] if a.bc != "none" else []) + a.solo_arg
     ref = json.loads(subprocess.check_output(solo, env=ENV))
     snap = dumpcompare.read_dump(os.path.join(a.work, "single.dump"))[-1]
     step, cols, rows = snap
@@ -403,6 +404,7 @@ def main():
     p.add_argument("--common")
     p.add_argument("--bc", default="all:dirichlet:300", help="ibd-solo --bc of the solo case (none: adiabatic)")
     p.add_argument("--var", action="append", default=[], help="NAME=VALUE passed to the deck as -var")
+    p.add_argument("--solo-arg", action="append", default=[], help="solo: an extra ibd-solo argument")
     p.add_argument("--np", type=int, nargs="+", default=[1])
     p.add_argument("--tol", type=float, default=1e-10)
     p.add_argument("--static", action="store_true",

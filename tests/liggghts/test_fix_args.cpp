@@ -230,3 +230,20 @@ TEST(FixArgs, HeatGeneration) {
         EXPECT_NE(why.find("heat_generation"), std::string::npos) << why;
     }
 }
+
+// conductivity_tensor TYPE K11 K22 K33 K12 K13 K23 (docs/sources.md).
+TEST(FixArgs, ConductivityTensor) {
+    FixConfig c;
+    ASSERT_EQ(parse("grid 6 shape 1 1 1 1 2 initial_temperature 300 conductivity_tensor 2 4 1 0.25 0.1 0 0.2", c), "");
+    EXPECT_EQ(c.conductivity_tensors.count(1), 0u);
+    EXPECT_DOUBLE_EQ(c.conductivity_tensors.at(2)[0][1], 0.1);
+    EXPECT_DOUBLE_EQ(c.conductivity_tensors.at(2)[1][0], 0.1);
+    EXPECT_DOUBLE_EQ(c.conductivity_tensors.at(2)[2][1], 0.2);
+    FixConfig d;
+    const std::string why = parse("grid 6 shape 1 1 1 1 2 initial_temperature 300 conductivity_tensor * 1 1 1 2 0 0", d);
+    EXPECT_NE(why.find("keyword 'conductivity_tensor' (type *): conductivity tensor is not positive definite"),
+              std::string::npos) << why;
+    FixConfig e;
+    EXPECT_NE(parse("grid 6 shape 1 1 1 1 2 initial_temperature 300 conductivity_tensor 1 1 1 1", e)
+                  .find("keyword 'conductivity_tensor' is missing its value (K12 W/(m K))"), std::string::npos);
+}
