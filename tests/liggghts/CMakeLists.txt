@@ -161,7 +161,8 @@ endforeach()
 
 # Heat generated inside particles (heat_generation; docs/sources.md): a constant volumetric
 # source in an adiabatic bed raises every mean temperature by q t / (rho c_p) (1e-9) and
-# f_heat[12] = stored change; with an Arrhenius part the ledger closes to 1e-10 on np 1 and 2.
+# f_heat[12] = stored change; with an Arrhenius part the ledger closes to 1e-10 on np 1 and 2 and
+# with every scheme on np 1.
 add_test(NAME liggghts.generation_bed
          COMMAND ${run} generation ${exe} --deck ${decks}/in.generation_bed --work ${work}/generation)
 set_tests_properties(liggghts.generation_bed PROPERTIES LABELS liggghts TIMEOUT 120)

@@ -149,7 +149,8 @@ def case_ledger(a):
 def case_generation(a):
     """in.generation_bed (docs/sources.md): a constant volumetric source in adiabatic particles
     -> every mean temperature rises by q t / (rho c_p) and f_heat[12] = stored change = f_heat[2];
-    with the Arrhenius part (QR 1e6) the ledger closes on np 1 and np 2 and both agree."""
+    with the Arrhenius part (QR 1e6) the ledger closes on np 1 and np 2 and both agree, and on np 1
+    with every scheme."""
     status = 0
     rho, cp, q = 2500.0, {1: 1000.0, 2: 800.0}, {1: 2e6, 2: 5e5}
     _, log = run_deck(a.exe, a.deck, os.path.join(a.work, "constant"), "np1", 1)
@@ -188,6 +189,16 @@ def case_generation(a):
     if abs(stored_np[2] - stored_np[1]) > 1e-12 * abs(stored_np[1]):
         print("np 2 stored %.17g vs np 1 %.17g" % (stored_np[2], stored_np[1]))
         status = 1
+    for scheme in ("euler", "euler-fct", "rkl2", "implicit", "implicit-be", "trbdf2"):  # auto above
+        _, log = run_deck(a.exe, a.deck, os.path.join(a.work, "arrhenius_" + scheme), "np1", 1,
+                          [("QR", "1e6"), ("scheme", scheme)])
+        rows = thermo_rows(log)
+        worst = max(abs(r["heat[6]"]) for r in rows)
+        change = rows[-1]["heat[1]"] - rows[0]["heat[1]"]
+        print("arrhenius %-11s: generated %.10g J, stored change %.10g J, ledger %.3g"
+              % (scheme, rows[-1]["heat[12]"], change, worst))
+        if worst > 1e-10 or abs(rows[-1]["heat[12]"] - change) > 1e-10 * abs(change):
+            status = 1
     print("PASS" if status == 0 else "FAIL")
     return status
 
