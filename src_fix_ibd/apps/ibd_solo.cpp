@@ -4,11 +4,13 @@
 #include <cstdio>
 #include <algorithm>
 #include <fstream>
+#include <limits>
 #include <new>
 #include <sstream>
 #include <stdexcept>
 
 #include "apps/cli.hpp"
+#include "ibd/anisotropy.hpp"
 #include "ibd/integrator.hpp"
 #include "ibd/json.hpp"
 #include "ibd/memory.hpp"
@@ -30,6 +32,8 @@ const char* kUsage =
     "                [--corner-width W] [--reference sphere] [--vtk FILE]\n"
     "                [--slice FILE [--slice-times t1,t2,...]] [--threads N] [--json]\n"
     "                [--max-sweeps N]\n"
+    "                [--source Q] [--source-total W] [--arrhenius Q,A,E] [--stop-above T]\n"
+    "                [--k-tensor K11,K22,K33,K12,K13,K23 | 9 entries row by row]\n"
     "  --shape: (|x/a|^n2 + |y/b|^n2)^(m/n2) + |z/c|^m = 1 (LIGGGHTS blockiness n1 = m, n2; default n2 = m).\n"
     "  PATCH: all +x -x +y -y +z -z corners rest; later --bc rules override earlier ones,\n"
     "  'rest' takes only faces no earlier rule took; unassigned faces are adiabatic.\n"
@@ -40,7 +44,13 @@ const char* kUsage =
     "  --reference sphere: error against the series solution (a = b = c, m = 2, one 'all'\n"
     "  rule, dirichlet or robin).\n"
     "  --slice: central slice z = 0 as JSON at --t-end, or with --slice-times one file per time,\n"
-    "  FILE with '%d' replaced by the time's index (FILE_%d.json when it has no '%d').\n";
+    "  FILE with '%d' replaced by the time's index (FILE_%d.json when it has no '%d').\n"
+    "  Heat generated inside (docs/sources.md): --source Q W/m^3 (constant), --source-total W\n"
+    "  (spread over the volume), --arrhenius Q,A,E: rho Q A exp(-E/(R T)), Q J/kg, A 1/s,\n"
+    "  E J/mol (rho from --rho). --stop-above T: stop (exit 0, \"stopped\": true) once the\n"
+    "  hottest cell exceeds T K after an output interval (runaway detection).\n"
+    "  --k-tensor: anisotropic conductivity W/(m K) in the body frame (symmetric positive\n"
+    "  definite), replaces --k.\n";
 
 constexpr long kMaxGrid = 1024;          // n^3 < 2^31: the kernels index cells with int
 constexpr long kMaxThreads = 4096;
@@ -50,6 +60,49 @@ std::string number_text(double v) {
     char buf[32];
     std::snprintf(buf, sizeof buf, "%g", v);
     return buf;
+}
+
+// --k-tensor (docs/sources.md, "Anisotropic conductivity"): 6 entries K11,K22,K33,K12,K13,K23 or
+// 9 row by row; a tensor that is not symmetric positive definite names the flag.
+ibd::ConductivityTensor conductivity_from(const ibd::cli::Args& args) {
+    ibd::ConductivityTensor out;
+    if (!args.has("--k-tensor")) {
+        out.k = args.positive("--k", 1);
+        return out;
+    }
+    if (args.has("--k")) args.fail("--k-tensor", "replaces --k: give one of them");
+    const std::string text = args.text("--k-tensor", "");
+    const std::vector<double> v =
+        args.numbers("--k-tensor", std::count(text.begin(), text.end(), ',') == 8 ? 9 : 6);
+    ibd::Mat3 k{};
+    if (v.size() == 9) {
+        for (int i = 0; i < 9; ++i) k[i / 3][i % 3] = v[i];
+    } else {
+        k = {{{v[0], v[3], v[4]}, {v[3], v[1], v[5]}, {v[4], v[5], v[2]}}};
+    }
+    if (const std::string bad = ibd::split_conductivity(k, out); !bad.empty()) args.fail("--k-tensor", bad);
+    return out;
+}
+
+// --source, --source-total, --arrhenius Q,A,E (docs/sources.md); a bad value names its flag.
+ibd::HeatGeneration generation_from(const ibd::cli::Args& args) {
+    ibd::HeatGeneration g;
+    g.q_vol = args.number("--source", 0);
+    if (!std::isfinite(g.q_vol)) args.fail("--source", number_text(g.q_vol) + " W/m^3 must be finite");
+    g.total_W = args.number("--source-total", 0);
+    if (!std::isfinite(g.total_W)) args.fail("--source-total", number_text(g.total_W) + " W must be finite");
+    if (args.has("--arrhenius")) {
+        const std::vector<double> qae = args.numbers("--arrhenius", 3);
+        const char* names[3] = {"Q", "A", "E"};
+        for (int i = 0; i < 3; ++i)
+            if (!(qae[i] >= 0) || !std::isfinite(qae[i]))
+                args.fail("--arrhenius", std::string(names[i]) + " = " + number_text(qae[i]) +
+                                             " must be finite and >= 0 (Q J/kg, A 1/s, E J/mol)");
+        g.arrhenius_Q = qae[0];
+        g.arrhenius_A = qae[1];
+        g.arrhenius_E = qae[2];
+    }
+    return g;
 }
 
 struct Reference {
@@ -113,7 +166,8 @@ int run_solo(int argc, char** argv) {
     const cli::Args args(argc, argv,
                          {"--shape", "--grid", "--k", "--rho", "--cp", "--init", "--t-end", "--dt",
                           "--scheme", "--bc", "--precision", "--reference", "--vtk", "--slice",
-                          "--corner-width", "--threads", "--slice-times", "--max-sweeps"},
+                          "--corner-width", "--threads", "--slice-times", "--max-sweeps",
+                          "--source", "--source-total", "--arrhenius", "--stop-above", "--k-tensor"},
                          {"--json"}, kUsage);
     for (const char* req : {"--shape", "--grid", "--init", "--t-end"})
         if (!args.has(req)) args.fail(req, "is required");
@@ -127,7 +181,8 @@ int run_solo(int argc, char** argv) {
         args.fail("--shape", validate_sharpness("n2", sv[4]));
     if (const std::string bad = shape.validate(); !bad.empty()) args.fail("--shape", bad);
     const int n = static_cast<int>(args.integer("--grid", 16, 4, kMaxGrid));
-    const Material mat{args.positive("--k", 1), args.positive("--rho", 1), args.positive("--cp", 1)};
+    const ConductivityTensor conductivity = conductivity_from(args);
+    const Material mat{conductivity.k, args.positive("--rho", 1), args.positive("--cp", 1)};
     const double t0 = args.temperature("--init", 0);
     const double t_end = args.number("--t-end", 0);
     if (t_end < 0) args.fail("--t-end", "must be >= 0");
@@ -173,9 +228,14 @@ int run_solo(int argc, char** argv) {
         return 4;
     }
 
-    auto solver = make_solver(shape, n, mat, Boundary::from_rules(n, rules, corner_width), precision);
+    auto solver = make_solver(shape, n, mat, Boundary::from_rules(n, rules, corner_width), precision,
+                              conductivity.ratio);
     solver->set_parallel_inside(n >= 24);  // below that, thread start-up costs more than it saves
     solver->set_max_sweeps(args.integer("--max-sweeps", kDefaultMaxSweeps, 1, kDefaultMaxSweeps));
+    solver->set_generation(generation_from(args));
+    const double stop_above = args.has("--stop-above") ? args.temperature("--stop-above", 0)
+                                                       : std::numeric_limits<double>::infinity();
+    bool stopped = false;
     solver->fill(t0);
 
     std::vector<double> slice_times;
@@ -233,6 +293,10 @@ int run_solo(int argc, char** argv) {
         // implicit scheme build a new matrix).
         t = (dt == t_end - t || t_end - (t + dt) <= 1e-9 * dt) ? t_end : t + dt;
         write_slices_due(t);
+        if (std::isfinite(stop_above) && solver->stats().max_T > stop_above) {
+            stopped = true;
+            break;
+        }
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
@@ -251,6 +315,14 @@ int run_solo(int argc, char** argv) {
         .add("precision", precision == Precision::Double ? "double" : "float").add("grid", n)
         .add("t_end", t_end).add("cells", static_cast<long>(solver->cells()))
         .add("bytes_per_particle", static_cast<long>(solver->bytes()));
+    {  // heat generated inside (docs/sources.md) and the body's size
+        const double l = solver->scale();
+        double area = 0;
+        for (const double a : solver->metric().barea<double>()) area += a;
+        out.add("generated_J", solver->ledger().generated_J).add("generated_W", solver->generated_rate())
+            .add("volume_m3", solver->metric().total_volume() * l * l * l).add("surface_m2", area * l * l)
+            .add("t_reached", t).add("stopped", stopped);
+    }
 
     out.add("memory_estimate_bytes", memory.peak())
         .add("baseline_rss_bytes", static_cast<double>(baseline_rss))

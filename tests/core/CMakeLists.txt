@@ -1,4 +1,5 @@
-foreach(t test_geometry test_operator test_verification test_contact test_economy test_sweep test_two_exponents)
+foreach(t test_geometry test_operator test_verification test_contact test_economy test_sweep test_two_exponents
+        test_generation)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE ibd_core GTest::gtest_main)
   gtest_discover_tests(${t} PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
@@ -31,3 +32,10 @@ set_tests_properties(ibd_solo_memory_check PROPERTIES
                      PASS_REGULAR_EXPRESSION "ERROR: --grid 600: .*need [0-9.e+]+ GB \\(metric .*stopped before allocating")
 set_tests_properties(ibd_solo_bad_alloc_caught PROPERTIES
                      PASS_REGULAR_EXPRESSION "ERROR: out of memory \\(std::bad_alloc\\)")
+
+# Thermal runaway of a sphere with a zero-order Arrhenius source (post/runaway_map.py --quick,
+# docs/sources.md): delta_c with a Dirichlet surface within 2 % of Frank-Kamenetskii's 3.322, and
+# at Bi = 0.01 within 3 % of the lumped (Semenov) 3 Bi / e.
+add_test(NAME runaway_map_quick
+         COMMAND ${IBD_NUMPY_PYTHON} ${PROJECT_SOURCE_DIR}/post/runaway_map.py --solo $<TARGET_FILE:ibd-solo> --quick)
+set_tests_properties(runaway_map_quick PROPERTIES LABELS core TIMEOUT 120)

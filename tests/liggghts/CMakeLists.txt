@@ -165,3 +165,17 @@ foreach(grid 8 12)
                          TIMEOUT 120)
   endforeach()
 endforeach()
+
+# Heat generated inside particles (heat_generation; docs/sources.md): a constant volumetric
+# source in an adiabatic bed raises every mean temperature by q t / (rho c_p) (1e-9) and
+# f_heat[12] = stored change; with an Arrhenius part the ledger closes to 1e-10 on np 1 and 2 and
+# with every scheme on np 1.
+add_test(NAME liggghts.generation_bed
+         COMMAND ${run} generation ${exe} --deck ${decks}/in.generation_bed --work ${work}/generation)
+set_tests_properties(liggghts.generation_bed PROPERTIES LABELS liggghts TIMEOUT 120)
+
+# conductivity_tensor: one anisotropic particle in LIGGGHTS = ibd-solo --k-tensor (per-atom columns).
+add_test(NAME liggghts.conductivity_tensor_vs_ibd_solo
+         COMMAND ${run} solo ${exe} --solo $<TARGET_FILE:ibd-solo> --deck ${decks}/in.single_tensor
+                 --work ${work}/single_tensor --solo-arg=--k-tensor --solo-arg=4,1,0.25,0.5,0.2,0.3)
+set_tests_properties(liggghts.conductivity_tensor_vs_ibd_solo PROPERTIES LABELS liggghts TIMEOUT 120)

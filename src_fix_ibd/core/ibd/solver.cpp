@@ -41,6 +41,17 @@ const LumpedCoefficients& ParticleSolver::lumped() const {
 
 double ParticleSolver::biot() const { return lumped().biot(material_.k); }
 
+void ParticleSolver::set_generation(const HeatGeneration& g) {
+    const std::string bad = g.validate();
+    if (!bad.empty()) throw std::invalid_argument(bad);
+    generation_ = g;
+}
+
+GenerationCoefficients ParticleSolver::generation_coefficients() const {
+    const double volume = metric_->total_volume() * scale_ * scale_ * scale_;
+    return ibd::generation_coefficients(generation_, material_.rho, volume);
+}
+
 bool parse_precision(const std::string& word, Precision& out) {
     if (word == "double") out = Precision::Double;
     else if (word == "float") out = Precision::Float;
@@ -60,7 +71,7 @@ double ParticleSolver::stable_dt() const {
 
 double ParticleSolver::energy_rel_drift() const {
     const double stored = energy();
-    const double in = ledger_.boundary_J + ledger_.source_J;
+    const double in = ledger_.heat_in();
     const double ref = std::max({std::fabs(ledger_.initial_J), std::fabs(stored), std::fabs(in),
                                  std::numeric_limits<double>::min()});
     return (stored - ledger_.initial_J - in) / ref;
@@ -164,9 +175,62 @@ public:
             return skipped;
         }
         if (how == StepPlan::Lumped) return advance_lumped(dt);
+        if (generation_.arrhenius() && std::isfinite(dt) && dt > 0) return advance_with_source(dt, *entry);
         Stepper<Real> s = stepper();
-        if constexpr (sizeof(Real) == sizeof(double)) return entry->run_double(s, dt);
-        else return entry->run_float(s, dt);
+        return run(*entry, s, dt);
+    }
+
+    static AdvanceResult run(const SchemeEntry& entry, Stepper<Real>& s, double dt) {
+        if constexpr (sizeof(Real) == sizeof(double)) return entry.run_double(s, dt);
+        else return entry.run_float(s, dt);
+    }
+
+    // A T-dependent source (Arrhenius): the advance is cut into pieces no longer than the source
+    // step limit at the field each piece starts from (source_step_limit; docs/method.md, "Heat
+    // generated inside particles"), so that a particle heating up takes ever shorter steps and
+    // the linearised implicit systems stay positive definite. A runaway whose steps would exceed
+    // the sweep limit stops with the hottest cell and its temperature (never with NaN).
+    AdvanceResult advance_with_source(double dt, const SchemeEntry& entry) {
+        AdvanceResult total;
+        double done = 0;
+        long pieces = 0;
+        while (done < dt && total.ok) {
+            Stepper<Real> s = stepper();
+            double h = std::min(dt - done, s.dt_source);
+            if (dt - done - h <= 1e-9 * dt) h = dt - done;  // no sliver at the end
+            if (++pieces > max_sweeps_ || total.sweeps > max_sweeps_) return runaway(total, s.dt_source);
+            const AdvanceResult r = run(entry, s, h);
+            const long before = total.substeps;
+            total.substeps += r.substeps;
+            total.sweeps += r.sweeps;
+            total.dt_sub = r.dt_sub;
+            total.linear_iterations += r.linear_iterations;
+            total.linear_rel_residual = std::max(total.linear_rel_residual, r.linear_rel_residual);
+            total.linear_recoveries += r.linear_recoveries;
+            if (!r.message.empty()) total.message = r.message;
+            if (!r.ok) {
+                total.ok = false;
+                total.bad_cell = r.bad_cell;
+                total.bad_substep = r.bad_substep >= 0 ? before + r.bad_substep : -1;
+            }
+            done += h;
+        }
+        return total;
+    }
+
+    AdvanceResult runaway(AdvanceResult total, double step_limit) const {
+        std::size_t hot = 0;
+        for (std::size_t c = 1; c < field_.size(); ++c)
+            if (field_[c] > field_[hot]) hot = c;
+        total.ok = false;
+        total.bad_cell = static_cast<long>(hot);
+        total.bad_substep = total.substeps;
+        std::ostringstream msg;
+        msg << "thermal runaway: the heat source's step limit fell to " << step_limit << " s with "
+            << double(field_[hot]) << " K in cell " << hot << " after " << total.substeps
+            << " sub-steps and " << total.sweeps << " sweeps (the limit is " << max_sweeps_ << " per step)";
+        total.message = msg.str();
+        return total;
     }
 
     StepPlan plan() const override {
@@ -184,11 +248,19 @@ public:
 
     double energy() const override { return field_energy(*metric_, field_.data(), mass_scale()); }
 
+    double generated_rate() const override {
+        const GenerationCoefficients g = generation_coefficients();
+        if (!g.active()) return 0;
+        return ibd::generated_rate(g, field_.data(), metric_->inv_volume<Real>().data(), field_.size(),
+                                   scale_ * scale_ * scale_);
+    }
+
     void pack(double* out) const override {
         for (std::size_t c = 0; c < field_.size(); ++c) out[c] = field_[c];
         out[field_.size() + 0] = ledger_.initial_J;
         out[field_.size() + 1] = ledger_.boundary_J;
         out[field_.size() + 2] = ledger_.source_J;
+        out[field_.size() + 3] = ledger_.generated_J;
     }
 
     void unpack(const double* in) override {
@@ -196,6 +268,7 @@ public:
         ledger_.initial_J = in[field_.size() + 0];
         ledger_.boundary_J = in[field_.size() + 1];
         ledger_.source_J = in[field_.size() + 2];
+        ledger_.generated_J = in[field_.size() + 3];
     }
 
     std::size_t bytes() const override {
@@ -212,6 +285,7 @@ private:
     bool quiescent(double tol) const {
         for (const PointSource& p : sources_)
             if (p.watts != 0) return false;
+        if (generation_.active()) return false;
         // Necessary (lo <= front <= hi), and it spares the pass over a field in a driving boundary.
         if (!boundary_.holds_within(field_.front(), field_.front(), tol)) return false;
         Real lo = field_.front(), hi = lo;
@@ -237,10 +311,18 @@ private:
         double src = 0;
         for (const PointSource& p : sources_) src += p.watts;
         const double e0 = energy();
-        const double t1 = lumped_step(c, capacity, src, e0 / capacity, dt);
         AdvanceResult r;
         r.lumped = true;
         r.dt_sub = dt;
+        double generated = 0;  // J
+        double t1 = e0 / capacity;
+        if (generation_.arrhenius()) {
+            if (!lumped_with_source(c, capacity, src, dt, t1, generated, r)) return r;
+        } else {  // a constant generated rate, the same in every cell
+            generated = generated_rate() * dt;
+            t1 = lumped_step(c, capacity, src + generated / dt, t1, dt);
+            r.substeps = 1;
+        }
         if (!std::isfinite(t1)) {
             r.ok = false;
             r.bad_cell = 0;
@@ -250,9 +332,47 @@ private:
         }
         std::fill(field_.begin(), field_.end(), static_cast<Real>(t1));
         ledger_.source_J += src * dt;
-        ledger_.boundary_J += energy() - e0 - src * dt;
-        r.substeps = 1;
+        ledger_.generated_J += generated;
+        ledger_.boundary_J += energy() - e0 - src * dt - generated;
         return r;
+    }
+
+    // Lumped with an Arrhenius source (docs/method.md 2.8, 5.8): pieces no longer than the source
+    // step limit, each exact for the source linearised about the piece's start T0,
+    //     C dT/dt = a C - k C T,  a C = D + S + G(T0) - G'(T0) T0,  k C = G_conv - G'(T0),
+    // T(h) = T0 + (a - k T0) phi, phi = (1 - e^{-k h}) / k; the piece generates
+    // [G(T0) - G'(T0) T0] h + G'(T0) int T dt. `t` enters as the start and leaves as the end.
+    bool lumped_with_source(const LumpedCoefficients& c, double capacity, double src, double dt,
+                            double& t, double& generated, AdvanceResult& r) const {
+        const GenerationCoefficients g = generation_coefficients();
+        const double volume = metric_->total_volume() * scale_ * scale_ * scale_;
+        double done = 0;
+        while (done < dt) {
+            const double rate = volume * Kernel<double>::generation_rate(g.q0, g.rho_qa, g.e_over_r, t);
+            const double slope = volume * Kernel<double>::generation_slope(g.rho_qa, g.e_over_r, t);
+            double h = std::min(dt - done, source_step_limit(slope / volume, capacity / volume));
+            if (dt - done - h <= 1e-9 * dt) h = dt - done;
+            if (++r.substeps > max_sweeps_) {
+                r.ok = false;
+                r.bad_cell = 0;
+                r.bad_substep = r.substeps;
+                std::ostringstream msg;
+                msg << "thermal runaway (lumped): the heat source's step limit fell to " << h << " s at "
+                    << t << " K after " << r.substeps << " sub-steps";
+                r.message = msg.str();
+                return false;
+            }
+            const double a = (c.drive + src + rate - slope * t) / capacity;
+            const double k = (c.conductance - slope) / capacity;
+            const double kh = k * h;
+            const double phi = std::fabs(kh) < 1e-8 ? h * (1 - 0.5 * kh) : -std::expm1(-kh) / k;
+            const double excess = std::fabs(kh) < 1e-6 ? h * h * (0.5 - kh / 6) : (h - phi) / k;  // (h - phi) / k
+            const double integral = t * h + (a - k * t) * excess;  // int T dt over the piece
+            generated += (rate - slope * t) * h + slope * integral;
+            t += (a - k * t) * phi;
+            done += h;
+        }
+        return true;
     }
 
     // A field the lumped mode holds (a function of the state alone, so that the columns do not
@@ -299,6 +419,10 @@ private:
         s.inv_mass_scale = 1.0 / mass_scale();
         s.sources = &sources_;
         s.ledger = &ledger_;
+        s.generation = generation_coefficients();
+        s.volume_scale = scale_ * scale_ * scale_;
+        s.dt_source = source_step_limit(max_generation_slope(s.generation, field_.data(), field_.size()),
+                                        material_.rho * material_.cp);
         const StepLimits lim =
             step_limits(*metric_, boundary_, material_.k, material_.diffusivity(), scale_);
         s.dt_stable = lim.stable;
@@ -328,11 +452,12 @@ std::unique_ptr<ParticleSolver> ParticleSolver::create(Precision precision,
 }
 
 std::unique_ptr<ParticleSolver> make_solver(const Shape& shape, int n, const Material& material,
-                                            const Boundary& boundary, Precision precision) {
+                                            const Boundary& boundary, Precision precision,
+                                            const Mat3& k_ratio) {
     const std::string bad = shape.validate();
     if (!bad.empty()) throw std::invalid_argument(bad);
     const ScaledShape s = normalise(shape);
-    return ParticleSolver::create(precision, MetricCache::global().get(s.unit, n), s.scale,
+    return ParticleSolver::create(precision, MetricCache::global().get(s.unit, n, k_ratio), s.scale,
                                   material, boundary);
 }
 
