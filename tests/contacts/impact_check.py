@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Head-on impact (liggghts_inputs/in.impact) against Sun & Chen (1988), MATH.md section 4.
+"""Head-on impact (liggghts_inputs/in.impact) against Sun & Chen (1988), docs/method.md section 4.7.
 
   impact_check.py --exe LIGGGHTS_IBD --deck in.impact --work DIR [--v 0.5 2.0] [--tol 0.3]
                   [--grid 8 16 24] [--grid-tol 0.03]

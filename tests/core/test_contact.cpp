@@ -1,4 +1,4 @@
-// Contact heat between two resolved bodies (MATH.md sections 3 and 4), without LIGGGHTS.
+// Contact heat between two resolved bodies (docs/method.md sections 3 and 4), without LIGGGHTS.
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -111,7 +111,7 @@ TEST(StaticContact, ConvergesToTheAxisymmetricReference) {
 namespace ibd {
 namespace {
 
-// Head-on impact of two equal spheres (MATH.md section 4, Sun & Chen 1988): heat exchanged
+// Head-on impact of two equal spheres (docs/method.md section 4.7, Sun & Chen 1988): heat exchanged
 // during one Hertz collision against Q = 0.87 dT pi a_max^2 t_c^(1/2) / (2 (rho c k)^(-1/2)).
 double impact_heat(int n, double velocity, double* sun_chen) {
     const double radius = 1e-3, rho = 2500, cp = 800, k = 2.0, youngs = 5e7, poisson = 0.3;

@@ -1,4 +1,4 @@
-// Contact point of two superquadrics at rest (issue 8 acceptance), on the superquadric host:
+// Contact point of two superquadrics at rest, on the superquadric host:
 // the point fix ibd/superquadric uses (ibd::lig::sq::pair_contact, the host's own algorithm in
 // tag order) lies on both surfaces, seen through the fix's body frames (atom quaternion ->
 // ibd::rotate_inverse -> ibd::Shape::implicit), to 1e-6 of the particle size, and agrees with

@@ -593,7 +593,7 @@ ContactHeat exchange(double r1, double r2, const ContactGeometry& g, const Conta
     return h;
 }
 
-// LIGGGHTS fix heat/gran/conduction: conductance 4 k1 k2 / (k1 + k2) sqrt(A) (MATH.md section 4),
+// LIGGGHTS fix heat/gran/conduction: conductance 4 k1 k2 / (k1 + k2) sqrt(A) (docs/method.md section 3.7),
 // between the two patch temperatures, split per side as 1/(4 k_i sqrt(A)).
 class LiggghtsContact final : public ContactModel {
 public:
@@ -639,7 +639,7 @@ private:
 template <class M> std::unique_ptr<ContactModel> make() { return std::make_unique<M>(); }
 
 const std::vector<ContactModelEntry> kContactModels = {
-    {"slab_pointsource", "finite slab + point source (report section 2, MATH.md section 3)", &make<SlabPointSource>},
+    {"slab_pointsource", "grid-converged contact heat: isothermal disc split at the patch (docs/method.md 3.8)", &make<SlabPointSource>},
     {"liggghts", "conductance 4 k1 k2/(k1+k2) sqrt(A) of fix heat/gran/conduction", &make<LiggghtsContact>},
     {"none", "no contact heat", &make<NoContact>},
 };

@@ -1,4 +1,4 @@
-// Contact heat transfer between two bodies, each with its own grid (MATH.md section 3).
+// Contact heat transfer between two bodies, each with its own grid (docs/method.md section 3).
 //
 // A contact is applied to each body as heat sources spread over a small patch of boundary
 // cells; the heat rate into body 1 is exactly the rate out of body 2 (pairwise conservation).
@@ -102,7 +102,7 @@ std::string contact_model_names();
 // A contact's area history in a few annuli, each with the time it came into contact, so that a
 // growing contact (an impact) is not treated as if all of it had touched from the start. The
 // effective age t_eff satisfies A / sqrt(t_eff) = sum_i dA_i / sqrt(t - t_i): the weighting of
-// the semi-infinite surface flux k / sqrt(pi alpha t) (MATH.md section 3). Shrinking removes the
+// the semi-infinite surface flux k / sqrt(pi alpha t) (docs/method.md section 3.6). Shrinking removes the
 // youngest annuli first (the outer rim leaves first on Hertzian unloading). Memory is bounded:
 // beyond kSlots annuli the two neighbours closest in log-age are merged, keeping their area and
 // their flux weight at the time of the merge (error against the full history: test_contact).
@@ -126,7 +126,7 @@ private:
 
 namespace contact {
 // Finite-slab shape function S(xi, tau) = xi + (2/pi) sum_n (1/n) sin(n pi xi) exp(-(n pi)^2 tau)
-// of MATH.md section 3 (slab profile (T_c - T)/(T_c - T_s) at x = xi dS, time tau = alpha t / dS^2).
+// of docs/method.md section 3.3 (slab profile (T_c - T)/(T_c - T_s) at x = xi dS, time tau = alpha t / dS^2).
 double slab_shape(double xi, double tau);
 // Conductance per area of the slab near the contact, W/(m^2 K): k S / dx with the gradient
 // sample distance dx = 0.5 sqrt(alpha t) (dx / (2 sqrt(alpha t)) = 0.25), capped at the slab width.

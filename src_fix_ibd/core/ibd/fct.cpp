@@ -1,7 +1,7 @@
 // Limited forward Euler (scheme "euler-fct").
 //
 // The linear scheme's cross-derivative terms (Khat_de dT/dxi_e) give negative stencil weights
-// where the mapping is strongly skewed (the cube edges and corners, MATH.md section 1), so values
+// where the mapping is strongly skewed (the cube edges and corners, docs/method.md section 1.5), so values
 // can leave the initial/boundary range (measured: -5.5e-4 in the report's corner scene at grid
 // 16). Each interior face flux is split into the two-point part Khat_dd (T_R - T_L), which with
 // the boundary fluxes forms a monotone (M-matrix) low-order scheme, and the cross part, which is

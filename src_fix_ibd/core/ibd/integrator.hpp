@@ -1,4 +1,4 @@
-// Time integrators behind one table (STYLE.md item 3): adding a scheme touches integrators.cpp.
+// Time integrators behind one table (docs/method.md section 5): adding a scheme touches integrators.cpp.
 #pragma once
 #include <limits>
 #include <memory>

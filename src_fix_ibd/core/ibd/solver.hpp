@@ -66,7 +66,7 @@ struct AdvanceResult {
     bool lumped = false;   // advanced as one lumped temperature (StepEconomy)
 };
 
-// Work a particle may leave out (issue 7; docs/performance.md). The defaults change nothing:
+// Work a particle may leave out (docs/performance.md). The defaults change nothing:
 // a skip with tolerance 0 happens only when every scheme would leave the field exactly as it is.
 struct StepEconomy {
     // Not stepped while quiescent: no point source, internal spread max - min <= skip_tolerance
