@@ -4,7 +4,11 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <new>
 #include <sstream>
+#include <stdexcept>
+
+#include "ibd/memory.hpp"
 
 namespace ibd::cli {
 
@@ -99,6 +103,20 @@ std::vector<double> Args::numbers(const std::string& flag, std::size_t count) co
     if (out.size() != count)
         fail(flag, "'" + s + "' must have " + std::to_string(count) + " comma-separated numbers");
     return out;
+}
+
+int report_errors(const char* needs, const std::function<int()>& body) {
+    try {
+        return body();
+    } catch (const std::bad_alloc&) {
+        std::fprintf(stderr, "ERROR: out of memory (std::bad_alloc): %s more memory than this process "
+                             "could get (peak resident so far %.3g GB)\n",
+                     needs, static_cast<double>(ibd::peak_resident_memory_bytes()) / 1e9);
+        return 4;
+    } catch (const std::exception& e) {
+        std::fprintf(stderr, "ERROR: %s\n", e.what());
+        return 1;
+    }
 }
 
 }  // namespace ibd::cli

@@ -1,6 +1,7 @@
 // Command-line parsing shared by ibd-solo and ibd-bench: --flag VALUE pairs; a bad argument
 // prints a message naming it and exits with status 2.
 #pragma once
+#include <functional>
 #include <map>
 #include <set>
 #include <string>
@@ -32,5 +33,10 @@ private:
     std::set<std::string> switches_;
     std::string usage_;
 };
+
+// Runs `body` (the program after parsing) and turns what it throws into an ERROR line on stderr:
+// std::bad_alloc (memory that ran out after the estimate said it fits) exits 4 naming `needs`
+// and the peak resident memory, any other exception exits 1.
+int report_errors(const char* needs, const std::function<int()>& body);
 
 }  // namespace ibd::cli

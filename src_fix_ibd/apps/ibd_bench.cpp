@@ -283,17 +283,9 @@ int main(int argc, char** argv) {
 #ifdef _OPENMP
     omp_set_num_threads(static_cast<int>(s.threads));
 #endif
-    try {
+    return ibd::cli::report_errors("the particles need", [&] {
         const ibd::JsonObject out = s.precision == "double" ? run<double>(s) : run<float>(s);
         std::printf("%s\n", out.str().c_str());
-    } catch (const std::bad_alloc&) {
-        std::fprintf(stderr, "ERROR: out of memory (std::bad_alloc): the particles need more memory than "
-                             "this process could get (peak resident so far %.3g GB)\n",
-                     static_cast<double>(ibd::peak_resident_memory_bytes()) / 1e9);
-        return 4;
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "ERROR: %s\n", e.what());
-        return 1;
-    }
-    return 0;
+        return 0;
+    });
 }

@@ -372,15 +372,5 @@ int run_solo(int argc, char** argv) {
 // Memory that runs out after the estimate said it fits (other processes, limits the estimate
 // cannot see) ends with a message, not an abort.
 int main(int argc, char** argv) {
-    try {
-        return run_solo(argc, argv);
-    } catch (const std::bad_alloc&) {
-        std::fprintf(stderr, "ERROR: out of memory (std::bad_alloc): the grid and scheme need more "
-                             "memory than this process could get (peak resident so far %.3g GB)\n",
-                     static_cast<double>(ibd::peak_resident_memory_bytes()) / 1e9);
-        return 4;
-    } catch (const std::exception& e) {
-        std::fprintf(stderr, "ERROR: %s\n", e.what());
-        return 1;
-    }
+    return ibd::cli::report_errors("the grid and scheme need", [&] { return run_solo(argc, argv); });
 }
