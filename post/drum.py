@@ -21,8 +21,7 @@ import debian_python  # noqa: E402
 
 debian_python.ensure()
 import numpy as np  # noqa: E402
-from lammps_dump import read_dump, snapshot_columns  # noqa: E402
-from sq_mixed_bed import last_thermo  # noqa: E402  (the thermo reader of the post/ plots)
+from liggghts_io import last_thermo, read_dump, snapshot_columns  # noqa: E402
 
 TYPES = {1: "near-cube m = 4", 2: "elongated 2:1:1 m = 2.5"}
 

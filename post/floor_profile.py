@@ -15,7 +15,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from lammps_dump import read_dump  # noqa: E402
+from liggghts_io import read_dump  # noqa: E402
 
 
 def main():

@@ -18,7 +18,7 @@ import matplotlib  # noqa: E402
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
-from lammps_dump import read_dump, snapshot_columns  # noqa: E402
+from liggghts_io import read_dump, snapshot_columns  # noqa: E402
 
 
 def main():

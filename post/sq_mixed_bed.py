@@ -20,29 +20,9 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from lammps_dump import read_dump, snapshot_columns  # noqa: E402
+from liggghts_io import last_thermo, read_dump, snapshot_columns  # noqa: E402
 
 CLASSES = {1: ("blocky m = 7", "s"), 2: ("elongated 3:1:1", "D"), 3: ("near-sphere m = 2.2", "o")}
-
-
-def last_thermo(log):
-    """Columns of the last thermo block of a LIGGGHTS log: {name: numpy array}."""
-    blocks, head, rows = [], None, []
-    for line in open(log):
-        w = line.split()
-        if w and w[0] == "Step":
-            head, rows = w, []
-        elif head and w and w[0] == "Loop":
-            blocks.append((head, rows))
-            head = None
-        elif head and len(w) == len(head):
-            try:
-                rows.append([float(v) for v in w])
-            except ValueError:
-                pass
-    head, rows = blocks[-1]
-    table = np.array(rows)
-    return {h: table[:, k] for k, h in enumerate(head)}
 
 
 def touching_pairs(path):

@@ -7,6 +7,8 @@ if(NOT IBD_NUMPY_PYTHON)
   find_program(IBD_NUMPY_PYTHON NAMES python3)
 endif()
 
+add_subdirectory(support)
+
 # Each area keeps its tests in its own folder; labels: core, integrators, liggghts, opencl, sqhost, contacts.
 foreach(area core integrators opencl liggghts sqhost contacts)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)

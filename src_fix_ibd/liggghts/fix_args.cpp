@@ -21,7 +21,7 @@ const std::set<std::string> kKeywords = {
     "orientation", "surface_temperature", "surface_flux", "convection", "vtk_every",
     "vtk_prefix", "density", "corner_width", "contact_model", "contact_area", "wall_temperature",
     "backend", "device", "swap_memory", "backend_option", "skip", "skip_tolerance", "lumped_biot",
-    "area_correction", "heat_generation", "conductivity_tensor"};
+    "area_correction", "heat_generation", "conductivity_tensor", "stop_above"};
 
 constexpr long kMaxGrid = 1024;  // n^3 < 2^31: the kernels index cells with int
 
@@ -422,6 +422,10 @@ bool parse_keyword(Cursor& c, const std::string& key, int ntypes, FixConfig& cfg
         if (!c.number(key, "kelvin >= 0", cfg.economy.skip_tolerance)) return false;
         if (!(cfg.economy.skip_tolerance >= 0))
             return c.fail("keyword 'skip_tolerance': '" + c.last() + "' must be >= 0 (kelvin)");
+    } else if (key == "stop_above") {
+        if (!c.number(key, "temperature T (K)", cfg.stop_above)) return false;
+        if (!(is_temperature(cfg.stop_above) && cfg.stop_above > 0))
+            return c.fail(not_temperature(key, c.last()));
     } else if (key == "lumped_biot") {
         if (!c.number(key, "Biot number >= 0, 0 = off", cfg.economy.lumped_biot)) return false;
         if (!(cfg.economy.lumped_biot >= 0))

@@ -2,6 +2,7 @@
 // is unit-tested on its own. The fix turns a non-empty error string into error->all.
 #pragma once
 #include <array>
+#include <limits>
 #include <map>
 #include <string>
 #include <utility>
@@ -68,6 +69,9 @@ struct FixConfig {
     // heat_generation TYPE constant QVOL | TYPE arrhenius Q A E: heat generated inside the
     // particles of a type (ibd::HeatGeneration; docs/sources.md). Types not listed generate none.
     std::map<int, HeatGeneration> generation;
+    // stop_above T: the run stops (ERROR, thermal runaway) when a particle's hottest cell exceeds
+    // T kelvin after a thermal step; infinity (the default) never stops.
+    double stop_above = std::numeric_limits<double>::infinity();
     // conductivity_tensor TYPE K11 K22 K33 K12 K13 K23: the particle interior's conductivity
     // tensor (W/(m K), body frame, symmetric positive definite; docs/sources.md). Contacts keep
     // the type's scalar thermalConductivity.

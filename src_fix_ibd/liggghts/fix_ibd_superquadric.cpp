@@ -409,6 +409,7 @@ void FixIbdSuperquadric::thermal_step() {
     // A skipped particle's field, sources and boundary are as they were: its columns stand.
     for (int i = 0; i < n; ++i)
         if (restat_[i]) refresh_stats(i);
+    check_runaway();
     comm->forward_comm_fix(this);
     if (fix_temp_) fix_temp_->do_forward_comm();
 }
@@ -756,35 +757,67 @@ void FixIbdSuperquadric::check_finite(const std::vector<long>& bad_cell) {
     for (int i = 0; i < static_cast<int>(bad_cell.size()); ++i)
         if ((bad_cell[i] >= 0 || below_zero(i)) && (local == 0 || atom->tag[i] < local))
             local = atom->tag[i], owner = i;
-    // Lowest offending id over all ranks (ids are > 0; 0 means none).
-    long key = local ? -local : LONG_MIN;
-    MPI_Allreduce(&key, &global, 1, MPI_LONG, MPI_MAX, world);
-    if (global == LONG_MIN) return;
-    // The owner's reason travels to every rank, so that fail() (error->all) prints it once.
-    char reason[512] = "";
-    int from = owner >= 0 && -global == local ? comm->me : -1, root = -1;
-    MPI_Allreduce(&from, &root, 1, MPI_INT, MPI_MAX, world);
-    if (comm->me == root) {
+    global = lowest_tag(local);
+    if (global == 0) return;
+    std::string why;
+    if (owner >= 0 && global == local) {
         const ibd::AdvanceResult& r = solvers_[owner]->last_advance();
         // A pool engine does not fill last_advance(): its failures are non-finite values.
-        const std::string why = !r.ok && !r.message.empty()
-                                    ? r.message
-                                    : "non-finite temperature in cell " + std::to_string(bad_cell[owner]);
-        if (bad_cell[owner] >= 0)
-            std::snprintf(reason, sizeof reason, "%s", why.c_str());
-        else
-            std::snprintf(reason, sizeof reason,
+        why = !r.ok && !r.message.empty() ? r.message
+                                          : "non-finite temperature in cell " + std::to_string(bad_cell[owner]);
+        if (bad_cell[owner] < 0) {
+            char text[400];
+            std::snprintf(text, sizeof text,
                           "temperature %g K below absolute zero at the previous thermal step: an "
                           "undershoot or a divergence of the scheme (Crank-Nicolson, scheme "
                           "implicit, rings at steps far above the explicit limit and can diverge "
                           "with explicit contact heat: use trbdf2 or implicit-be)", stats_[owner][1]);
+            why = text;
+        }
     }
-    MPI_Bcast(reason, sizeof reason, MPI_CHAR, root, world);
+    const std::string reason = from_owner(global, local, why);
     char step[64];
     std::snprintf(step, sizeof step, "%g s = every x timestep", cfg_.every * update->dt);
-    fail("thermal step failed for atom id " + std::to_string(-global) + " at step " +
+    fail("thermal step failed for atom id " + std::to_string(global) + " at step " +
          std::to_string(update->ntimestep) + " (scheme " + cfg_.scheme + ", thermal step " + step +
          "): " + reason);
+}
+
+// stop_above T: a particle whose hottest cell passed T after this thermal step (its statistics
+// were just refreshed) stops the run as a thermal runaway, with the lowest such atom id.
+void FixIbdSuperquadric::check_runaway() {
+    if (!std::isfinite(cfg_.stop_above)) return;
+    long local = 0;
+    int owner = -1;
+    for (int i = 0; i < atom->nlocal; ++i)
+        if (solvers_[i] && stats_[i][2] > cfg_.stop_above && (local == 0 || atom->tag[i] < local))
+            local = atom->tag[i], owner = i;
+    const long global = lowest_tag(local);
+    if (global == 0) return;
+    char text[200] = "";
+    if (owner >= 0 && global == local)
+        std::snprintf(text, sizeof text, "hottest cell %g K (mean %g K, surface %g K)", stats_[owner][2],
+                      stats_[owner][0], stats_[owner][4]);
+    char limit[64];
+    std::snprintf(limit, sizeof limit, " is above stop_above %g K", cfg_.stop_above);
+    fail("thermal runaway of atom id " + std::to_string(global) + " at step " +
+         std::to_string(update->ntimestep) + ": " + from_owner(global, local, text) + limit);
+}
+
+long FixIbdSuperquadric::lowest_tag(long local) const {
+    // Ids are > 0: the maximum of -id is the lowest id; LONG_MIN stands for none.
+    long key = local ? -local : LONG_MIN, global = LONG_MIN;
+    MPI_Allreduce(&key, &global, 1, MPI_LONG, MPI_MAX, world);
+    return global == LONG_MIN ? 0 : -global;
+}
+
+std::string FixIbdSuperquadric::from_owner(long tag, long local, const std::string& mine) const {
+    char text[512] = "";
+    int from = tag == local ? comm->me : -1, root = -1;
+    MPI_Allreduce(&from, &root, 1, MPI_INT, MPI_MAX, world);
+    if (comm->me == root) std::snprintf(text, sizeof text, "%s", mine.c_str());
+    MPI_Bcast(text, sizeof text, MPI_CHAR, root, world);
+    return text;
 }
 
 void FixIbdSuperquadric::rotate_orientations() {

@@ -143,6 +143,11 @@ private:
     const double* partner_slot(int j, long tag) const;
     int contact_doubles() const { return model_ ? kContactBlock : 0; }
     void check_finite(const std::vector<long>& bad_cell);
+    void check_runaway();
+    // Lowest atom id over all ranks of the locally offending `local` (0: none here); 0 if none.
+    long lowest_tag(long local) const;
+    // The owner's (`mine` on the rank owning atom id `tag`) message, on every rank.
+    std::string from_owner(long tag, long local, const std::string& mine) const;
     void create_engine();
     template <class Real>
     void advance_on_engine(ibd::PoolEngine<Real>& engine, double dt, std::vector<long>& bad_cell);

@@ -9,7 +9,7 @@
       a reduced drum (bed frozen after settling, drum turning): per-atom dumps of np 2 equal np 1
   drum_checks.py heatgran  --exe E --deck in.drum --work W [--tol 0.02] [--var ...]
       contact_model liggghts at a/R = 1e-3 against fix heat/gran: mean temperature rise within tol
-Reuses tests/liggghts/run_case.py (run_deck, thermo_rows) and dumpcompare.py.
+Reuses post/liggghts_io.py (run_deck, thermo_rows) and tests/liggghts/dumpcompare.py.
 """
 import argparse
 import os
@@ -18,8 +18,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "liggghts"))
 import dumpcompare  # noqa: E402
-from lammps_dump import snapshot_columns  # noqa: E402  (post/, on the path through dumpcompare)
-from run_case import run_deck, thermo_rows  # noqa: E402
+from liggghts_io import run_deck, snapshot_columns, thermo_rows  # noqa: E402  (post/, on the path through dumpcompare)
 
 MESHES = os.path.join(HERE, "..", "..", "liggghts_inputs", "meshes")
 

@@ -18,7 +18,7 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "post"))
-from lammps_dump import read_dump, snapshot_columns  # noqa: E402
+from liggghts_io import read_dump, snapshot_columns  # noqa: E402
 
 # The deck's constants (in.impact).
 R, RHO, CP, K, E, NU, DT = 1e-3, 2500.0, 800.0, 2.0, 5e7, 0.3, 100.0

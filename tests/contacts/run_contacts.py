@@ -13,7 +13,7 @@
   run_contacts.py restart  --exe E --deck D --work W [--np N (ranks writing the restart)]
   run_contacts.py chain    --exe E --deck D --work W [--tol 0.01] [--var ...]  (hot/cold walls)
   run_contacts.py floor    --exe E --deck D --work W   (bed heated from the floor, + post plot)
-Reuses tests/liggghts/run_case.py (run_deck: -log, OMP_NUM_THREADS=1, mpirun flags) and dumpcompare.py.
+Reuses post/liggghts_io.py (run_deck: -log, OMP_NUM_THREADS=1, mpirun flags) and tests/liggghts/dumpcompare.py.
 """
 import argparse
 import json
@@ -25,7 +25,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "liggghts"))
 import dumpcompare  # noqa: E402
-from run_case import run_deck, thermo_rows  # noqa: E402
+from liggghts_io import run_deck, thermo_rows  # noqa: E402  (post/, on the path through dumpcompare)
 
 
 def variables(a):

@@ -1,7 +1,7 @@
 # Integrator tests (label: integrators). Each executable is one ctest group via gtest discovery.
 foreach(t test_schemes test_order test_extremes)
   add_executable(${t} ${t}.cpp)
-  target_link_libraries(${t} PRIVATE ibd_core GTest::gtest_main)
+  target_link_libraries(${t} PRIVATE ibd_core ibd_test_support GTest::gtest_main)
   gtest_discover_tests(${t} PROPERTIES LABELS integrators DISCOVERY_TIMEOUT 60)
 endforeach()
 

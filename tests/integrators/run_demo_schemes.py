@@ -12,42 +12,23 @@ OMP_NUM_THREADS as set by the caller (default 1).
 """
 import argparse
 import os
-import re
-import subprocess
 import sys
 import time
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "post"))
+from liggghts_io import log_errors, run_deck, thermo_rows  # noqa: E402
 
 DECKS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "liggghts_inputs")
 
 
-def thermo_rows(log):
-    rows, header = [], None
-    for line in open(log, errors="replace"):
-        w = line.split()
-        if w and w[0] == "Step":
-            header = w
-        elif header and w and re.fullmatch(r"-?\d+", w[0]) and len(w) == len(header):
-            rows.append(dict(zip(header, map(float, w))))
-        elif line.startswith("Loop time"):
-            header = None
-    return rows
-
-
 def run(a, grid, scheme):
     work = os.path.join(a.work, "grid%d_%s" % (grid, scheme))
-    os.makedirs(work, exist_ok=True)
-    log = os.path.join(work, "log")
-    cmd = [a.exe, "-in", "in.demo_heated_bed", "-log", log, "-echo", "none", "-var", "out", work,
-           "-var", "grid", str(grid), "-var", "scheme", scheme, "-var", "nsettle", str(a.nsettle),
-           "-var", "nheat", str(a.nheat)]
-    env = dict(os.environ)
-    env.setdefault("OMP_NUM_THREADS", "1")
+    variables = [("grid", grid), ("scheme", scheme), ("nsettle", a.nsettle), ("nheat", a.nheat)]
     start = time.time()
-    with open(os.path.join(work, "screen"), "w") as screen:
-        rc = subprocess.call(cmd, stdout=screen, stderr=subprocess.STDOUT, cwd=DECKS, env=env)
+    rc, log = run_deck(a.exe, "in.demo_heated_bed", work, "demo", variables=variables, check=False,
+                       cwd=DECKS, threads=os.environ.get("OMP_NUM_THREADS", "1"))
     wall = time.time() - start
-    text = open(log, errors="replace").read() if os.path.exists(log) else ""
-    errors = [l for l in text.splitlines() if l.startswith("ERROR")]
+    errors = log_errors(log)
     rows = thermo_rows(log) if os.path.exists(log) else []
     last_step = rows[-1]["Step"] if rows else -1
     heating = [r for r in rows if r["Step"] >= a.nsettle]

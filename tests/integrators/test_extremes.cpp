@@ -8,7 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 
-#include "helpers.hpp"
+#include "ibd_test.hpp"
 
 namespace ibd {
 namespace {

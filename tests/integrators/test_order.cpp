@@ -5,7 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "helpers.hpp"
+#include "ibd_test.hpp"
 
 namespace ibd {
 namespace {

@@ -5,7 +5,7 @@
 #include <limits>
 #include <tuple>
 
-#include "helpers.hpp"
+#include "ibd_test.hpp"
 #include "ibd/operator.hpp"
 #include "ibd/schemes.hpp"
 

@@ -11,7 +11,7 @@ if(NOT TARGET liggghts-ibd)
   return()
 endif()
 add_executable(test_embedded test_embedded.cpp)
-target_link_libraries(test_embedded PRIVATE ibd_liggghts GTest::gtest)
+target_link_libraries(test_embedded PRIVATE ibd_liggghts ibd_test_mpi_main)
 gtest_discover_tests(test_embedded PROPERTIES LABELS liggghts DISCOVERY_TIMEOUT 60)
 
 set(run ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_case.py)
@@ -70,7 +70,7 @@ set_tests_properties(liggghts.single_vs_ibd_solo liggghts.ballistic_np124 ligggh
 
 add_test(NAME liggghts.convection_property_atom_vs_ibd_solo
          COMMAND ${run} solo ${exe} --solo $<TARGET_FILE:ibd-solo> --deck ${decks}/in.single_convection
-                 --work ${work}/convection --bc all:robin:500:350)
+                 --work ${work}/convection)
 set_tests_properties(liggghts.convection_property_atom_vs_ibd_solo PROPERTIES LABELS liggghts TIMEOUT 120)
 
 # Two blockiness exponents (n1 != n2) on the sphere host: a wall-heated chain of two shape types;
@@ -173,9 +173,14 @@ endforeach()
 add_test(NAME liggghts.generation_bed
          COMMAND ${run} generation ${exe} --deck ${decks}/in.generation_bed --work ${work}/generation)
 set_tests_properties(liggghts.generation_bed PROPERTIES LABELS liggghts TIMEOUT 120)
+# The reactive bed (docs/sources.md): the lumped bed stays hot but safe, the resolved one runs
+# away at its centres and stops with the thermal-runaway ERROR of stop_above (atom id, step).
+add_test(NAME liggghts.reactive_bed
+         COMMAND ${IBD_NUMPY_PYTHON} ${PROJECT_SOURCE_DIR}/post/reactive_bed.py ${exe} --work ${work}/reactive_bed --check)
+set_tests_properties(liggghts.reactive_bed PROPERTIES LABELS liggghts TIMEOUT 300)
 
 # conductivity_tensor: one anisotropic particle in LIGGGHTS = ibd-solo --k-tensor (per-atom columns).
 add_test(NAME liggghts.conductivity_tensor_vs_ibd_solo
          COMMAND ${run} solo ${exe} --solo $<TARGET_FILE:ibd-solo> --deck ${decks}/in.single_tensor
-                 --work ${work}/single_tensor --solo-arg=--k-tensor --solo-arg=4,1,0.25,0.5,0.2,0.3)
+                 --work ${work}/single_tensor)
 set_tests_properties(liggghts.conductivity_tensor_vs_ibd_solo PROPERTIES LABELS liggghts TIMEOUT 120)

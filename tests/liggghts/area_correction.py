@@ -14,8 +14,9 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "post"))
 import dumpcompare  # noqa: E402
-from run_case import run_deck  # noqa: E402
+from liggghts_io import run_deck  # noqa: E402
 
 
 def conductance(a, tag, variables):

@@ -17,7 +17,7 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "post"))
-from lammps_dump import read_dump  # noqa: E402  (shared with the post/ plots)
+from liggghts_io import read_dump  # noqa: E402  (shared with the post/ plots)
 
 
 def parse_tol(text):

@@ -19,8 +19,9 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "post"))
 import dumpcompare  # noqa: E402
-from run_case import run_deck, thermo_rows  # noqa: E402
+from liggghts_io import run_deck, thermo_rows  # noqa: E402
 
 
 def snapshots(path):

@@ -17,7 +17,8 @@ import struct
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from run_case import run_deck  # noqa: E402
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "post"))
+from liggghts_io import run_deck  # noqa: E402
 
 FORMAT_TAG = 466616322.0  # record::kFormat
 HEADER = 17               # record::kHeader

@@ -21,54 +21,39 @@ import subprocess
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "post"))
 import dumpcompare  # noqa: E402
+from liggghts_io import run_deck, thermo_rows  # noqa: E402  (re-exported for the other deck tests)
 
 ENV = dict(os.environ, OMP_NUM_THREADS="1")
 
 
-def run_deck(exe, deck, work, tag, np_=1, variables=(), check=True):
-    os.makedirs(work, exist_ok=True)
-    log = os.path.join(work, "log." + tag)
-    cmd = []
-    if np_ > 1:
-        cmd = ["mpirun", "-np", str(np_)]
-        if os.geteuid() == 0:
-            cmd.append("--allow-run-as-root")
-        if np_ > 2:
-            cmd.append("--oversubscribe")
-    cmd += [exe, "-in", deck, "-log", log, "-echo", "none", "-var", "out", work]
-    for name, value in variables:
-        cmd += ["-var", name, value]
-    with open(os.path.join(work, "screen." + tag), "w") as screen:
-        rc = subprocess.call(cmd, stdout=screen, stderr=subprocess.STDOUT, env=ENV, cwd=work)
-    if check and rc != 0:
-        print("FAIL: %s exited with %d; see %s" % (" ".join(cmd), rc, log))
-        print(open(log).read()[-3000:] if os.path.exists(log) else "(no log)")
-        sys.exit(1)
-    return rc, log
+def solo_twin(deck, bc=None):
+    """The ibd-solo arguments of the deck's own header (`# Matches: ibd-solo ARGS`, continued by
+    trailing backslashes): the same particle, material, boundary, run time and step. bc replaces
+    the header's --bc ("none": adiabatic, no --bc)."""
+    lines = open(deck).read().splitlines()
+    start = next(i for i, l in enumerate(lines) if l.startswith("# Matches: ibd-solo "))
+    text = lines[start][len("# Matches: ibd-solo "):]
+    while text.rstrip().endswith("\\"):
+        start += 1
+        text = text.rstrip()[:-1] + " " + lines[start].lstrip("# ")
+    args = text.split()
+    if bc is not None:
+        k = args.index("--bc")
+        args[k:k + 2] = [] if bc == "none" else ["--bc", bc]
+    return args
 
 
-def thermo_rows(log):
-    """Thermo tables of a log: list of dicts, one per row."""
-    rows, header = [], None
-    for line in open(log, errors="replace"):
-        w = line.split()
-        if w and w[0] == "Step":
-            header = w
-        elif header and w and re.fullmatch(r"-?\d+", w[0]) and len(w) == len(header):
-            rows.append(dict(zip(header, map(float, w))))
-        elif line.startswith("Loop time"):
-            header = None
-    return rows
+def solo_json(a, *extra, bc=None):
+    """ibd-solo's JSON for the deck's twin (one thread), with extra arguments."""
+    cmd = [a.solo] + solo_twin(a.deck, bc) + ["--json", "--threads", "1"] + list(extra)
+    return json.loads(subprocess.check_output(cmd, env=ENV))
 
 
 def case_solo(a):
     run_deck(a.exe, a.deck, a.work, "single", 1, [v.split("=", 1) for v in a.var])
-    k = [] if "--k-tensor" in a.solo_arg else ["--k", "2"]  # a tensor replaces the deck's k
-    solo = [a.solo, "--shape", "1e-3,0.8e-3,0.6e-3,4", "--grid", "8"] + k + ["--rho", "2500",
-            "--cp", "1000", "--init", "400", "--t-end", "0.2", "--dt", "1e-3",
-            "--json", "--threads", "1"] + (["--bc", a.bc] if a.bc != "none" else []) + a.solo_arg
-    ref = json.loads(subprocess.check_output(solo, env=ENV))
+    ref = solo_json(a, *a.solo_arg, bc=a.bc)
     snap = dumpcompare.read_dump(os.path.join(a.work, "single.dump"))[-1]
     step, cols, rows = snap
     names = ["mean_T", "min_T", "max_T", "center_T", "surface_T", "heat_rate_W"]
@@ -291,11 +276,7 @@ def case_float(a):
         run_deck(a.exe, a.deck, a.work, prec, 1, [("precision", prec)])
         step, cols, rows = dumpcompare.read_dump(os.path.join(a.work, "single.dump"))[-1]
         results[prec] = rows[0][cols.index("f_heat[4]")]
-    solo = subprocess.check_output([a.solo, "--shape", "1e-3,0.8e-3,0.6e-3,4", "--grid", "8", "--k", "2",
-                                    "--rho", "2500", "--cp", "1000", "--init", "400", "--t-end", "0.2",
-                                    "--dt", "1e-3", "--bc", "all:dirichlet:300", "--json",
-                                    "--threads", "1", "--precision", "float"], env=ENV)
-    ref = json.loads(solo)["center_T"]
+    ref = solo_json(a, "--precision", "float")["center_T"]
     d_solo = abs(results["float"] - ref) / ref
     d_double = abs(results["float"] - results["double"]) / results["double"]
     print("centre T: float %.9g, ibd-solo float %.9g (rel %.3g), double %.12g (rel %.3g)" % (
@@ -316,10 +297,7 @@ def case_schemes(a):
     status = 0
     for name in names:
         run_deck(a.exe, a.deck, os.path.join(a.work, name), "single", 1, [("scheme", name)])
-        ref = json.loads(subprocess.check_output(
-            [a.solo, "--shape", "1e-3,0.8e-3,0.6e-3,4", "--grid", "8", "--k", "2", "--rho", "2500",
-             "--cp", "1000", "--init", "400", "--t-end", "0.2", "--dt", "1e-3", "--bc", "all:dirichlet:300",
-             "--json", "--threads", "1", "--scheme", name], env=ENV))
+        ref = solo_json(a, "--scheme", name)
         _, cols, rows = dumpcompare.read_dump(os.path.join(a.work, name, "single.dump"))[-1]
         got = [rows[0][cols.index("f_heat[%d]" % k)] for k in (1, 4)]
         want = [ref["mean_T"], ref["center_T"]]
@@ -413,7 +391,7 @@ def main():
     p.add_argument("--ref")
     p.add_argument("--regenerate", action="store_true")
     p.add_argument("--common")
-    p.add_argument("--bc", default="all:dirichlet:300", help="ibd-solo --bc of the solo case (none: adiabatic)")
+    p.add_argument("--bc", help="solo: replaces the deck header's ibd-solo --bc (none: adiabatic)")
     p.add_argument("--var", action="append", default=[], help="NAME=VALUE passed to the deck as -var")
     p.add_argument("--solo-arg", action="append", default=[], help="solo: an extra ibd-solo argument")
     p.add_argument("--np", type=int, nargs="+", default=[1])

@@ -60,11 +60,3 @@ TEST(Embedded, GhostsCarryOwnerColumns) {
     }
     delete lmp;
 }
-
-int main(int argc, char** argv) {
-    MPI_Init(&argc, &argv);
-    ::testing::InitGoogleTest(&argc, argv);
-    const int rc = RUN_ALL_TESTS();
-    MPI_Finalize();
-    return rc;
-}

@@ -1,6 +1,7 @@
 // The argument parser of fix ibd/superquadric, without LIGGGHTS.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <sstream>
 
 #include "liggghts/fix_args.hpp"
@@ -37,6 +38,14 @@ TEST(FixArgs, DefaultsAndRequired) {
     EXPECT_TRUE(c.rules.empty());
     EXPECT_DOUBLE_EQ(c.shapes.at(1).c, 3);
     EXPECT_DOUBLE_EQ(c.shapes.at(1).m, 4);
+}
+
+TEST(FixArgs, StopAboveIsOffUnlessGiven) {
+    FixConfig off, on;
+    EXPECT_EQ(parse("grid 6 shape 1 1 1 1 2 initial_temperature 300", off), "");
+    EXPECT_FALSE(std::isfinite(off.stop_above));
+    EXPECT_EQ(parse("grid 6 shape 1 1 1 1 2 initial_temperature 300 stop_above 1500", on), "");
+    EXPECT_EQ(on.stop_above, 1500.0);
 }
 
 TEST(FixArgs, SchemeDefaultFollowsTheBackend) {
@@ -158,6 +167,12 @@ TEST(FixArgs, ErrorsNameTheKeywordAndValue) {
         {"grid 6 shape 1 1 1 1 2", "keyword 'initial_temperature' is required"},
         {"grid 6 shape 1 1 1 1 2 initial_temperature 1 vtk_prefix out/x",
          "'vtk_every' and 'vtk_prefix' must be given together"},
+        {"grid 6 shape 1 1 1 1 2 initial_temperature 1 stop_above", "keyword 'stop_above' is missing its value"},
+        {"grid 6 shape 1 1 1 1 2 initial_temperature 1 stop_above 0",
+         "keyword 'stop_above': '0' is not an absolute temperature"},
+        {"grid 6 shape 1 1 1 1 2 initial_temperature 1 stop_above -5",
+         "keyword 'stop_above': '-5' is not an absolute temperature"},
+        {"grid 6 shape 1 1 1 1 2 initial_temperature 1 stop_above hot", "'hot'"},
     };
     for (const auto& [text, expect] : cases) {
         FixConfig c;

@@ -13,21 +13,17 @@ import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
+sys.path.insert(0, os.path.join(HERE, "..", "..", "post"))
+from liggghts_io import run_deck  # noqa: E402
 
 
 def run(a, backend):
+    """Runs the deck with `-var backend B`; returns (exit status, log text, dump path)."""
     work = os.path.join(a.work, backend)
-    os.makedirs(work, exist_ok=True)
-    cmd = []
-    if a.np > 1:
-        cmd = ["mpirun", "-np", str(a.np)] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
-    cmd += [a.exe, "-in", a.deck, "-var", "out", work, "-var", "backend", backend,
-            "-log", os.path.join(work, "log")]
-    env = dict(os.environ, OMP_NUM_THREADS="1")
-    out = subprocess.run(cmd, cwd=os.path.dirname(a.deck), capture_output=True, text=True, env=env)
-    with open(os.path.join(work, "log")) as f:
-        log = f.read()
-    return out.returncode, log, os.path.join(work, "poured.dump")
+    rc, log = run_deck(a.exe, a.deck, work, "fix", a.np, [("backend", backend)], check=False,
+                       cwd=os.path.dirname(a.deck))
+    with open(log, errors="replace") as f:
+        return rc, f.read(), os.path.join(work, "poured.dump")
 
 
 def main():

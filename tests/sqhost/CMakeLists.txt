@@ -6,8 +6,7 @@ if(NOT TARGET liggghts-ibd-sq)
   return()
 endif()
 find_package(MPI COMPONENTS CXX)
-find_program(IBD_SQ_PYTHON NAMES python3)
-set(run ${IBD_SQ_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_sq.py --exe $<TARGET_FILE:liggghts-ibd-sq>
+set(run ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_sq.py --exe $<TARGET_FILE:liggghts-ibd-sq>
         --deck ${PROJECT_SOURCE_DIR}/liggghts_inputs/in.sq_collision)
 add_test(NAME sqhost.collision_smoke COMMAND ${run} --work ${CMAKE_CURRENT_BINARY_DIR}/work/collision)
 set_tests_properties(sqhost.collision_smoke PROPERTIES LABELS sqhost TIMEOUT 120)
@@ -25,7 +24,7 @@ set_tests_properties(sqhost.collision_contact_heat PROPERTIES LABELS sqhost TIME
 # Contact point of two superquadrics at rest: on both surfaces and as the pair style's (gtest,
 # embedded LIGGGHTS on the superquadric host).
 add_executable(test_sq_contact test_sq_contact.cpp)
-target_link_libraries(test_sq_contact PRIVATE ibd_liggghts_sq GTest::gtest)
+target_link_libraries(test_sq_contact PRIVATE ibd_liggghts_sq ibd_test_mpi_main)
 set_target_properties(test_sq_contact PROPERTIES BUILD_RPATH ${IBD_SQ_PREFIX}/lib)
 gtest_discover_tests(test_sq_contact PROPERTIES LABELS sqhost DISCOVERY_TIMEOUT 60)
 

@@ -13,7 +13,7 @@ held at 400 K by fix ibd/superquadric) and checks:
   - with --model M (contact_model M): the other particle took heat through the contact
     (its maximum > 300.001 K: the dump's 6 digits do not resolve the mean), its minimum stays
     >= 300 K, and the ledger still closes.
-Plain python3 (no numpy). Usage: run_sq.py --exe liggghts-ibd-sq --deck in.sq_collision --work DIR [--np 2]
+Usage: run_sq.py --exe liggghts-ibd-sq --deck in.sq_collision --work DIR [--np 2]
 """
 import argparse
 import math
@@ -22,46 +22,15 @@ import subprocess
 import sys
 import time
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "post"))
+from liggghts_io import atoms_by_id, deck_command, read_dump, thermo_blocks  # noqa: E402
+
 ENV = dict(os.environ, OMP_NUM_THREADS="1")
 
 
 def fail(msg):
     print("FAIL:", msg)
     sys.exit(1)
-
-
-def thermo(log):
-    """Rows of the last thermo block: list of dicts keyed by header words."""
-    rows, head = [], None
-    for line in open(log):
-        w = line.split()
-        if w and w[0] == "Step":
-            head, rows = w, []
-        elif head and w and w[0] == "Loop":
-            head = None
-        elif head and len(w) == len(head):
-            try:
-                rows.append(dict(zip(head, map(float, w))))
-            except ValueError:
-                pass
-    return rows
-
-
-def last_dump(path):
-    """{id: {column: value}} of the last snapshot of a LAMMPS custom dump."""
-    lines = open(path).read().splitlines()
-    starts = [i for i, l in enumerate(lines) if l.startswith("ITEM: ATOMS")]
-    if not starts:
-        fail("no ATOMS section in " + path)
-    i = starts[-1]
-    cols = lines[i].split()[2:]
-    atoms = {}
-    for l in lines[i + 1:]:
-        if l.startswith("ITEM:"):
-            break
-        rec = dict(zip(cols, map(float, l.split())))
-        atoms[int(rec["id"])] = rec
-    return atoms
 
 
 def main():
@@ -76,13 +45,9 @@ def main():
     a = p.parse_args()
     os.makedirs(a.work, exist_ok=True)
     log = os.path.join(a.work, "log.sq_collision")
-    cmd = [a.exe, "-in", os.path.abspath(a.deck), "-var", "out", a.work, "-var", "nsteps",
-           str(a.nsteps), "-var", "model", a.model, "-log", log]
-    if a.np > 1:  # the two particles then sit on different ranks (subdomains split at z = 0.05)
-        mpi = [a.mpiexec, "-np", str(a.np), "--oversubscribe"]
-        if hasattr(os, "geteuid") and os.geteuid() == 0:
-            mpi.append("--allow-run-as-root")
-        cmd = mpi + cmd
+    # with np 2 the two particles sit on different ranks (subdomains split at z = 0.05)
+    cmd = deck_command(a.exe, os.path.abspath(a.deck), log, a.np,
+                       [("out", a.work), ("nsteps", a.nsteps), ("model", a.model)], a.mpiexec)
     t0 = time.time()
     with open(os.path.join(a.work, "screen.txt"), "w") as screen:
         rc = subprocess.call(cmd, stdout=screen, stderr=subprocess.STDOUT, env=ENV, cwd=a.work)
@@ -94,7 +59,7 @@ def main():
         print(text[-3000:])
         fail("rc %d, run did not finish" % rc)
 
-    rows = thermo(log)
+    rows = thermo_blocks(log)[-1]
     if not rows or int(rows[-1]["Step"]) != a.nsteps:
         fail("last thermo row is not step %d" % a.nsteps)
     for r in rows:
@@ -120,7 +85,7 @@ def main():
     if abs(first["heat"] / (2 * mass * 1000 * 300) - 1) > 1e-4:
         fail("stored heat at T0 is not m cp T0")
 
-    atoms = last_dump(os.path.join(a.work, "sq_collision.dump"))
+    atoms = atoms_by_id(read_dump(os.path.join(a.work, "sq_collision.dump"))[-1])
     if sorted(atoms) != [1, 2]:
         fail("atoms in the last snapshot: %s" % sorted(atoms))
     for i, rec in atoms.items():

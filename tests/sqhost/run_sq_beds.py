@@ -10,7 +10,7 @@
       The bed heated from the floor on both hosts: heat flows in (> 0), the ledger closes
       (|f_heat[6]| <= 1e-10), 300 K < mean T < 400 K, the lowest quarter of the bed is warmer than
       the highest; VTK of shapes and fields written; post/sq_mixed_bed.py makes its plot.
-Reuses tests/liggghts/run_case.py (run_deck: -log, OMP_NUM_THREADS=1).
+Reuses post/liggghts_io.py (run_deck: -log, OMP_NUM_THREADS=1; thermo_blocks).
 """
 import argparse
 import glob
@@ -20,35 +20,15 @@ import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
-sys.path.insert(0, os.path.join(HERE, "..", "liggghts"))
 sys.path.insert(0, os.path.join(ROOT, "post"))
-from run_case import run_deck  # noqa: E402
-from lammps_dump import read_dump, snapshot_columns  # noqa: E402
+from liggghts_io import read_dump, run_deck, snapshot_columns, thermo_blocks  # noqa: E402
 
 SMALL = [("nper", "4"), ("nsettle", "20000"), ("settlethermo", "1000")]
 
 
-def blocks(log):
-    """Thermo blocks of a log, each a list of {column: value} rows."""
-    out, head = [], None
-    for line in open(log, errors="replace"):
-        w = line.split()
-        if w and w[0] == "Step":
-            head = w
-            out.append([])
-        elif head and w and w[0] == "Loop":
-            head = None
-        elif head and len(w) == len(head):
-            try:
-                out[-1].append(dict(zip(head, map(float, w))))
-            except ValueError:
-                pass
-    return out
-
-
 def case_energy(a):
     _, log = run_deck(a.exe, a.deck, a.work, "energy", a.np, SMALL + [("hotcold", "1"), ("nheat", "0")])
-    rows = [r for r in blocks(log)[0] if r["Atoms"] > 0]
+    rows = [r for r in thermo_blocks(log)[0] if r["Atoms"] > 0]
     e0 = rows[0]["heat"]
     drift = max(abs(r["heat"] - e0) / e0 for r in rows)
     added = max(abs(r["heat[2]"]) for r in rows)
@@ -62,7 +42,7 @@ def case_energy(a):
 
 def run_twin(exe, deck, work, tag):
     _, log = run_deck(exe, deck, work, tag, 1, SMALL + [("nheat", "300"), ("vtkevery", "300")])
-    rows = blocks(log)[-1]
+    rows = thermo_blocks(log)[-1]
     name = os.path.basename(deck)[3:]
     final = snapshot_columns(read_dump(os.path.join(work, name + ".dump"))[-1])
     z, temp = final["z"], final["f_heat[1]"]

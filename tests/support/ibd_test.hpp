@@ -1,4 +1,4 @@
-// Small helpers shared by the integrator tests.
+// Small helpers shared by the solver tests (fields, differences, runs, the sphere series error).
 #pragma once
 #include <algorithm>
 #include <cmath>
