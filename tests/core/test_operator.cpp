@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <new>
 #include <random>
 
 #include "ibd/integrator.hpp"
@@ -169,6 +171,36 @@ TEST(Operator, StableStepScalesWithSizeAndDiffusivity) {
     auto s2 = make_solver({1e-3, 1e-3, 1e-3, 4}, 8, {2, 3000, 700}, b);
     EXPECT_EQ(s1->metric_ptr().get(), s2->metric_ptr().get());
     EXPECT_NEAR(s2->stable_dt() / s1->stable_dt(), 1e-6 * 3000 * 700 / 2, 1e-9 * 1e-6 * 3000 * 700);
+}
+
+// Caches of derived tables key on serial numbers (ibd/object_id.hpp), not addresses: a metric
+// built where a freed one lived must not get the freed one's rate bounds or implicit system.
+TEST(Caches, NoStaleEntryForAMetricAtAReusedAddress) {
+    const int n = 8;
+    const Boundary b = Boundary::from_rules(n, {{PatchSelector::All, PatchBc::dirichlet(0)}});
+    const Shape sphere = normalise({1, 1, 1, 2}).unit, rod = normalise({4, 1, 1, 6}).unit;
+    alignas(Metric) unsigned char storage[sizeof(Metric)];
+    auto* first = new (storage) Metric(sphere, n);
+    const std::uint64_t first_id = first->id();
+    const double sphere_bound = rate_bounds_unit(*first, b, 1.0).gershgorin;
+    auto mean_after_implicit_step = [&](const Metric& m) {
+        auto s = ParticleSolver::create(Precision::Double, std::shared_ptr<const Metric>(&m, [](const Metric*) {}),
+                                        1.0, {1, 1, 1}, b);
+        s->fill(1.0);
+        EXPECT_TRUE(s->advance(0.05, "implicit-be").ok);
+        return s->stats().mean_T;
+    };
+    const double sphere_mean = mean_after_implicit_step(*first);
+    first->~Metric();
+    auto* second = new (storage) Metric(rod, n);  // the same address as the freed sphere metric
+    ASSERT_EQ(static_cast<void*>(second), static_cast<void*>(storage));
+    EXPECT_NE(second->id(), first_id);
+    const Metric fresh(rod, n);
+    EXPECT_EQ(rate_bounds_unit(*second, b, 1.0).gershgorin, rate_bounds_unit(fresh, b, 1.0).gershgorin);
+    EXPECT_NE(rate_bounds_unit(*second, b, 1.0).gershgorin, sphere_bound);
+    EXPECT_EQ(mean_after_implicit_step(*second), mean_after_implicit_step(fresh));
+    EXPECT_NE(mean_after_implicit_step(*second), sphere_mean);
+    second->~Metric();
 }
 
 TEST(Boundary, PatchRulesOverrideInOrderAndRestFillsTheGaps) {

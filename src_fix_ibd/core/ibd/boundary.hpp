@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "ibd/kernel.hpp"  // IBD_BC_* patch types
+#include "ibd/object_id.hpp"
 
 namespace ibd {
 
@@ -47,6 +48,8 @@ public:
     // Patch ids that own at least one face (ascending).
     const std::vector<unsigned char>& used_ids() const { return used_; }
     double corner_width() const { return corner_width_; }
+    // Serial number of this map (object_id.hpp): what caches of derived tables key on.
+    std::uint64_t id() const { return id_; }
 
 private:
     int n_;
@@ -54,6 +57,7 @@ private:
     double corner_width_;
     std::vector<unsigned char> ids_;
     std::vector<unsigned char> used_;
+    std::uint64_t id_ = next_object_id();
 };
 
 // A particle's boundary: the shared map plus one condition per rule (index 0: adiabatic).

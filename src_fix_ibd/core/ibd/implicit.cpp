@@ -86,6 +86,8 @@ template <class Real> void to_double(const OperatorView<Real>& op, DoubleOperato
     d.view.bpatch = op.bpatch;
     d.view.flux_scale = op.flux_scale;
     d.view.area_scale = op.area_scale;
+    d.view.metric_id = op.metric_id;
+    d.view.map_id = op.map_id;
     d.patch.assign(op.patch, op.patch + IBD_PATCH_STRIDE * patch_count(n, op.bpatch));
     d.view.patch = d.patch.data();
     if constexpr (std::is_same_v<Real, double>) {
@@ -119,7 +121,8 @@ struct LinearSystem {
     }
 };
 
-using Key = std::tuple<const void*, const unsigned char*, std::vector<double>, double, double,
+// The operator by serial numbers (object_id.hpp), never by address; the precision of the field.
+using Key = std::tuple<std::uint64_t, std::uint64_t, int, std::vector<double>, double, double,
                        double, double, int>;
 
 template <class Real> Key make_key(const Stepper<Real>& s, const std::vector<double>& patch,
@@ -129,7 +132,7 @@ template <class Real> Key make_key(const Stepper<Real>& s, const std::vector<dou
         lin.push_back(patch[p * IBD_PATCH_STRIDE]);
         lin.push_back(patch[p * IBD_PATCH_STRIDE + 2]);
     }
-    return Key{s.op.kface, s.op.bpatch, lin, double(s.op.flux_scale), double(s.op.area_scale),
+    return Key{s.op.metric_id, s.op.map_id, int(sizeof(Real)), lin, double(s.op.flux_scale), double(s.op.area_scale),
                s.inv_mass_scale, tau, level};
 }
 
@@ -167,6 +170,8 @@ std::shared_ptr<const LinearSystem> cached_system(const Stepper<Real>& s, const 
     static std::mutex mutex;
     static std::map<Key, std::shared_ptr<const LinearSystem>> cache;
     static std::deque<Key> order;
+    // A view not made by make_view has no serial numbers: it is built, never cached.
+    if (s.op.metric_id == 0 || s.op.map_id == 0) return build_system(s, d, tau, level);
     const Key key = make_key(s, d.patch, tau, level);
     {
         std::lock_guard<std::mutex> lock(mutex);

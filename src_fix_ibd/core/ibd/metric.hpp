@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "ibd/geometry.hpp"
+#include "ibd/object_id.hpp"
 
 namespace ibd {
 
@@ -22,6 +23,8 @@ public:
     const Shape& unit_shape() const { return unit_; }
     const Mat3& k_ratio() const { return k_ratio_; }
     std::size_t cells() const { return static_cast<std::size_t>(n_) * n_ * n_; }
+    // Serial number of this metric (object_id.hpp): what caches of derived tables key on.
+    std::uint64_t id() const { return id_; }
 
     // Face coefficients Khat (unit shape, K = k_ratio), layout of kernels/ibd_kernel.h.
     template <class Real> const std::vector<Real>& kface() const;
@@ -54,6 +57,7 @@ private:
     std::vector<Vec3> bcentre_;  // boundary face centres, unit shape (layout of barea)
     std::vector<std::uint32_t> bcell_;  // the cell behind each boundary face
     double total_volume_ = 0;
+    std::uint64_t id_ = next_object_id();
 };
 
 template <> inline const std::vector<double>& Metric::kface<double>() const { return kface_d_; }

@@ -21,6 +21,8 @@ OperatorView<Real> make_view(const Metric& metric, const PatchMap& map, const Re
     v.patch = patch;
     v.flux_scale = static_cast<Real>(k * scale * metric.h());
     v.area_scale = static_cast<Real>(scale * scale);
+    v.metric_id = metric.id();
+    v.map_id = map.id();
     return v;
 }
 
@@ -180,7 +182,7 @@ RateBounds rate_bounds_unit(const Metric& metric, const Boundary& boundary, doub
     // Keyed by the patch types and the rounded Biot numbers: everything else scales exactly
     // with k / (rho c_p L^2).
     const std::vector<double> patch = boundary.packed_for_bound(h_scale);
-    using Key = std::tuple<const Metric*, const PatchMap*, std::vector<double>>;
+    using Key = std::tuple<std::uint64_t, std::uint64_t, std::vector<double>>;
     static std::mutex mutex;
     static std::map<Key, RateBounds> cache;
     std::vector<double> types;
@@ -188,7 +190,7 @@ RateBounds rate_bounds_unit(const Metric& metric, const Boundary& boundary, doub
         types.push_back(patch[p * IBD_PATCH_STRIDE]);
         types.push_back(patch[p * IBD_PATCH_STRIDE + 2]);
     }
-    Key key{&metric, boundary.map.get(), types};
+    Key key{metric.id(), boundary.map->id(), types};
     {
         std::lock_guard<std::mutex> lock(mutex);
         auto it = cache.find(key);

@@ -2,6 +2,7 @@
 // heat rate, an assembled sparse copy (for implicit schemes and the stability bound).
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -19,6 +20,7 @@ template <class Real> struct OperatorView {
     const Real* patch = nullptr;
     Real flux_scale = 0;  // k L h
     Real area_scale = 0;  // L^2
+    std::uint64_t metric_id = 0, map_id = 0;  // Metric::id(), PatchMap::id() (cache keys)
 };
 
 template <class Real>
