@@ -285,8 +285,9 @@ bool parse_choice(Cursor& c, const std::string& key, const std::vector<std::stri
     return c.fail("keyword '" + key + "': '" + w + "' is not " + all);
 }
 
-// heat_generation TYPE constant QVOL | TYPE arrhenius Q A E (docs/sources.md); TYPE is an atom
-// type or * (every type); repeated keywords add up (a constant and an Arrhenius part per type).
+// heat_generation TYPE constant QVOL | TYPE arrhenius Q A E | TYPE total v_name (docs/sources.md);
+// TYPE is an atom type or * (every type); repeated keywords add up (a constant, an Arrhenius and a
+// variable part per type).
 bool parse_heat_generation(Cursor& c, int ntypes, FixConfig& cfg) {
     const std::string key = "heat_generation";
     std::string type_word, kind;
@@ -295,9 +296,15 @@ bool parse_heat_generation(Cursor& c, int ntypes, FixConfig& cfg) {
     if (type_word != "*" && (!to_integer(type_word, type) || type < 1 || type > ntypes))
         return c.fail("keyword 'heat_generation': '" + type_word + "' is not an atom type in 1.." +
                       std::to_string(ntypes) + " or *");
-    if (!c.word(key, "constant QVOL or arrhenius Q A E", kind)) return false;
+    if (!c.word(key, "constant QVOL, arrhenius Q A E or total v_name", kind)) return false;
     HeatGeneration add;
-    if (kind == "constant") {
+    std::string variable;
+    if (kind == "total") {
+        if (!c.word(key, "v_name (an atom-style variable, W per particle)", variable)) return false;
+        if (variable.size() < 3 || variable.compare(0, 2, "v_") != 0)
+            return c.fail("keyword 'heat_generation': total '" + variable + "' is not v_name");
+        variable.erase(0, 2);
+    } else if (kind == "constant") {
         if (!c.number(key, "QVOL W/m^3", add.q_vol)) return false;
     } else if (kind == "arrhenius") {
         if (!c.number(key, "Q J/kg", add.arrhenius_Q) || !c.number(key, "A 1/s", add.arrhenius_A) ||
@@ -309,9 +316,15 @@ bool parse_heat_generation(Cursor& c, int ntypes, FixConfig& cfg) {
                 return c.fail("keyword 'heat_generation': arrhenius " + std::string(what) + " = " +
                               std::to_string(v) + " must be >= 0");
     } else {
-        return c.fail("keyword 'heat_generation': '" + kind + "' is not constant|arrhenius");
+        return c.fail("keyword 'heat_generation': '" + kind + "' is not constant|arrhenius|total");
     }
     for (long t = type_word == "*" ? 1 : type; t <= (type_word == "*" ? ntypes : type); ++t) {
+        if (kind == "total") {
+            if (!cfg.generation_variables.emplace(static_cast<int>(t), variable).second)
+                return c.fail("keyword 'heat_generation': type " + std::to_string(t) +
+                              " has two total variables (one per type)");
+            continue;
+        }
         HeatGeneration& g = cfg.generation[static_cast<int>(t)];
         g.q_vol += add.q_vol;
         if (kind == "arrhenius") {

@@ -69,6 +69,9 @@ struct FixConfig {
     // heat_generation TYPE constant QVOL | TYPE arrhenius Q A E: heat generated inside the
     // particles of a type (ibd::HeatGeneration; docs/sources.md). Types not listed generate none.
     std::map<int, HeatGeneration> generation;
+    // heat_generation TYPE total v_name: W generated inside each particle of the type, an
+    // atom-style variable evaluated every thermal step, spread over the volume as heatSource.
+    std::map<int, std::string> generation_variables;
     // stop_above T: the run stops (ERROR, thermal runaway) when a particle's hottest cell exceeds
     // T kelvin after a thermal step; infinity (the default) never stops.
     double stop_above = std::numeric_limits<double>::infinity();

@@ -3,19 +3,25 @@
 //   Temp       (kept current) the particle's area-mean surface temperature, K: what a fluid and a
 //              contact partner see of it (f_ID[5]);
 //   heatFlux   (kept current) net heat rate into the particle, W (f_ID[6]);
-//   heatSource (read when it exists) W generated inside, spread over the volume by mass;
+//   heatSource (read when it exists) W generated inside, spread over the volume by mass (with
+//              the atom-style variable of `heat_generation TYPE total v_name`, if any);
 //   convectiveHeatFlux (read when it exists) W from a fluid, spread over the surface by area.
 // The fix creates Temp, heatFlux and heatSource unless the deck did (then it adopts them). Writing Temp from
 // outside (`set ... property/atom Temp`) between thermal steps makes that particle's field uniform
 // at the new value at the next thermal step; the change of stored heat is booked as f_ID[11].
+#include <algorithm>
 #include <cmath>
+#include <set>
 #include <string>
+#include <vector>
 
 #include "atom.h"
 #include "error.h"
 #include "fix_property_atom.h"
+#include "input.h"
 #include "liggghts/fix_ibd_superquadric.h"
 #include "modify.h"
+#include "variable.h"
 
 using namespace LAMMPS_NS;
 
@@ -117,12 +123,16 @@ void FixIbdSuperquadric::apply_external_temperatures() {
 // heatSource over the volume (cells by their volume: by mass, density being uniform) and
 // convectiveHeatFlux over the surface (boundary faces by their area), each booked on its own.
 void FixIbdSuperquadric::add_property_sources(int i, std::vector<ibd::PointSource>& sources, double dt) {
-    const double generated = fix_heat_source_ ? fix_heat_source_->vector_atom[i] : 0.0;
+    const double from_variable = variable_source_W_.empty() ? 0.0 : variable_source_W_[i];
+    const double generated = (fix_heat_source_ ? fix_heat_source_->vector_atom[i] : 0.0) + from_variable;
     const double convective = fix_convective_ ? fix_convective_->vector_atom[i] : 0.0;
     if (generated == 0 && convective == 0) return;
     if (!std::isfinite(generated) || !std::isfinite(convective)) {
         error_text_ = "fix ibd/superquadric: atom " + std::to_string(atom->tag[i]) +
-                      ": property/atom heatSource or convectiveHeatFlux is not finite";
+                      (std::isfinite(from_variable)
+                           ? ": property/atom heatSource or convectiveHeatFlux is not finite"
+                           : ": keyword 'heat_generation': variable '" +
+                                 cfg_.generation_variables.at(atom->type[i]) + "' is not finite");
         error->one(FLERR, error_text_.c_str());
     }
     const ibd::Metric& m = solvers_[i]->metric();
@@ -140,5 +150,37 @@ void FixIbdSuperquadric::add_property_sources(int i, std::vector<ibd::PointSourc
         for (const double a : area) total += a;
         for (std::size_t f = 0; f < area.size(); ++f) sources.push_back({cell[f], convective * (area[f] / total)});
         booked_J_[kConvectiveJ] += convective * dt;
+    }
+}
+
+bool FixIbdSuperquadric::has_property_sources() const {
+    return fix_heat_source_ || fix_convective_ || !cfg_.generation_variables.empty();
+}
+
+void FixIbdSuperquadric::check_generation_variables() {
+    for (const auto& [type, name] : cfg_.generation_variables) {
+        const int iv = input->variable->find(const_cast<char*>(name.c_str()));
+        if (iv < 0) fail("keyword 'heat_generation': variable '" + name + "' does not exist");
+        if (!input->variable->atomstyle(iv))
+            fail("keyword 'heat_generation': variable '" + name + "' is not atom-style (W per particle)");
+    }
+}
+
+// Each distinct variable once per thermal step over the fix group (others get 0 W); atoms of a
+// type without a total variable get 0 W.
+void FixIbdSuperquadric::evaluate_generation_variables() {
+    if (cfg_.generation_variables.empty()) return;
+    const int n = atom->nlocal;
+    variable_source_W_.assign(n, 0.0);
+    std::vector<double> values(std::max(n, 1));
+    std::set<std::string> names;
+    for (const auto& entry : cfg_.generation_variables) names.insert(entry.second);
+    for (const std::string& name : names) {
+        const int iv = input->variable->find(const_cast<char*>(name.c_str()));
+        input->variable->compute_atom(iv, igroup, values.data(), 1, 0);
+        for (int i = 0; i < n; ++i) {
+            const auto it = cfg_.generation_variables.find(atom->type[i]);
+            if (it != cfg_.generation_variables.end() && it->second == name) variable_source_W_[i] = values[i];
+        }
     }
 }

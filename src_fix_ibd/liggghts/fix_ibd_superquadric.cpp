@@ -199,6 +199,7 @@ void FixIbdSuperquadric::init() {
     resolve_walls();
     resolve_area_correction();
     find_properties();
+    check_generation_variables();
     if (model_) {  // a full list: each owner sees all its partners, local or ghost
         const int irequest = neighbor->request(this);
         neighbor->requests[irequest]->pair = 0;
@@ -563,8 +564,9 @@ void FixIbdSuperquadric::init_list(int, NeighList* list) { list_ = list; }
 // With contact_model none nothing is touched (the behaviour without contacts, bit for bit).
 void FixIbdSuperquadric::gather_sources() {
     const double dt = cfg_.every * update->dt;
-    if (!model_) {  // heatSource / convectiveHeatFlux only
-        if (!fix_heat_source_ && !fix_convective_) return;
+    evaluate_generation_variables();
+    if (!model_) {  // heatSource / convectiveHeatFlux / heat_generation total only
+        if (!has_property_sources()) return;
         for (int i = 0; i < atom->nlocal; ++i) {
             if (!solvers_[i]) continue;
             std::vector<ibd::PointSource> sources;

@@ -136,6 +136,11 @@ private:
     void find_properties();
     void apply_external_temperatures();
     void add_property_sources(int i, std::vector<ibd::PointSource>& sources, double dt);
+    // heat_generation TYPE total v_name: the variables checked (init) and evaluated once per
+    // thermal step into variable_source_W_ (per owned atom, W).
+    void check_generation_variables();
+    void evaluate_generation_variables();
+    bool has_property_sources() const;
     void write_properties(int i);
     bool temperature_was_set(int i) const;
     double initial_temperature_of(int i, double t0);
@@ -225,6 +230,7 @@ private:
     // Temp, heatFlux (kept current), heatSource, convectiveHeatFlux (read when they exist).
     class FixPropertyAtom *fix_temp_ = nullptr, *fix_heat_flux_ = nullptr;
     class FixPropertyAtom *fix_heat_source_ = nullptr, *fix_convective_ = nullptr;
+    std::vector<double> variable_source_W_;  // this thermal step's heat_generation total, W
     bool temp_adopted_ = false;   // the deck defined Temp: its values are initial temperatures
     double temp_default_ = 0;     // default value of the Temp this fix created
     bool temp_synced_ = false;    // a setup ran since post_create (Temp then holds our values)

@@ -174,6 +174,7 @@ def case_generation(a):
     if abs(stored_np[2] - stored_np[1]) > 1e-12 * abs(stored_np[1]):
         print("np 2 stored %.17g vs np 1 %.17g" % (stored_np[2], stored_np[1]))
         status = 1
+    status |= check_variable_total(a)
     for scheme in ("euler", "euler-fct", "rkl2", "implicit", "implicit-be", "trbdf2"):  # auto above
         _, log = run_deck(a.exe, a.deck, os.path.join(a.work, "arrhenius_" + scheme), "np1", 1,
                           [("QR", "1e6"), ("scheme", scheme)])
@@ -186,6 +187,26 @@ def case_generation(a):
             status = 1
     print("PASS" if status == 0 else "FAIL")
     return status
+
+
+def check_variable_total(a):
+    """heat_generation * total v_wsrc, wsrc = 1e-3 type (1 + step 1e-3) W: the variable is evaluated
+    at every thermal step (every 10 steps, at steps 10, 20, ...), so generated heat after step S is
+    sum over those steps s <= S of 1e-3 (sum of types) (1 + s 1e-3) x 0.01 s; stored change equals it."""
+    work = os.path.join(a.work, "variable_total")
+    _, log = run_deck(a.exe, a.deck, work, "np1", 1,
+                      [("QA", "0"), ("QB", "0"), ("extra", "heat_generation * total v_wsrc")])
+    types = sum(int(r[1]) for r in dumpcompare.read_dump(os.path.join(work, "generation.dump"))[-1][2])
+    worst = 0.0
+    rows = thermo_rows(log)
+    for r in rows[1:]:
+        want = sum(1e-3 * types * (1 + s * 1e-3) * 0.01 for s in range(10, int(r["Step"]) + 1, 10))
+        change = r["heat[1]"] - rows[0]["heat[1]"]
+        worst = max(worst, abs(r["heat[12]"] - want) / want, abs(change - want) / want, abs(r["heat[6]"]))
+    print("total from an atom-style variable: generated %.12g J after step %d (sum of types %d), "
+          "worst relative difference to the sum over thermal steps / stored change / ledger %.3g"
+          % (rows[-1]["heat[12]"], rows[-1]["Step"], types, worst))
+    return 0 if worst <= 1e-10 and len(rows) > 1 else 1
 
 
 def case_restart(a):

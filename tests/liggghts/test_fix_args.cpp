@@ -217,7 +217,7 @@ TEST(FixArgs, ShapeExponentErrorsNameTheKeywordAndValue) {
     }
 }
 
-// heat_generation TYPE constant QVOL | TYPE arrhenius Q A E (docs/sources.md).
+// heat_generation TYPE constant QVOL | TYPE arrhenius Q A E | TYPE total v_name (docs/sources.md).
 TEST(FixArgs, HeatGeneration) {
     FixConfig c;
     ASSERT_EQ(parse("grid 6 shape 1 1 1 1 2 initial_temperature 300 heat_generation 1 constant 2e6 "
@@ -228,10 +228,16 @@ TEST(FixArgs, HeatGeneration) {
     EXPECT_DOUBLE_EQ(c.generation.at(2).arrhenius_Q, 1e6);
     EXPECT_DOUBLE_EQ(c.generation.at(2).arrhenius_A, 1e10);
     EXPECT_DOUBLE_EQ(c.generation.at(2).arrhenius_E, 8e4);
+    FixConfig v;
+    ASSERT_EQ(parse("grid 6 shape 1 1 1 1 2 initial_temperature 300 heat_generation 2 total v_w", v), "");
+    EXPECT_EQ(v.generation_variables.size(), 1u);
+    EXPECT_EQ(v.generation_variables.at(2), "w");
     const std::string base = "grid 6 shape 1 1 1 1 2 initial_temperature 300 ";
     const std::pair<const char*, const char*> bad[] = {
         {"heat_generation 0 constant 1", "'0' is not an atom type in 1..2 or *"},
-        {"heat_generation 1 cubic 1", "'cubic' is not constant|arrhenius"},
+        {"heat_generation 1 cubic 1", "'cubic' is not constant|arrhenius|total"},
+        {"heat_generation 1 total w", "total 'w' is not v_name"},
+        {"heat_generation 1 total", "keyword 'heat_generation' is missing its value (v_name"},
         {"heat_generation 1 constant inf", "'inf' is not a number"},
         {"heat_generation 1 arrhenius 1 1 -1", "arrhenius E = -1.000000 must be >= 0"},
         {"heat_generation 1 arrhenius 1 -2 1", "arrhenius A = -2.000000 must be >= 0"},
