@@ -430,8 +430,7 @@ void FixIbdSuperquadric::book_generated_heat(const std::vector<double>& before) 
 }
 
 void FixIbdSuperquadric::count_plan(const ibd::AdvanceResult& r, int i) {
-    const int k = r.skipped ? 1 : r.lumped ? 2 : 0;
-    ++plan_counts_[k];
+    ++plan_counts_[static_cast<int>(r.plan())];
     if (!r.skipped) restat_[i] = 1;
 }
 
@@ -469,7 +468,7 @@ void FixIbdSuperquadric::advance_on_engine(ibd::PoolEngine<Real>& engine, double
             continue;
         }
         groups[{&solvers_[i]->metric(), solvers_[i]->boundary().map.get()}].push_back(i);
-        ++plan_counts_[0];
+        ++plan_counts_[static_cast<int>(ibd::StepPlan::Resolved)];
         restat_[i] = 1;
     }
     std::vector<double> buf;

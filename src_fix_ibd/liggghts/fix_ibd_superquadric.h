@@ -237,7 +237,7 @@ private:
     std::vector<std::pair<bigint, int>> vtk_series_;  // (step, rank) on rank 0
     std::vector<int> vtk_blocks_;                       // blocks per entry on rank 0
     // Last thermal step on this rank: particles resolved, skipped, lumped (StepEconomy).
-    std::array<long, 3> plan_counts_{0, 0, 0};
+    std::array<long, 3> plan_counts_{0, 0, 0};  // this thermal step's ibd::StepPlan counts, f_ID[7..9]
     std::vector<char> restat_;  // per local atom: stats must be refreshed after this thermal step
     void count_plan(const ibd::AdvanceResult& r, int i);
     double resident_bytes_per_particle() const;

@@ -47,6 +47,11 @@ struct Ledger {
 // t_end of 1e20) ends with a message instead of one huge step or a run that never ends.
 constexpr long kDefaultMaxSweeps = 10000000;
 
+// How a particle is treated in one advance: stepped on its grid, left as it is (quiescent), or
+// advanced as one lumped temperature (StepEconomy). The order is that of the fix's counts
+// f_ID[7..9] (resolved, skipped, lumped).
+enum class StepPlan { Resolved, Skip, Lumped };
+
 struct AdvanceResult {
     long substeps = 0;  // time steps taken
     long sweeps = 0;    // operator applications
@@ -64,6 +69,7 @@ struct AdvanceResult {
     long linear_recoveries = 0;
     bool skipped = false;  // quiescent: the field was left as it is (StepEconomy)
     bool lumped = false;   // advanced as one lumped temperature (StepEconomy)
+    StepPlan plan() const { return skipped ? StepPlan::Skip : lumped ? StepPlan::Lumped : StepPlan::Resolved; }
 };
 
 // Work a particle may leave out (docs/performance.md). The defaults change nothing:
@@ -134,7 +140,7 @@ public:
     // Quiescent particles are left as they are and low-Biot ones lumped (StepEconomy, plan()).
     virtual AdvanceResult advance(double dt, const std::string& scheme = "euler") = 0;
     // How advance() will treat the particle now (pool engines stage only `Resolved` ones).
-    enum class StepPlan { Skip, Lumped, Resolved };
+    using StepPlan = ibd::StepPlan;
     virtual StepPlan plan() const = 0;
 
     // OpenMP over the cells of this one particle (ibd-solo); the fix parallelises over
