@@ -250,18 +250,27 @@ void FixIbdSuperquadric::setup(int) {
     comm->forward_comm_fix(this);
     if (fix_temp_) fix_temp_->do_forward_comm();
     write_vtk();
+    timing_.reset();  // the breakdown covers the run's loop, as LIGGGHTS' own sections
 }
 
-void FixIbdSuperquadric::post_run() { fold_tallies(); }
+void FixIbdSuperquadric::post_run() {
+    fold_tallies();
+    timing_.report(world, id, screen, logfile);
+}
 
 // One DEM step: orientations every step; the thermal step every `every` steps; particles that
 // appeared this step start at the next thermal step.
 void FixIbdSuperquadric::end_of_step() {
+    const auto timed = timing_.entry();
     rotate_orientations();
     if (update->ntimestep % cfg_.every == 0) thermal_step();
+    timing_.begin(ibd::lig::kCommunication);
     fold_tallies();
+    timing_.end();
     create_missing();
+    timing_.begin(ibd::lig::kOutput);
     write_vtk();
+    timing_.end();
 }
 
 // ---------------------------------------------------------------- particles appear and leave
@@ -383,12 +392,15 @@ void FixIbdSuperquadric::thermal_step() {
     const double dt = cfg_.every * update->dt;
     const int n = atom->nlocal;
     restat_.assign(n, 0);
+    timing_.begin(ibd::lig::kBoundaryConds);
     apply_external_temperatures();
     apply_boundaries();
+    timing_.end();
     gather_sources();
     plan_counts_ = {0, 0, 0};
     std::vector<long> bad_cell(n, -1);
     const std::vector<double> generated_before = generated_heat();
+    timing_.begin(ibd::lig::kSolve);
     if (engine_double_) {
         advance_on_engine(*engine_double_, dt, bad_cell);
     } else if (engine_float_) {
@@ -404,13 +416,20 @@ void FixIbdSuperquadric::thermal_step() {
             count_plan(results[i], i);
         }
     }
+    timing_.end();
+    timing_.begin(ibd::lig::kCommunication);
     check_finite(bad_cell);
+    timing_.end();
     book_generated_heat(generated_before);
+    timing_.begin(ibd::lig::kStatistics);
     // A skipped particle's field, sources and boundary are as they were: its columns stand.
     for (int i = 0; i < n; ++i)
         if (restat_[i]) refresh_stats(i);
+    timing_.end();
+    timing_.begin(ibd::lig::kCommunication);
     comm->forward_comm_fix(this);
     if (fix_temp_) fix_temp_->do_forward_comm();
+    timing_.end();
 }
 
 // Heat generated inside (heat_generation) goes into f_ID[12] with heatSource's, as the solvers
@@ -564,6 +583,7 @@ void FixIbdSuperquadric::gather_sources() {
     const double dt = cfg_.every * update->dt;
     if (!model_) {  // heatSource / convectiveHeatFlux only
         if (!fix_heat_source_ && !fix_convective_) return;
+        const auto timed = timing_.section(ibd::lig::kContactModels);
         for (int i = 0; i < atom->nlocal; ++i) {
             if (!solvers_[i]) continue;
             std::vector<ibd::PointSource> sources;
@@ -575,10 +595,16 @@ void FixIbdSuperquadric::gather_sources() {
     }
     // Contact start times are absolute: step * dt survives read_restart (update->atime does not).
     const double now = static_cast<double>(update->ntimestep) * update->dt;
+    timing_.begin(ibd::lig::kContactSearch);
     find_mesh_hits();
     find_contacts(now, dt);
+    timing_.end();
+    timing_.begin(ibd::lig::kCommunication);
     comm->forward_comm_fix(this);
+    timing_.end();
+    timing_.begin(ibd::lig::kContactModels);
     evaluate_contacts(dt);
+    timing_.end();
 }
 
 // Phase 1 (owner): touching partners of each owned particle from the full list, sorted by tag
@@ -807,6 +833,8 @@ void FixIbdSuperquadric::refresh_stats(int i) {
 // ---------------------------------------------------------------- outputs
 
 double FixIbdSuperquadric::compute_scalar() {
+    const auto timed = timing_.entry();
+    const auto thermo = timing_.section(ibd::lig::kOutput);
     double local = 0, sum = 0;
     for (int i = 0; i < atom->nlocal; ++i)
         if (solvers_[i]) local += solvers_[i]->energy();
@@ -821,6 +849,8 @@ double FixIbdSuperquadric::compute_scalar() {
 // `set ... Temp`; of 2: 12 generated inside (heatSource, heat_generation), 13 from convectiveHeatFlux, 14 + w through wall w
 // (docs/liggghts.md). stored = inserted + 2 + 11 - removed, to round-off.
 double FixIbdSuperquadric::compute_vector(int k) {
+    const auto timed = timing_.entry();
+    const auto thermo = timing_.section(ibd::lig::kOutput);
     if (k >= kVector) {
         const double local = k < kVector + kBooked ? booked_J_[k - kVector] : wall_J_[k - kVector - kBooked];
         double sum = 0;

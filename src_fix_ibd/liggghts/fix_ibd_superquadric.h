@@ -17,6 +17,7 @@
 #include "ibd/pool.hpp"
 #include "ibd/solver.hpp"
 #include "liggghts/fix_args.hpp"
+#include "liggghts/fix_ibd_timing.hpp"
 #include "liggghts/sq_atoms.hpp"
 
 
@@ -229,6 +230,7 @@ private:
     std::array<long, 3> plan_counts_{0, 0, 0};
     std::vector<char> restat_;  // per local atom: stats must be refreshed after this thermal step
     void count_plan(const ibd::AdvanceResult& r, int i);
+    ibd::lig::FixTiming timing_;  // the run's timing breakdown, printed by post_run
     double resident_bytes_per_particle() const;
 };
 

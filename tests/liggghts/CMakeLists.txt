@@ -179,3 +179,10 @@ add_test(NAME liggghts.conductivity_tensor_vs_ibd_solo
          COMMAND ${run} solo ${exe} --solo $<TARGET_FILE:ibd-solo> --deck ${decks}/in.single_tensor
                  --work ${work}/single_tensor --solo-arg=--k-tensor --solo-arg=4,1,0.25,0.5,0.2,0.3)
 set_tests_properties(liggghts.conductivity_tensor_vs_ibd_solo PROPERTIES LABELS liggghts TIMEOUT 120)
+
+# The fix's timing breakdown (post_run): one table per run, every section, the parts add up to
+# the fix total within 5 %, np 1 and np 2 (small poured bed with contacts, convection and VTK).
+add_test(NAME liggghts.timing_breakdown
+         COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/timing_breakdown.py --exe $<TARGET_FILE:liggghts-ibd>
+                 --deck ${decks}/in.poured_bed_2000 --work ${work}/timing_breakdown --np 1 2)
+set_tests_properties(liggghts.timing_breakdown PROPERTIES LABELS liggghts TIMEOUT 120)
