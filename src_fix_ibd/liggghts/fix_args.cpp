@@ -21,7 +21,7 @@ const std::set<std::string> kKeywords = {
     "orientation", "surface_temperature", "surface_flux", "convection", "vtk_every",
     "vtk_prefix", "density", "corner_width", "contact_model", "contact_area", "wall_temperature",
     "backend", "device", "swap_memory", "backend_option", "skip", "skip_tolerance", "lumped_biot",
-    "area_correction", "heat_generation", "conductivity_tensor"};
+    "area_correction", "heat_generation", "conductivity_tensor", "contact_reuse"};
 
 constexpr long kMaxGrid = 1024;  // n^3 < 2^31: the kernels index cells with int
 
@@ -422,6 +422,10 @@ bool parse_keyword(Cursor& c, const std::string& key, int ntypes, FixConfig& cfg
         if (!c.number(key, "kelvin >= 0", cfg.economy.skip_tolerance)) return false;
         if (!(cfg.economy.skip_tolerance >= 0))
             return c.fail("keyword 'skip_tolerance': '" + c.last() + "' must be >= 0 (kelvin)");
+    } else if (key == "contact_reuse") {
+        if (!c.number(key, "fraction of a cell width in [0, 1], 0 = off", cfg.contact_reuse)) return false;
+        if (!(cfg.contact_reuse >= 0 && cfg.contact_reuse <= 1))
+            return c.fail("keyword 'contact_reuse': '" + c.last() + "' must be in [0, 1] (cell widths)");
     } else if (key == "lumped_biot") {
         if (!c.number(key, "Biot number >= 0, 0 = off", cfg.economy.lumped_biot)) return false;
         if (!(cfg.economy.lumped_biot >= 0))

@@ -50,6 +50,10 @@ struct FixConfig {
     std::string vtk_prefix;
     std::string contact_model = "none";  // a name of ibd::contact_model_table(); none = no contact heat
     ContactArea contact_area = ContactArea::Hertz;
+    // contact_reuse F: a contact's patch is kept while its point moves (body frame) and its radius
+    // changes by less than F cell widths (ibd::ContactPatchCache; docs/contacts.md); 0 = rebuilt
+    // every thermal step.
+    double contact_reuse = 0.05;
     // wall_temperature FIXID T|adiabatic (repeatable): a fix wall/gran (primitive or mesh) held
     // at T (K) exchanges contact heat with the particles touching it; it overrides the wall's own
     // `temperature` (docs/contacts.md). kAdiabaticWall marks `adiabatic`.

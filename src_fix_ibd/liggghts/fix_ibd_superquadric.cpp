@@ -423,6 +423,7 @@ void FixIbdSuperquadric::thermal_step() {
     book_generated_heat(generated_before);
     timing_.begin(ibd::lig::kStatistics);
     // A skipped particle's field, sources and boundary are as they were: its columns stand.
+#pragma omp parallel for schedule(dynamic, 16) if (n >= 64)
     for (int i = 0; i < n; ++i)
         if (restat_[i]) refresh_stats(i);
     timing_.end();
@@ -626,8 +627,11 @@ void FixIbdSuperquadric::find_contacts(double now, double dt) {
                           std::to_string(kMaxContacts) + ")";
             error->one(FLERR, error_text_.c_str());
         }
-        update_contacts(i, touching[i], now, dt);
     }
+    // Each particle's contacts, patches and slots are its own (the patches are the costly part);
+    // the host's superquadric contact functions stay on one thread.
+#pragma omp parallel for schedule(dynamic, 16) if (!sq_ && atom->nlocal >= 64)
+    for (int i = 0; i < atom->nlocal; ++i) update_contacts(i, touching[i], now, dt);
 }
 
 // (partner tag, index) of the group atoms that overlap each owned atom with a field.
@@ -662,16 +666,16 @@ void FixIbdSuperquadric::update_contacts(int i, const std::vector<std::pair<long
         Contact c;
         c.partner = tag;
         bool known = false;
-        for (const Contact& old : contacts_[i])
-            if (old.partner == tag) c.history = old.history, known = true;
+        for (Contact& old : contacts_[i])
+            if (old.partner == tag) c.history = old.history, c.patch = std::move(old.patch), known = true;
         if (!known && ibd::lig::is_wall_key(tag) && ibd::lig::decode_wall_key(tag).triangle >= 0)
             inherit_mesh_history(i, c);
         std::array<double, 3> offset;
         const double area = contact_geometry(i, tag, j, offset);
         c.history.update(now, area);
-        next.push_back(c);
+        fill_slot(i, static_cast<int>(next.size()), c, offset, area, c.history.effective_age(now + 0.5 * dt));
+        next.push_back(std::move(c));
         partner_index_[i].push_back(j);
-        fill_slot(i, static_cast<int>(next.size()) - 1, tag, offset, area, c.history.effective_age(now + 0.5 * dt));
     }
     contacts_[i] = std::move(next);
 }
@@ -715,17 +719,17 @@ void FixIbdSuperquadric::find_wall_contacts(int i, std::vector<std::pair<long, i
 
 // Slot c of owned atom i: this side's patch around the contact point (offset from the centre,
 // world frame).
-void FixIbdSuperquadric::fill_slot(int i, int c, long partner, const std::array<double, 3>& offset, double area,
+void FixIbdSuperquadric::fill_slot(int i, int c, Contact& contact, const std::array<double, 3>& offset, double area,
                                    double age) {
     const std::array<double, 3> p = ibd::lig::to_body(quat_[i], offset);
     const ibd::ParticleSolver& body = *solvers_[i];
-    patches_[i].push_back(ibd::make_contact_patch(body, {p[0], p[1], p[2]}, std::sqrt(area / ibd::lig::kPairPi),
-                                                  model_->patch_rule()));
+    patches_[i].push_back(contact.patch.patch(body, {p[0], p[1], p[2]}, std::sqrt(area / ibd::lig::kPairPi),
+                                              model_->patch_rule(), cfg_.contact_reuse));
     const ibd::ContactPatch& patch = patches_[i].back();
     double* s = slots_[i] + 1 + c * kSlotDoubles;
-    const double v[kSlotDoubles] = {static_cast<double>(partner), ibd::patch_temperature(body, patch),
+    const double v[kSlotDoubles] = {static_cast<double>(contact.partner), ibd::patch_temperature(body, patch),
                                     body.material().k, body.material().diffusivity(),
-                                    patch.equivalent_radius, ibd::patch_heat_capacity(body, patch), area, age,
+                                    patch.equivalent_radius, contact.patch.heat_capacity(), area, age,
                                     patch.inverse_area, patch.cell_depth};
     std::copy(v, v + kSlotDoubles, s);
     slots_[i][0] = c + 1;

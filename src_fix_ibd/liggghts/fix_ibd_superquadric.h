@@ -105,6 +105,7 @@ private:
     struct Contact {
         long partner = 0;
         ibd::ContactHistory history;
+        ibd::ContactPatchCache patch;  // this side's patch (contact_reuse); not migrated
     };
     // A particle's overlap with one triangle this thermal step (find_mesh_hits).
     struct MeshHit {
@@ -117,7 +118,7 @@ private:
     std::vector<std::vector<std::pair<long, int>>> touching_pairs() const;
     void update_contacts(int i, const std::vector<std::pair<long, int>>& touching, double now, double dt);
     double contact_geometry(int i, long tag, int j, std::array<double, 3>& offset) const;
-    void fill_slot(int i, int c, long partner, const std::array<double, 3>& offset, double area, double age);
+    void fill_slot(int i, int c, Contact& contact, const std::array<double, 3>& offset, double area, double age);
     void find_wall_contacts(int i, std::vector<std::pair<long, int>>& touching) const;
     // Walls (fix_ibd_walls.cpp; docs/contacts.md): every fix wall/gran defined before this fix,
     // in deck order; primitive or mesh, each mesh with its temperature.

@@ -294,6 +294,57 @@ TEST(ContactPatch, WeightsMoveContinuouslyWithThePoint) {
     EXPECT_LT(worst, 0.01);
 }
 
+// contact_reuse: the patch is kept while the point moves and the radius changes by less than the
+// tolerance (cell widths L h), rebuilt beyond it (the drift counts from the last rebuild, so it
+// never accumulates past the tolerance); tolerance 0 rebuilds every call, equal to
+// make_contact_patch bit for bit.
+TEST(ContactPatchCache, KeptWithinTheToleranceRebuiltBeyond) {
+    const double scale = 2e-3;
+    auto body = make_solver({scale, scale, scale, 2}, 16, Material{2, 1000, 500}, Boundary::adiabatic(16));
+    const double cell = scale * body->metric().h(), tol = 0.05;
+    const PatchRule rule{2, true};
+    auto point = [&](double y) { return Vec3{scale * std::sqrt(1 - y * y), scale * y, 0.0}; };
+    auto same = [](const ContactPatch& a, const ContactPatch& b) {
+        return a.cells == b.cells && a.weights == b.weights && a.probe_cells == b.probe_cells && a.probe == b.probe &&
+               a.area == b.area && a.equivalent_radius == b.equivalent_radius && a.inverse_area == b.inverse_area &&
+               a.cell_depth == b.cell_depth;
+    };
+    const double a = 0.02 * scale;
+    ContactPatchCache cache;
+    const ContactPatch first = cache.patch(*body, point(0.1), a, rule, tol);
+    EXPECT_TRUE(cache.rebuilt());
+    EXPECT_TRUE(same(first, make_contact_patch(*body, point(0.1), a, rule)));
+    EXPECT_DOUBLE_EQ(cache.heat_capacity(), patch_heat_capacity(*body, first));
+    // 0.6 of the tolerance along y (the point moves by ~0.6 tol cells): kept.
+    const double dy = 0.6 * tol * cell / scale;
+    EXPECT_TRUE(same(cache.patch(*body, point(0.1 + dy), a, rule, tol), first));
+    EXPECT_FALSE(cache.rebuilt());
+    // The radius changes by 0.5 tol cells: kept.
+    cache.patch(*body, point(0.1 + dy), a + 0.5 * tol * cell, rule, tol);
+    EXPECT_FALSE(cache.rebuilt());
+    // Twice that motion in all: more than the tolerance from the last rebuild: rebuilt there.
+    const ContactPatch moved = cache.patch(*body, point(0.1 + 2 * dy), a, rule, tol);
+    EXPECT_TRUE(cache.rebuilt());
+    EXPECT_TRUE(same(moved, make_contact_patch(*body, point(0.1 + 2 * dy), a, rule)));
+    // A radius change past the tolerance rebuilds.
+    cache.patch(*body, point(0.1 + 2 * dy), a + 2 * tol * cell, rule, tol);
+    EXPECT_TRUE(cache.rebuilt());
+    // Another body (another scale) rebuilds.
+    auto other = make_solver({2 * scale, 2 * scale, 2 * scale, 2}, 16, Material{2, 1000, 500}, Boundary::adiabatic(16));
+    cache.patch(*other, point(0.1 + 2 * dy), a + 2 * tol * cell, rule, tol);
+    EXPECT_TRUE(cache.rebuilt());
+    // Tolerance 0: every call rebuilds, even at the same point.
+    ContactPatchCache exact;
+    exact.patch(*body, point(0.1), a, rule, 0.0);
+    const ContactPatch again = exact.patch(*body, point(0.1), a, rule, 0.0);
+    EXPECT_TRUE(exact.rebuilt());
+    EXPECT_TRUE(same(again, first));
+    // Cleared: rebuilt at the next call.
+    cache.clear();
+    cache.patch(*body, point(0.1 + 2 * dy), a + 2 * tol * cell, rule, tol);
+    EXPECT_TRUE(cache.rebuilt());
+}
+
 TEST(ContactFormulas, LimitsOfTheHalfSpaceSolutions) {
     // Isothermal disc: f -> pi/4 (1 + 1/sqrt(pi tau)) early, 1 + 2/(pi^1.5 sqrt tau) late; and
     // post/contact_reference.py --far (a/R = 0.001, level 24) at tau = 0.1 and 1: 2.2460, 1.3646.

@@ -39,6 +39,14 @@ TEST(FixArgs, DefaultsAndRequired) {
     EXPECT_DOUBLE_EQ(c.shapes.at(1).m, 4);
 }
 
+TEST(FixArgs, ContactReuse) {
+    FixConfig c;
+    EXPECT_EQ(parse("grid 6 shape 1 1 1 1 2 initial_temperature 1", c), "");
+    EXPECT_EQ(c.contact_reuse, 0.05);
+    EXPECT_EQ(parse("grid 6 shape 1 1 1 1 2 initial_temperature 1 contact_reuse 0", c), "");
+    EXPECT_EQ(c.contact_reuse, 0.0);
+}
+
 TEST(FixArgs, SchemeDefaultFollowsTheBackend) {
     FixConfig cpu, pool, given;
     ASSERT_EQ(parse("grid 6 shape 1 1 1 1 2 initial_temperature 300", cpu), "");
@@ -156,6 +164,9 @@ TEST(FixArgs, ErrorsNameTheKeywordAndValue) {
         {"grid 6 shape 1 1 1 1 2 initial_temperature 1 surface_flux +q 3", "'+q' is neither a patch"},
         {"grid 6 shape 1 1 1 1 2 initial_temperature 1 wobble 3", "unknown keyword 'wobble'"},
         {"grid 6 shape 1 1 1 1 2", "keyword 'initial_temperature' is required"},
+        {"grid 6 shape 1 1 1 1 2 initial_temperature 1 contact_reuse -0.1",
+         "keyword 'contact_reuse': '-0.1' must be in [0, 1]"},
+        {"grid 6 shape 1 1 1 1 2 initial_temperature 1 contact_reuse", "keyword 'contact_reuse' is missing its value"},
         {"grid 6 shape 1 1 1 1 2 initial_temperature 1 vtk_prefix out/x",
          "'vtk_every' and 'vtk_prefix' must be given together"},
     };

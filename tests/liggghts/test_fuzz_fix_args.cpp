@@ -35,7 +35,7 @@ const std::vector<std::string> kKeywords = {
     "grid", "shape", "initial_temperature", "every", "scheme", "precision", "shape_units",
     "orientation", "surface_temperature", "surface_flux", "convection", "vtk_every",
     "vtk_prefix", "density", "corner_width", "contact_model", "contact_area", "wall_temperature",
-    "backend", "device", "swap_memory", "backend_option", "skip", "skip_tolerance", "lumped_biot",
+    "backend", "device", "swap_memory", "backend_option", "skip", "skip_tolerance", "lumped_biot", "contact_reuse",
     "area_correction"};
 
 // Numbers at and beyond every limit the parser has, and words that are almost numbers.
@@ -70,7 +70,7 @@ std::vector<std::string> valid_base(Rng& rng) {
         {"surface_temperature", "+x", "350"}, {"surface_flux", "hot", "2e4"}, {"convection", "50", "290"},
         {"convection", "property/atom", "h", "Tinf"}, {"vtk_every", "10", "vtk_prefix", "out/f"},
         {"density", "atom"}, {"corner_width", "0.5"}, {"contact_model", "slab_pointsource"},
-        {"contact_area", "overlap"}, {"skip", "no"}, {"skip_tolerance", "1e-6"}, {"lumped_biot", "0.1"},
+        {"contact_area", "overlap"}, {"skip", "no"}, {"skip_tolerance", "1e-6"}, {"lumped_biot", "0.1"}, {"contact_reuse", "0.05"},
         {"shape", "2", "1", "1", "1", "3", "2"}, {"backend", "cpu"}};
     std::vector<std::string> w = {"grid", "6", "shape", "1", "1e-3", "8e-4", "7e-4", "3", "initial_temperature",
                                   rng.below(2) ? "300" : "v_T0"};

@@ -340,6 +340,24 @@ ContactPatch make_contact_patch(const ParticleSolver& body, const Vec3& body_poi
     return p;
 }
 
+const ContactPatch& ContactPatchCache::patch(const ParticleSolver& body, const Vec3& body_point, double radius,
+                                             const PatchRule& rule, double tolerance) {
+    const double reach = tolerance * body.scale() * body.metric().h();
+    const Vec3 moved = sub(body_point, point_);
+    rebuilt_ = !(valid_ && tolerance > 0 && metric_ == &body.metric() && scale_ == body.scale() &&
+                 dot(moved, moved) <= reach * reach && std::fabs(radius - radius_) <= reach);
+    if (rebuilt_) {
+        patch_ = make_contact_patch(body, body_point, radius, rule);
+        capacity_ = patch_heat_capacity(body, patch_);
+        point_ = body_point;
+        radius_ = radius;
+        metric_ = &body.metric();
+        scale_ = body.scale();
+        valid_ = true;
+    }
+    return patch_;
+}
+
 double patch_temperature(const ParticleSolver& body, const ContactPatch& p) {
     double t = 0;
     for (std::size_t i = 0; i < p.probe_cells.size(); ++i) t += p.probe[i] * body.value(p.probe_cells[i]);

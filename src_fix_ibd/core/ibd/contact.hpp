@@ -50,6 +50,29 @@ struct ContactPatch {
 ContactPatch make_contact_patch(const ParticleSolver& body, const Vec3& body_point, double radius,
                                 const PatchRule& rule = {});
 
+// A contact's patch kept from one thermal step to the next while the contact point (body frame,
+// so a rotation of the particle moves it too) has moved less than `tolerance` cell widths and the
+// disc radius has changed by less than that, and rebuilt otherwise or on another body; a cell
+// width is L h (scale times the grid spacing in xi). Locating the point (the Newton inverse map)
+// and gathering the faces are the expensive part of a contact (docs/contacts.md, "Patch reuse").
+// tolerance 0: rebuilt at every call, make_contact_patch's result bit for bit.
+class ContactPatchCache {
+public:
+    const ContactPatch& patch(const ParticleSolver& body, const Vec3& body_point, double radius,
+                              const PatchRule& rule, double tolerance);
+    // patch_heat_capacity of the kept patch (computed once per rebuild).
+    double heat_capacity() const { return capacity_; }
+    bool rebuilt() const { return rebuilt_; }  // the last patch() call built a new patch
+    void clear() { valid_ = false; }
+
+private:
+    ContactPatch patch_;
+    Vec3 point_{};
+    double radius_ = 0, scale_ = 0, capacity_ = 0;
+    const Metric* metric_ = nullptr;
+    bool valid_ = false, rebuilt_ = false;
+};
+
 // The patch temperature (ContactPatch::probe), and its heat capacity rho c_p V (J/K).
 double patch_temperature(const ParticleSolver& body, const ContactPatch& p);
 double patch_heat_capacity(const ParticleSolver& body, const ContactPatch& p);

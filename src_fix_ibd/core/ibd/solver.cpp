@@ -149,12 +149,14 @@ public:
 
     void fill(double t0) override {
         std::fill(field_.begin(), field_.end(), static_cast<Real>(t0));
+        changed(kUniform);
         restart_ledger();
     }
 
     void set_field(const std::function<double(const Vec3&)>& f) override {
         for (std::size_t c = 0; c < field_.size(); ++c)
             field_[c] = static_cast<Real>(f(cell_position(c)));
+        changed(kUnknown);
         restart_ledger();
     }
 
@@ -246,7 +248,17 @@ public:
         return field_stats(*metric_, view(), field_.data(), src, mass_scale());
     }
 
-    double energy() const override { return field_energy(*metric_, field_.data(), mass_scale()); }
+    // The cell sum, kept until the field or the material changes (a lumped particle asks for it
+    // at the start and the end of every step, and the fix's ledger at every output).
+    double energy() const override {
+        const double scale = mass_scale();
+        if (!(energy_valid_ && energy_scale_ == scale)) {
+            energy_ = field_energy(*metric_, field_.data(), scale);
+            energy_scale_ = scale;
+            energy_valid_ = true;
+        }
+        return energy_;
+    }
 
     double generated_rate() const override {
         const GenerationCoefficients g = generation_coefficients();
@@ -265,6 +277,7 @@ public:
 
     void unpack(const double* in) override {
         for (std::size_t c = 0; c < field_.size(); ++c) field_[c] = static_cast<Real>(in[c]);
+        changed(kUnknown);
         ledger_.initial_J = in[field_.size() + 0];
         ledger_.boundary_J = in[field_.size() + 1];
         ledger_.source_J = in[field_.size() + 2];
@@ -276,7 +289,10 @@ public:
                sources_.size() * sizeof(PointSource) + sizeof(*this);
     }
 
-    Real* data() { return field_.data(); }
+    Real* data() {
+        changed(kUnknown);
+        return field_.data();
+    }
 
 private:
     // No sources, a spread of at most `tol` and a boundary that drives nothing beyond `tol`
@@ -289,6 +305,7 @@ private:
         // Necessary (lo <= front <= hi), and it spares the pass over a field in a driving boundary.
         if (!boundary_.holds_within(field_.front(), field_.front(), tol)) return false;
         Real lo = field_.front(), hi = lo;
+        if (uniform_ == kUniform) return boundary_.holds_within(lo, hi, tol);  // spread 0, no pass
         for (const Real v : field_) {
             lo = std::min(lo, v);
             hi = std::max(hi, v);
@@ -331,6 +348,7 @@ private:
             return r;
         }
         std::fill(field_.begin(), field_.end(), static_cast<Real>(t1));
+        changed(kUniform);
         ledger_.source_J += src * dt;
         ledger_.generated_J += generated;
         ledger_.boundary_J += energy() - e0 - src * dt - generated;
@@ -379,10 +397,25 @@ private:
     // depend on where a particle has been stepped).
     bool lumped_and_uniform() const {
         if (!lumps()) return false;
-        const Real t0 = field_.front();
-        for (const Real v : field_)
-            if (v != t0) return false;
-        return true;
+        if (uniform_ == kUnknown) {
+            uniform_ = kUniform;
+            const Real t0 = field_.front();
+            for (const Real v : field_)
+                if (v != t0) {
+                    uniform_ = kNotUniform;
+                    break;
+                }
+        }
+        return uniform_ == kUniform;
+    }
+
+    // What is known of the field without a pass over it: uniform (set by fill and the lumped
+    // step), not uniform, or unknown (after anything else wrote it). The stored heat is kept
+    // with it (energy()); both are dropped whenever the field changes.
+    enum Uniformity : signed char { kUnknown, kUniform, kNotUniform };
+    void changed(Uniformity u) {
+        uniform_ = u;
+        energy_valid_ = false;
     }
 
     // Statistics of a lumped (uniform) field without a pass over the boundary: every temperature
@@ -411,6 +444,7 @@ private:
     }
 
     Stepper<Real> stepper() {
+        changed(kUnknown);  // the stepper writes the field
         Stepper<Real> s;
         s.op = view();
         s.t = field_.data();
@@ -435,6 +469,9 @@ private:
 
     AlignedVector<Real> field_;  // 64-byte aligned: whole cache lines for the sweep
     std::vector<Real> patch_;
+    mutable Uniformity uniform_ = kUnknown;
+    mutable double energy_ = 0, energy_scale_ = 0;
+    mutable bool energy_valid_ = false;
 };
 
 }  // namespace
