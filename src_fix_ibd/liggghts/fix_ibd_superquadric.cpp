@@ -251,18 +251,27 @@ void FixIbdSuperquadric::setup(int) {
     comm->forward_comm_fix(this);
     if (fix_temp_) fix_temp_->do_forward_comm();
     write_vtk();
+    timing_.reset();  // the breakdown covers the run's loop, as LIGGGHTS' own sections
 }
 
-void FixIbdSuperquadric::post_run() { fold_tallies(); }
+void FixIbdSuperquadric::post_run() {
+    fold_tallies();
+    timing_.report(world, id, screen, logfile);
+}
 
 // One DEM step: orientations every step; the thermal step every `every` steps; particles that
 // appeared this step start at the next thermal step.
 void FixIbdSuperquadric::end_of_step() {
+    const auto timed = timing_.entry();
     rotate_orientations();
     if (update->ntimestep % cfg_.every == 0) thermal_step();
+    timing_.begin(ibd::lig::kCommunication);
     fold_tallies();
+    timing_.end();
     create_missing();
+    timing_.begin(ibd::lig::kOutput);
     write_vtk();
+    timing_.end();
 }
 
 // ---------------------------------------------------------------- particles appear and leave
@@ -384,12 +393,15 @@ void FixIbdSuperquadric::thermal_step() {
     const double dt = cfg_.every * update->dt;
     const int n = atom->nlocal;
     restat_.assign(n, 0);
+    timing_.begin(ibd::lig::kBoundaryConds);
     apply_external_temperatures();
     apply_boundaries();
+    timing_.end();
     gather_sources();
     plan_counts_ = {0, 0, 0};
     std::vector<long> bad_cell(n, -1);
     const std::vector<double> generated_before = generated_heat();
+    timing_.begin(ibd::lig::kSolve);
     if (engine_double_) {
         advance_on_engine(*engine_double_, dt, bad_cell);
     } else if (engine_float_) {
@@ -405,14 +417,22 @@ void FixIbdSuperquadric::thermal_step() {
             count_plan(results[i], i);
         }
     }
+    timing_.end();
+    timing_.begin(ibd::lig::kCommunication);
     check_finite(bad_cell);
+    timing_.end();
     book_generated_heat(generated_before);
+    timing_.begin(ibd::lig::kStatistics);
     // A skipped particle's field, sources and boundary are as they were: its columns stand.
+#pragma omp parallel for schedule(dynamic, 16) if (n >= 64)
     for (int i = 0; i < n; ++i)
         if (restat_[i]) refresh_stats(i);
+    timing_.end();
+    timing_.begin(ibd::lig::kCommunication);
     check_runaway();
     comm->forward_comm_fix(this);
     if (fix_temp_) fix_temp_->do_forward_comm();
+    timing_.end();
 }
 
 // Heat generated inside (heat_generation) goes into f_ID[12] with heatSource's, as the solvers
@@ -563,9 +583,13 @@ void FixIbdSuperquadric::init_list(int, NeighList* list) { list_ = list; }
 // With contact_model none nothing is touched (the behaviour without contacts, bit for bit).
 void FixIbdSuperquadric::gather_sources() {
     const double dt = cfg_.every * update->dt;
-    evaluate_generation_variables();
+    {
+        const auto timed = timing_.section(ibd::lig::kBoundaryConds);
+        evaluate_generation_variables();
+    }
     if (!model_) {  // heatSource / convectiveHeatFlux / heat_generation total only
         if (!has_property_sources()) return;
+        const auto timed = timing_.section(ibd::lig::kContactModels);
         for (int i = 0; i < atom->nlocal; ++i) {
             if (!solvers_[i]) continue;
             std::vector<ibd::PointSource> sources;
@@ -577,10 +601,16 @@ void FixIbdSuperquadric::gather_sources() {
     }
     // Contact start times are absolute: step * dt survives read_restart (update->atime does not).
     const double now = static_cast<double>(update->ntimestep) * update->dt;
+    timing_.begin(ibd::lig::kContactSearch);
     find_mesh_hits();
     find_contacts(now, dt);
+    timing_.end();
+    timing_.begin(ibd::lig::kCommunication);
     comm->forward_comm_fix(this);
+    timing_.end();
+    timing_.begin(ibd::lig::kContactModels);
     evaluate_contacts(dt);
+    timing_.end();
 }
 
 // Phase 1 (owner): touching partners of each owned particle from the full list, sorted by tag
@@ -602,8 +632,11 @@ void FixIbdSuperquadric::find_contacts(double now, double dt) {
                           std::to_string(kMaxContacts) + ")";
             error->one(FLERR, error_text_.c_str());
         }
-        update_contacts(i, touching[i], now, dt);
     }
+    // Each particle's contacts, patches and slots are its own (the patches are the costly part);
+    // the host's superquadric contact functions stay on one thread.
+#pragma omp parallel for schedule(dynamic, 16) if (!sq_ && atom->nlocal >= 64)
+    for (int i = 0; i < atom->nlocal; ++i) update_contacts(i, touching[i], now, dt);
 }
 
 // (partner tag, index) of the group atoms that overlap each owned atom with a field.
@@ -638,16 +671,16 @@ void FixIbdSuperquadric::update_contacts(int i, const std::vector<std::pair<long
         Contact c;
         c.partner = tag;
         bool known = false;
-        for (const Contact& old : contacts_[i])
-            if (old.partner == tag) c.history = old.history, known = true;
+        for (Contact& old : contacts_[i])
+            if (old.partner == tag) c.history = old.history, c.patch = std::move(old.patch), known = true;
         if (!known && ibd::lig::is_wall_key(tag) && ibd::lig::decode_wall_key(tag).triangle >= 0)
             inherit_mesh_history(i, c);
         std::array<double, 3> offset;
         const double area = contact_geometry(i, tag, j, offset);
         c.history.update(now, area);
-        next.push_back(c);
+        fill_slot(i, static_cast<int>(next.size()), c, offset, area, c.history.effective_age(now + 0.5 * dt));
+        next.push_back(std::move(c));
         partner_index_[i].push_back(j);
-        fill_slot(i, static_cast<int>(next.size()) - 1, tag, offset, area, c.history.effective_age(now + 0.5 * dt));
     }
     contacts_[i] = std::move(next);
 }
@@ -691,17 +724,17 @@ void FixIbdSuperquadric::find_wall_contacts(int i, std::vector<std::pair<long, i
 
 // Slot c of owned atom i: this side's patch around the contact point (offset from the centre,
 // world frame).
-void FixIbdSuperquadric::fill_slot(int i, int c, long partner, const std::array<double, 3>& offset, double area,
+void FixIbdSuperquadric::fill_slot(int i, int c, Contact& contact, const std::array<double, 3>& offset, double area,
                                    double age) {
     const std::array<double, 3> p = ibd::lig::to_body(quat_[i], offset);
     const ibd::ParticleSolver& body = *solvers_[i];
-    patches_[i].push_back(ibd::make_contact_patch(body, {p[0], p[1], p[2]}, std::sqrt(area / ibd::lig::kPairPi),
-                                                  model_->patch_rule()));
+    patches_[i].push_back(contact.patch.patch(body, {p[0], p[1], p[2]}, std::sqrt(area / ibd::lig::kPairPi),
+                                              model_->patch_rule(), cfg_.contact_reuse));
     const ibd::ContactPatch& patch = patches_[i].back();
     double* s = slots_[i] + 1 + c * kSlotDoubles;
-    const double v[kSlotDoubles] = {static_cast<double>(partner), ibd::patch_temperature(body, patch),
+    const double v[kSlotDoubles] = {static_cast<double>(contact.partner), ibd::patch_temperature(body, patch),
                                     body.material().k, body.material().diffusivity(),
-                                    patch.equivalent_radius, ibd::patch_heat_capacity(body, patch), area, age,
+                                    patch.equivalent_radius, contact.patch.heat_capacity(), area, age,
                                     patch.inverse_area, patch.cell_depth};
     std::copy(v, v + kSlotDoubles, s);
     slots_[i][0] = c + 1;
@@ -841,6 +874,8 @@ void FixIbdSuperquadric::refresh_stats(int i) {
 // ---------------------------------------------------------------- outputs
 
 double FixIbdSuperquadric::compute_scalar() {
+    const auto timed = timing_.entry();
+    const auto thermo = timing_.section(ibd::lig::kOutput);
     double local = 0, sum = 0;
     for (int i = 0; i < atom->nlocal; ++i)
         if (solvers_[i]) local += solvers_[i]->energy();
@@ -855,6 +890,8 @@ double FixIbdSuperquadric::compute_scalar() {
 // `set ... Temp`; of 2: 12 generated inside (heatSource, heat_generation), 13 from convectiveHeatFlux, 14 + w through wall w
 // (docs/liggghts.md). stored = inserted + 2 + 11 - removed, to round-off.
 double FixIbdSuperquadric::compute_vector(int k) {
+    const auto timed = timing_.entry();
+    const auto thermo = timing_.section(ibd::lig::kOutput);
     if (k >= kVector) {
         const double local = k < kVector + kBooked ? booked_J_[k - kVector] : wall_J_[k - kVector - kBooked];
         double sum = 0;
