@@ -25,11 +25,11 @@ export IBD_OPENCL_DEVICE=${IBD_OPENCL_DEVICE:-}
 
 cmake -S . -B "$BUILD" -DCMAKE_BUILD_TYPE=Release -DIBD_WITH_OPENCL=ON -DIBD_WITH_LIGGGHTS=OFF \
       -DIBD_WITH_VTK=OFF > "$RESULTS/build.log" 2>&1 &&
-  cmake --build "$BUILD" -j"$JOBS" --target ibd-bench test_opencl_pool test_opencl_engine \
+  cmake --build "$BUILD" -j"$JOBS" --target ibd-bench test_pool test_opencl_engine \
       >> "$RESULTS/build.log" 2>&1
 if [ $? -ne 0 ]; then echo "BUILD FAILED (see build.log)" | tee "$RESULTS/summary.txt"; exit 1; fi
 
-(cd "$BUILD" && timeout 600 ctest -L opencl --output-on-failure) > "$RESULTS/ctest.txt" 2>&1
+(cd "$BUILD" && timeout 600 ctest -L opencl --output-on-failure && timeout 120 ctest -R "^Pool\." --output-on-failure) > "$RESULTS/ctest.txt" 2>&1
 echo "ctest exit $?" >> "$RESULTS/ctest.txt"
 
 BENCH="$BUILD/src_fix_ibd/ibd-bench"

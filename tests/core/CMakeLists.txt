@@ -5,6 +5,12 @@ foreach(t test_geometry test_operator test_verification test_contact test_econom
   gtest_discover_tests(${t} PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 endforeach()
 
+# The particle pool and its CPU engine (pack/unpack, advance against ParticleSolver); the
+# OpenCL engine is checked against it in tests/opencl.
+add_executable(test_pool test_pool.cpp)
+target_link_libraries(test_pool PRIVATE ibd_core ibd_test_support GTest::gtest_main)
+gtest_discover_tests(test_pool PROPERTIES LABELS core TIMEOUT 60)
+
 # ibd-solo's command line: bad arguments exit 2 naming the argument; JSON has its fields.
 add_test(NAME ibd_solo_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_solo_cli.sh $<TARGET_FILE:ibd-solo>)
 set_tests_properties(ibd_solo_cli PROPERTIES LABELS core)
