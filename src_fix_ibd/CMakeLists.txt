@@ -36,6 +36,9 @@ if(IBD_WITH_VTK)
   target_link_libraries(ibd_io PRIVATE VTK::IOXML VTK::CommonDataModel VTK::CommonCore)
 endif()
 
+# Per-step error estimate of the fix's error_estimate keyword (docs/accuracy.md).
+target_sources(ibd_core PRIVATE core/ibd/error_estimate.cpp)
+
 # Fused CPU sweep (docs/perf.md).
 target_sources(ibd_core PRIVATE core/ibd/sweep.cpp)
 # Its vector clones must round as the scalar kernel does: no FMA contraction.

@@ -10,6 +10,7 @@
 
 #include "ibd/anisotropy.hpp"
 #include "ibd/contact.hpp"
+#include "ibd/error_estimate.hpp"
 #include "ibd/integrator.hpp"
 
 namespace ibd::lig {
@@ -21,7 +22,7 @@ const std::set<std::string> kKeywords = {
     "orientation", "surface_temperature", "surface_flux", "convection", "vtk_every",
     "vtk_prefix", "density", "corner_width", "contact_model", "contact_area", "wall_temperature",
     "backend", "device", "swap_memory", "backend_option", "skip", "skip_tolerance", "lumped_biot",
-    "area_correction", "heat_generation", "conductivity_tensor"};
+    "area_correction", "heat_generation", "conductivity_tensor", "error_estimate"};
 
 constexpr long kMaxGrid = 1024;  // n^3 < 2^31: the kernels index cells with int
 
@@ -348,6 +349,27 @@ bool parse_conductivity_tensor(Cursor& c, int ntypes, FixConfig& cfg) {
     return true;
 }
 
+// error_estimate every N [sample S] ('every' is also a keyword of its own, so it is read here).
+constexpr long kMaxEstimateSample = 1000000;
+
+bool parse_error_estimate(Cursor& c, FixConfig& cfg) {
+    if (c.done()) return c.fail("keyword 'error_estimate' is missing its value (every N [sample S])");
+    if (c.peek() != "every")
+        return c.fail("keyword 'error_estimate': '" + c.peek() + "' is not 'every' (error_estimate every N [sample S])");
+    c.next();
+    long v = 0;
+    if (!c.integer("error_estimate every", "thermal steps between estimates", 1, v)) return false;
+    cfg.estimate_every = static_cast<int>(v);
+    if (c.done() || c.peek() != "sample") return true;
+    c.next();
+    if (!c.integer("error_estimate sample", "particles estimated, 1 to 1000000", 1, v)) return false;
+    if (v > kMaxEstimateSample)
+        return c.fail("keyword 'error_estimate sample': '" + c.last() + "' is larger than " +
+                      std::to_string(kMaxEstimateSample) + " (particles estimated)");
+    cfg.estimate_sample = static_cast<int>(v);
+    return true;
+}
+
 bool parse_keyword(Cursor& c, const std::string& key, int ntypes, FixConfig& cfg) {
     long v = 0;
     int choice = 0;
@@ -408,6 +430,8 @@ bool parse_keyword(Cursor& c, const std::string& key, int ntypes, FixConfig& cfg
         return parse_heat_generation(c, ntypes, cfg);
     } else if (key == "conductivity_tensor") {
         return parse_conductivity_tensor(c, ntypes, cfg);
+    } else if (key == "error_estimate") {
+        return parse_error_estimate(c, cfg);
     } else if (key == "backend") {
         if (!parse_choice(c, key, {"cpu", "opencl"}, choice)) return false;
         cfg.backend = choice == 0 ? "cpu" : "opencl";
@@ -462,6 +486,9 @@ std::string parse_fix_args(const std::vector<std::string>& args, int ntypes, Fix
     if ((cfg.vtk_every > 0) != !cfg.vtk_prefix.empty())
         return "keywords 'vtk_every' and 'vtk_prefix' must be given together";
     if (cfg.scheme.empty()) cfg.scheme = cfg.backend == "cpu" ? "auto" : "euler";
+    if (cfg.estimate_every > 0 && !estimate_grid_problem(cfg.grid).empty())
+        return "keyword 'error_estimate' " + estimate_grid_problem(cfg.grid) + " (got grid " +
+               std::to_string(cfg.grid) + ")";
     if (cfg.area_correction && cfg.contact_model == "none")
         return "keyword 'area_correction yes' needs a contact_model other than none";
     if (cfg.backend != "cpu" && cfg.scheme != "euler")

@@ -72,6 +72,10 @@ struct FixConfig {
     // tensor (W/(m K), body frame, symmetric positive definite; docs/sources.md). Contacts keep
     // the type's scalar thermalConductivity.
     std::map<int, Mat3> conductivity_tensors;
+    // error_estimate every N [sample S]: every N thermal steps, the time and grid error of that
+    // step for S resolved particles (ibd/error_estimate.hpp, docs/accuracy.md); 0 = off.
+    int estimate_every = 0;
+    int estimate_sample = 8;
 };
 
 // args: the words after the style name. Returns "" on success, else a message that names the

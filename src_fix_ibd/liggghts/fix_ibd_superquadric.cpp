@@ -122,13 +122,14 @@ FixIbdSuperquadric::FixIbdSuperquadric(LAMMPS* lammps, int narg, char** arg) : F
     count_walls();
 
     scalar_flag = vector_flag = 1;
-    size_vector = kVector + kBooked + static_cast<int>(walls_.size());
+    size_vector = first_estimate_entry() + estimate_entries();
     global_freq = 1;
     extscalar = 1;
     extvector = -1;  // per component: energies are extensive, the relative imbalance is not
     extlist = new int[size_vector];
     std::fill(extlist, extlist + size_vector, 1);
     extlist[5] = extlist[kVector - 1] = 0;  // imbalance / largest term, bytes per particle
+    std::fill(extlist + first_estimate_entry(), extlist + size_vector, 0);  // error estimates, K
     peratom_flag = 1;
     size_peratom_cols = kColumns;
     peratom_freq = 1;
@@ -252,7 +253,10 @@ void FixIbdSuperquadric::setup(int) {
     write_vtk();
 }
 
-void FixIbdSuperquadric::post_run() { fold_tallies(); }
+void FixIbdSuperquadric::post_run() {
+    fold_tallies();
+    report_estimates();
+}
 
 // One DEM step: orientations every step; the thermal step every `every` steps; particles that
 // appeared this step start at the next thermal step.
@@ -386,6 +390,7 @@ void FixIbdSuperquadric::thermal_step() {
     apply_external_temperatures();
     apply_boundaries();
     gather_sources();
+    estimate_errors(dt);
     plan_counts_ = {0, 0, 0};
     std::vector<long> bad_cell(n, -1);
     const std::vector<double> generated_before = generated_heat();
@@ -821,6 +826,7 @@ double FixIbdSuperquadric::compute_scalar() {
 // `set ... Temp`; of 2: 12 generated inside (heatSource, heat_generation), 13 from convectiveHeatFlux, 14 + w through wall w
 // (docs/liggghts.md). stored = inserted + 2 + 11 - removed, to round-off.
 double FixIbdSuperquadric::compute_vector(int k) {
+    if (k >= first_estimate_entry()) return estimate_entry(k - first_estimate_entry());
     if (k >= kVector) {
         const double local = k < kVector + kBooked ? booked_J_[k - kVector] : wall_J_[k - kVector - kBooked];
         double sum = 0;

@@ -14,6 +14,7 @@
 
 #include "fix.h"
 #include "ibd/contact.hpp"
+#include "ibd/error_estimate.hpp"
 #include "ibd/pool.hpp"
 #include "ibd/solver.hpp"
 #include "liggghts/fix_args.hpp"
@@ -230,6 +231,17 @@ private:
     std::vector<char> restat_;  // per local atom: stats must be refreshed after this thermal step
     void count_plan(const ibd::AdvanceResult& r, int i);
     double resident_bytes_per_particle() const;
+    // error_estimate (fix_ibd_error_estimate.cpp; docs/accuracy.md): f_ID[14 + walls ...] are
+    // the last estimate's time max / mean and grid max / mean (K), after the wall entries.
+    static constexpr int kEstimateEntries = 4;
+    int estimate_entries() const { return cfg_.estimate_every > 0 ? kEstimateEntries : 0; }
+    int first_estimate_entry() const { return kVector + kBooked + static_cast<int>(walls_.size()); }
+    void estimate_errors(double dt);  // before the step advances, on copies of the sample
+    double estimate_entry(int k) const;
+    void report_estimates() const;    // the log line at the end of a run
+    ibd::SampleSummary estimate_last_;
+    double estimate_worst_time_ = 0, estimate_worst_grid_ = 0;  // largest over the run
+    long estimate_count_ = 0, estimate_failed_ = 0;
 };
 
 }  // namespace LAMMPS_NS

@@ -179,3 +179,11 @@ add_test(NAME liggghts.conductivity_tensor_vs_ibd_solo
          COMMAND ${run} solo ${exe} --solo $<TARGET_FILE:ibd-solo> --deck ${decks}/in.single_tensor
                  --work ${work}/single_tensor --solo-arg=--k-tensor --solo-arg=4,1,0.25,0.5,0.2,0.3)
 set_tests_properties(liggghts.conductivity_tensor_vs_ibd_solo PROPERTIES LABELS liggghts TIMEOUT 120)
+
+# error_estimate (docs/accuracy.md): per-atom results bit for bit with and without it, the four
+# estimate entries the same bits on np 1 and np 2, the end-of-run log line.
+add_test(NAME liggghts.error_estimate_np12
+         COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/error_estimate.py $<TARGET_FILE:liggghts-ibd>
+                 --deck ${CMAKE_CURRENT_SOURCE_DIR}/decks/in.error_estimate --data ${decks}/data.ballistic
+                 --work ${work}/error_estimate)
+set_tests_properties(liggghts.error_estimate_np12 PROPERTIES LABELS liggghts TIMEOUT 120)

@@ -247,3 +247,35 @@ TEST(FixArgs, ConductivityTensor) {
     EXPECT_NE(parse("grid 6 shape 1 1 1 1 2 initial_temperature 300 conductivity_tensor 1 1 1 1", e)
                   .find("keyword 'conductivity_tensor' is missing its value (K12 W/(m K))"), std::string::npos);
 }
+
+// error_estimate every N [sample S] (docs/accuracy.md): off by default, 'every' read as its word.
+TEST(FixArgs, ErrorEstimate) {
+    FixConfig off;
+    ASSERT_EQ(parse("grid 8 shape 1 1 2 3 4 initial_temperature 300", off), "");
+    EXPECT_EQ(off.estimate_every, 0);
+    FixConfig c;
+    ASSERT_EQ(parse("grid 8 shape 1 1 2 3 4 error_estimate every 100 sample 8 initial_temperature 300 every 5", c), "");
+    EXPECT_EQ(c.estimate_every, 100);
+    EXPECT_EQ(c.estimate_sample, 8);
+    EXPECT_EQ(c.every, 5);
+    FixConfig d;
+    ASSERT_EQ(parse("grid 16 shape 1 1 2 3 4 initial_temperature 300 error_estimate every 3", d), "");
+    EXPECT_EQ(d.estimate_every, 3);
+    EXPECT_EQ(d.estimate_sample, 8);  // the documented default
+    const std::pair<const char*, const char*> bad[] = {
+        {"error_estimate", "keyword 'error_estimate' is missing its value"},
+        {"error_estimate every 0", "keyword 'error_estimate every': '0' is not an integer >= 1"},
+        {"error_estimate every -3", "'-3' is not an integer >= 1"},
+        {"error_estimate every 10 sample", "keyword 'error_estimate sample' is missing its value"},
+        {"error_estimate every 10 sample 2000000", "'2000000' is larger than 1000000"},
+        {"error_estimate sample 4", "'sample' is not 'every'"},
+    };
+    for (const auto& [text, expect] : bad) {
+        FixConfig e;
+        const std::string msg = parse(std::string("grid 8 shape 1 1 2 3 4 initial_temperature 300 ") + text, e);
+        EXPECT_NE(msg.find(expect), std::string::npos) << text << " -> " << msg;
+    }
+    FixConfig odd;
+    EXPECT_NE(parse("grid 6 shape 1 1 2 3 4 initial_temperature 300 error_estimate every 1", odd)
+                  .find("keyword 'error_estimate' needs an even grid >= 8"), std::string::npos);
+}

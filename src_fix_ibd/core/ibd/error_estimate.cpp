@@ -1,0 +1,196 @@
+#include "ibd/error_estimate.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ibd {
+
+namespace {
+
+// The estimate's copies are always stepped in full: a copy that skipped or lumped would
+// compare nothing.
+StepEconomy resolved_economy() {
+    StepEconomy e;
+    e.skip = false;
+    e.lumped_biot = 0;
+    return e;
+}
+
+void copy_setup(const ParticleSolver& from, ParticleSolver& to) {
+    to.set_economy(resolved_economy());
+    to.set_generation(from.generation());
+}
+
+// Cell (i, j, k) of grid n is (i n + j) n + k (kernels/ibd_kernel.h); its parent on grid n / 2.
+std::size_t parent_cell(std::size_t c, int n) {
+    const std::size_t nn = static_cast<std::size_t>(n);
+    const std::size_t k = c % nn, j = (c / nn) % nn, i = c / (nn * nn);
+    const std::size_t h = nn / 2;
+    return ((i / 2) * h + j / 2) * h + k / 2;
+}
+
+// The scheme a step used: auto reports its choice as "auto: NAME[: ...]".
+std::string scheme_used(const std::string& scheme, const AdvanceResult& r) {
+    if (scheme != "auto") return scheme;
+    const std::string prefix = "auto: ";
+    if (r.message.compare(0, prefix.size(), prefix) != 0) return scheme;
+    const std::string rest = r.message.substr(prefix.size());
+    return rest.substr(0, rest.find(':'));
+}
+
+// Volume-weighted root mean square of a - b: the pointwise maximum of a one-step difference sits
+// on a few skewed cells near the singular cube corners, where neither grid is in its asymptotic
+// range (docs/accuracy.md, "The estimate inside the fix").
+double rms_difference(const std::vector<double>& a, const std::vector<double>& b,
+                      const std::vector<double>& volume) {
+    double sum = 0, total = 0;
+    for (std::size_t c = 0; c < a.size(); ++c) {
+        sum += volume[c] * (a[c] - b[c]) * (a[c] - b[c]);
+        total += volume[c];
+    }
+    return std::sqrt(sum / total);
+}
+
+bool failed(const AdvanceResult& r, const char* what, StepErrors& out) {
+    if (r.ok) return false;
+    out.ok = false;
+    out.message = std::string(what) + ": " + r.message;
+    return true;
+}
+
+}  // namespace
+
+int scheme_time_order(const std::string& scheme) {
+    if (scheme == "euler" || scheme == "euler-fct" || scheme == "implicit-be") return 1;
+    if (scheme == "rkl2" || scheme == "implicit" || scheme == "trbdf2") return 2;
+    return 0;
+}
+
+std::string estimate_grid_problem(int grid) {
+    if (grid < kMinEstimateGrid || grid % 2 != 0)
+        return "needs an even grid >= " + std::to_string(kMinEstimateGrid) +
+               " (the grid estimate steps the particle on half the cells per direction)";
+    return "";
+}
+
+std::vector<double> field_of(const ParticleSolver& solver) {
+    std::vector<double> f(solver.cells());
+    for (std::size_t c = 0; c < f.size(); ++c) f[c] = solver.value(c);
+    return f;
+}
+
+std::unique_ptr<ParticleSolver> copy_solver(const ParticleSolver& solver) {
+    auto copy = ParticleSolver::create(solver.precision(), solver.metric_ptr(), solver.scale(),
+                                       solver.material(), solver.boundary());
+    copy_setup(solver, *copy);
+    copy->set_sources(solver.sources());
+    std::vector<double> state(solver.state_size());
+    solver.pack(state.data());
+    copy->unpack(state.data());
+    return copy;
+}
+
+std::vector<double> restrict_field(const Metric& fine, const std::vector<double>& field) {
+    const int n = fine.n();
+    const std::vector<double> volume = parent_volumes(fine);
+    std::vector<double> heat(volume.size(), 0.0);
+    for (std::size_t c = 0; c < field.size(); ++c) heat[parent_cell(c, n)] += fine.volume()[c] * field[c];
+    for (std::size_t p = 0; p < heat.size(); ++p) heat[p] /= volume[p];
+    return heat;
+}
+
+std::vector<double> parent_volumes(const Metric& fine) {
+    const int n = fine.n();
+    std::vector<double> volume(static_cast<std::size_t>(n / 2) * (n / 2) * (n / 2), 0.0);
+    for (std::size_t c = 0; c < fine.cells(); ++c) volume[parent_cell(c, n)] += fine.volume()[c];
+    return volume;
+}
+
+std::unique_ptr<ParticleSolver> coarse_copy(const ParticleSolver& solver) {
+    const Metric& fine = solver.metric();
+    const int n = fine.n() / 2;
+    auto metric = MetricCache::global().get(fine.unit_shape(), n, fine.k_ratio());
+    const PatchMap& map = *solver.boundary().map;
+    Boundary boundary{std::make_shared<const PatchMap>(n, map.rules(), map.corner_width()),
+                      solver.boundary().values};
+    auto copy = ParticleSolver::create(solver.precision(), metric, solver.scale(), solver.material(),
+                                       boundary);
+    copy_setup(solver, *copy);
+    std::vector<PointSource> sources = solver.sources();
+    for (PointSource& s : sources) s.cell = parent_cell(s.cell, fine.n());
+    copy->set_sources(std::move(sources));
+    std::vector<double> state = restrict_field(fine, field_of(solver));
+    const std::size_t cells = state.size();
+    state.resize(cells + ParticleSolver::kLedgerDoubles, 0.0);
+    copy->unpack(state.data());
+    state[cells] = copy->energy();  // a fresh ledger: the restricted field is its initial heat
+    copy->unpack(state.data());
+    return copy;
+}
+
+StepErrors estimate_step_errors(const ParticleSolver& solver, double dt, const std::string& scheme) {
+    StepErrors out;
+    // The step the run takes, on a copy.
+    auto full = copy_solver(solver);
+    const AdvanceResult step = full->advance(dt, scheme);
+    if (failed(step, "step", out)) return out;
+    out.scheme = scheme_used(scheme, step);
+    const int p = scheme_time_order(out.scheme);
+    const std::vector<double> t_full = field_of(*full);
+
+    // Step doubling: twice the sub-steps, each half as long (a sub-cycled step halved as a whole
+    // would take the same sub-steps again).
+    auto half = copy_solver(solver);
+    const long pieces = 2 * std::max(step.substeps, 1L);
+    for (long k = 0; k < pieces; ++k)
+        if (failed(half->advance(dt / static_cast<double>(pieces), out.scheme), "half steps", out))
+            return out;
+    const double two_p = std::pow(2.0, p > 0 ? p : 1);
+    out.time_K = rms_difference(t_full, field_of(*half), solver.metric().volume()) * two_p / (two_p - 1);
+
+    // The same step on half the cells per direction, from the restricted state.
+    auto coarse = coarse_copy(solver);
+    if (failed(coarse->advance(dt, out.scheme), "coarse step", out)) return out;
+    const double spatial = std::pow(2.0, 2);
+    out.grid_K = rms_difference(restrict_field(solver.metric(), t_full), field_of(*coarse),
+                                parent_volumes(solver.metric())) /
+                 (spatial - 1);
+    return out;
+}
+
+std::uint64_t sample_rank(long tag) {
+    std::uint64_t z = static_cast<std::uint64_t>(tag) + 0x9E3779B97F4A7C15ull;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    return z ^ (z >> 31);
+}
+
+std::vector<long> choose_sample(std::vector<long> tags, int count) {
+    std::sort(tags.begin(), tags.end(), [](long a, long b) {
+        const std::uint64_t ra = sample_rank(a), rb = sample_rank(b);
+        return ra != rb ? ra < rb : a < b;
+    });
+    tags.erase(std::unique(tags.begin(), tags.end()), tags.end());
+    if (static_cast<int>(tags.size()) > count) tags.resize(static_cast<std::size_t>(count));
+    std::sort(tags.begin(), tags.end());
+    return tags;
+}
+
+SampleSummary summarise(std::vector<TaggedErrors> errors) {
+    std::sort(errors.begin(), errors.end(),
+              [](const TaggedErrors& a, const TaggedErrors& b) { return a.tag < b.tag; });
+    SampleSummary s;
+    s.count = static_cast<int>(errors.size());
+    if (errors.empty()) return s;
+    for (const TaggedErrors& e : errors) {
+        s.time_max = std::max(s.time_max, e.time_K);
+        s.grid_max = std::max(s.grid_max, e.grid_K);
+        s.time_mean += e.time_K;
+        s.grid_mean += e.grid_K;
+    }
+    s.time_mean /= s.count;
+    s.grid_mean /= s.count;
+    return s;
+}
+
+}  // namespace ibd
