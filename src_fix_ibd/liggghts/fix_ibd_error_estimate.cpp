@@ -32,8 +32,18 @@ std::vector<T> gather_all(const std::vector<T>& mine, MPI_Datatype type, MPI_Com
 
 }  // namespace
 
+namespace {
+// Adds the time of a scope to a counter (the estimate's cost, in the log line).
+struct WallClock {
+    double& total;
+    double start = MPI_Wtime();
+    ~WallClock() { total += MPI_Wtime() - start; }
+};
+}  // namespace
+
 void FixIbdSuperquadric::estimate_errors(double dt) {
     if (cfg_.estimate_every <= 0 || (update->ntimestep / cfg_.every) % cfg_.estimate_every != 0) return;
+    const WallClock clock{estimate_wall_s_};
     const int n = atom->nlocal;
     auto resolved = [&](int i) {
         return solvers_[i] && solvers_[i]->plan() == ibd::ParticleSolver::StepPlan::Resolved;
@@ -91,16 +101,19 @@ double FixIbdSuperquadric::estimate_entry(int k) const {
 }
 
 void FixIbdSuperquadric::report_estimates() const {
-    if (cfg_.estimate_every <= 0 || comm->me != 0) return;
-    char line[512];
+    if (cfg_.estimate_every <= 0) return;
+    double wall = 0;  // the slowest rank's time in the estimates
+    MPI_Reduce(&estimate_wall_s_, &wall, 1, MPI_DOUBLE, MPI_MAX, 0, world);
+    if (comm->me != 0) return;
+    char line[640];
     std::snprintf(line, sizeof line,
                   "fix ibd/superquadric error_estimate (every %d thermal steps, sample %d): %ld estimates"
                   "%s; per thermal step, largest in the run: time %.3e K, grid %.3e K; last (max / mean over"
-                  " %d particles): time %.3e / %.3e K, grid %.3e / %.3e K\n",
+                  " %d particles): time %.3e / %.3e K, grid %.3e / %.3e K; %.3g s in the estimates\n",
                   cfg_.estimate_every, cfg_.estimate_sample, estimate_count_,
                   estimate_failed_ ? (", " + std::to_string(estimate_failed_) + " copies could not be stepped").c_str() : "",
                   estimate_worst_time_, estimate_worst_grid_, estimate_last_.count, estimate_last_.time_max,
-                  estimate_last_.time_mean, estimate_last_.grid_max, estimate_last_.grid_mean);
+                  estimate_last_.time_mean, estimate_last_.grid_max, estimate_last_.grid_mean, wall);
     if (screen) std::fputs(line, screen);
     if (logfile) std::fputs(line, logfile);
 }

@@ -242,6 +242,7 @@ private:
     ibd::SampleSummary estimate_last_;
     double estimate_worst_time_ = 0, estimate_worst_grid_ = 0;  // largest over the run
     long estimate_count_ = 0, estimate_failed_ = 0;
+    double estimate_wall_s_ = 0;  // this rank's time in estimate_errors
 };
 
 }  // namespace LAMMPS_NS
