@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
+#include <mutex>
+#include <tuple>
 
 namespace ibd {
 
@@ -58,6 +61,20 @@ bool failed(const AdvanceResult& r, const char* what, StepErrors& out) {
     return true;
 }
 
+// The patch map of the coarse copies, one per (grid, rules, corner width), kept for the run:
+// the step bounds are cached by map address (operator.cpp), so a map made per estimate would be
+// bounded anew each time, and a freed one's address could come back with other rules.
+std::shared_ptr<const PatchMap> coarse_map(int n, const PatchMap& fine) {
+    using Key = std::tuple<int, std::vector<PatchSelector>, double>;
+    static std::mutex mutex;
+    static std::map<Key, std::shared_ptr<const PatchMap>> maps;
+    const Key key{n, fine.rules(), fine.corner_width()};
+    std::lock_guard<std::mutex> lock(mutex);
+    auto& map = maps[key];
+    if (!map) map = std::make_shared<const PatchMap>(n, fine.rules(), fine.corner_width());
+    return map;
+}
+
 }  // namespace
 
 int scheme_time_order(const std::string& scheme) {
@@ -110,9 +127,7 @@ std::unique_ptr<ParticleSolver> coarse_copy(const ParticleSolver& solver) {
     const Metric& fine = solver.metric();
     const int n = fine.n() / 2;
     auto metric = MetricCache::global().get(fine.unit_shape(), n, fine.k_ratio());
-    const PatchMap& map = *solver.boundary().map;
-    Boundary boundary{std::make_shared<const PatchMap>(n, map.rules(), map.corner_width()),
-                      solver.boundary().values};
+    Boundary boundary{coarse_map(n, *solver.boundary().map), solver.boundary().values};
     auto copy = ParticleSolver::create(solver.precision(), metric, solver.scale(), solver.material(),
                                        boundary);
     copy_setup(solver, *copy);
