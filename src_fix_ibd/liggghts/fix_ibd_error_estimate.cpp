@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "atom.h"
@@ -100,11 +101,16 @@ double FixIbdSuperquadric::estimate_entry(int k) const {
     }
 }
 
-void FixIbdSuperquadric::report_estimates() const {
+void FixIbdSuperquadric::report_estimates() {
     if (cfg_.estimate_every <= 0) return;
     double wall = 0;  // the slowest rank's time in the estimates
     MPI_Reduce(&estimate_wall_s_, &wall, 1, MPI_DOUBLE, MPI_MAX, 0, world);
-    if (comm->me != 0) return;
+    if (comm->me == 0) print_estimates(wall);
+    estimate_worst_time_ = estimate_worst_grid_ = estimate_wall_s_ = 0;
+    estimate_count_ = estimate_failed_ = 0;
+}
+
+void FixIbdSuperquadric::print_estimates(double wall) const {
     char line[640];
     std::snprintf(line, sizeof line,
                   "fix ibd/superquadric error_estimate (every %d thermal steps, sample %d): %ld estimates"

@@ -238,11 +238,13 @@ private:
     int first_estimate_entry() const { return kVector + kBooked + static_cast<int>(walls_.size()); }
     void estimate_errors(double dt);  // before the step advances, on copies of the sample
     double estimate_entry(int k) const;
-    void report_estimates() const;    // the log line at the end of a run
+    void report_estimates();  // the log line at the end of a run; the run's tallies restart
+    void print_estimates(double wall_s) const;
     ibd::SampleSummary estimate_last_;
-    double estimate_worst_time_ = 0, estimate_worst_grid_ = 0;  // largest over the run
+    // This run (since the last post_run): largest estimates, counts, this rank's time in them.
+    double estimate_worst_time_ = 0, estimate_worst_grid_ = 0;
     long estimate_count_ = 0, estimate_failed_ = 0;
-    double estimate_wall_s_ = 0;  // this rank's time in estimate_errors
+    double estimate_wall_s_ = 0;
 };
 
 }  // namespace LAMMPS_NS
