@@ -51,16 +51,29 @@ double rms_diff(const std::vector<double>& a, const std::vector<double>& b, cons
     return rms(d, volume);
 }
 
-// Ratio estimate / truth for time and grid of one step (printed for docs/accuracy.md).
+// Ratios estimate / truth of one step: time, grid (finer copy, the default) and grid (half
+// copy), printed for docs/accuracy.md.
 struct Ratios {
-    double time = 0, grid = 0;
+    double time = 0, grid = 0, grid_half = 0;
 };
 
-Ratios report(const char* what, int n, double factor, const StepErrors& est, double true_time, double true_grid) {
-    std::printf("%s grid %2d dt %5.1fx  scheme %-11s time est %.3e true %.3e (%.2f)  grid est %.3e true %.3e (%.2f)\n",
-                what, n, factor, est.scheme.c_str(), est.time_K, true_time, est.time_K / true_time, est.grid_K,
-                true_grid, est.grid_K / true_grid);
-    return {est.time_K / true_time, est.grid_K / true_grid};
+Ratios report(const char* what, int n, double factor, const StepErrors& est, const StepErrors& half,
+              double true_time, double true_grid) {
+    std::printf("%s grid %2d dt %5.1fx  scheme %-11s time est %.3e true %.3e (%.2f)  grid true %.3e  finer est %.3e (%.2f)"
+                "  half est %.3e (%.2f)\n",
+                what, n, factor, est.scheme.c_str(), est.time_K, true_time, est.time_K / true_time, true_grid,
+                est.grid_K, est.grid_K / true_grid, half.grid_K, half.grid_K / true_grid);
+    return {est.time_K / true_time, est.grid_K / true_grid, half.grid_K / true_grid};
+}
+
+// Both grid estimates of the step (the half copy only for comparison with the default).
+std::pair<StepErrors, StepErrors> estimates(const ParticleSolver& s, double dt) {
+    const StepErrors finer = estimate_step_errors(s, dt, "auto", GridCopy::Finer);
+    const StepErrors half = estimate_step_errors(s, dt, "auto", GridCopy::Half);
+    EXPECT_TRUE(finer.ok) << finer.message;
+    EXPECT_TRUE(half.ok) << half.message;
+    EXPECT_EQ(finer.time_K, half.time_K);
+    return {finer, half};
 }
 
 constexpr double kFactors[] = {0.1, 1.0, 10.0};
@@ -75,8 +88,7 @@ TEST(ErrorEstimate, SphereAgainstTheSeries) {
         for (double factor : kFactors) {
             const double dt = factor * s->stable_dt();
             const std::vector<double> before = field_of(*s);
-            const StepErrors est = estimate_step_errors(*s, dt, "auto");
-            ASSERT_TRUE(est.ok) << est.message;
+            const auto [est, half] = estimates(*s, dt);
             EXPECT_EQ(field_of(*s), before);  // the particle itself is untouched
             const std::vector<double> exact_t = time_exact(*s, dt);
             const std::vector<double>& vol = s->metric().volume();
@@ -88,13 +100,17 @@ TEST(ErrorEstimate, SphereAgainstTheSeries) {
                 grid_error[c] = exact_t[c] - before[c] - du;
             }
             const double true_grid = rms(grid_error, vol);
-            const Ratios r = report("sphere", n, factor, est, true_time, true_grid);
+            const Ratios r = report("sphere", n, factor, est, half, true_time, true_grid);
             EXPECT_GE(r.time, 0.5);
             EXPECT_LE(r.time, 2.0);
-            // Grid: within 2 to grid 12; at grid 16 the true error falls faster than order 2 and
-            // the estimate is 2.6x high (docs/accuracy.md): asserted as measured.
+            // Grid: the true error falls faster than order 2 from grid 8 to 16 (the state's
+            // boundary layer), and both estimates read high there (docs/accuracy.md): finer copy
+            // 1.2-1.4 at grid 8, 2.3-2.7 at 12 and 16; half copy within 2 to grid 12, 2.6 at 16.
+            // Asserted as measured.
             EXPECT_GE(r.grid, 0.5);
-            EXPECT_LE(r.grid, n >= 16 ? 3.0 : 2.0);
+            EXPECT_LE(r.grid, n >= 12 ? 3.0 : 2.0);
+            EXPECT_GE(r.grid_half, 0.5);
+            EXPECT_LE(r.grid_half, n >= 16 ? 3.0 : 2.0);
         }
     }
 }
@@ -116,8 +132,7 @@ void superquadric_case(int n) {
         fine->set_field(start);
         for (double factor : kFactors) {
             const double dt = factor * s->stable_dt();
-            const StepErrors est = estimate_step_errors(*s, dt, "auto");
-            ASSERT_TRUE(est.ok) << est.message;
+            const auto [est, half] = estimates(*s, dt);
             const std::vector<double> before = field_of(*s), exact_t = time_exact(*s, dt);
             const std::vector<double>& vol = s->metric().volume();
             const double true_time = rms_diff(stepped(*s, dt, "auto", 1), exact_t, vol);
@@ -134,13 +149,16 @@ void superquadric_case(int n) {
                         grid_error[c] = (d_coarse - d_fine) * 9 / 8;
                     }
             const double true_grid = rms(grid_error, vol);
-            const Ratios r = report("m4", n, factor, est, true_time, true_grid);
+            const Ratios r = report("m4", n, factor, est, half, true_time, true_grid);
             EXPECT_GE(r.time, 0.5);
             EXPECT_LE(r.time, 2.0);
-            // Grid: within 2 from grid 16 on; grids 8 and 12 (coarse grids 4 and 6) underestimate
-            // by up to 7x (docs/accuracy.md): asserted as measured.
-            EXPECT_GE(r.grid, n >= 16 ? 0.5 : n >= 12 ? 0.3 : 0.12);
+            // Grid: the finer copy within 2 (1.35-1.77, grids 8 to 16); the half copy within 2 from
+            // grid 16 on, grids 8 and 12 (half grids 4 and 6) read low by up to 7x
+            // (docs/accuracy.md): asserted as measured.
+            EXPECT_GE(r.grid, 0.5);
             EXPECT_LE(r.grid, 2.0);
+            EXPECT_GE(r.grid_half, n >= 16 ? 0.5 : n >= 12 ? 0.3 : 0.12);
+            EXPECT_LE(r.grid_half, 2.0);
         }
     }
 }
@@ -189,11 +207,63 @@ TEST(ErrorEstimate, CoarseCopyKeepsSourcesAndBoundary) {
     EXPECT_DOUBLE_EQ(c->value(10), 1.0);
 }
 
-TEST(ErrorEstimate, OnlyEvenGridsOfAtLeastEight) {
-    EXPECT_EQ(estimate_grid_problem(8), "");
-    EXPECT_EQ(estimate_grid_problem(16), "");
-    EXPECT_NE(estimate_grid_problem(6), "");
-    EXPECT_NE(estimate_grid_problem(9), "");
+// The prolongation reproduces a triquadratic polynomial of the computational coordinates (cell
+// indices) at the centres of grid 2n, the one-sided stencils at the ends included.
+TEST(ErrorEstimate, ProlongationIsExactForQuadratics) {
+    const int n = 5, m = 10;
+    auto quadratic = [](double x, double y, double z) { return 1 + x - 2 * y * y + 0.5 * x * y * z + z * z - x * x * y * z * z; };
+    std::vector<double> coarse(static_cast<std::size_t>(n) * n * n);
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            for (int k = 0; k < n; ++k) coarse[(i * n + j) * n + k] = quadratic(i, j, k);
+    const std::vector<double> fine = prolong_field(n, coarse);
+    ASSERT_EQ(fine.size(), static_cast<std::size_t>(m) * m * m);
+    auto at = [](int c) { return (c + 0.5) / 2 - 0.5; };  // a fine centre in coarse indices
+    for (int i = 0; i < m; ++i)
+        for (int j = 0; j < m; ++j)
+            for (int k = 0; k < m; ++k)
+                EXPECT_NEAR(fine[(i * m + j) * m + k], quadratic(at(i), at(j), at(k)), 1e-12) << i << " " << j << " " << k;
+}
+
+TEST(ErrorEstimate, FineCopyKeepsSourcesAndBoundary) {
+    auto s = make_solver({1, 1, 0.5, 4}, 4, {1, 1, 1},
+                         Boundary::from_rules(4, {{PatchSelector::All, PatchBc::robin(5, 2)}}));
+    s->fill(1);
+    s->set_sources({{0, 0.25}, {63, -0.1}});
+    auto f = fine_copy(*s);
+    EXPECT_EQ(f->metric().n(), 8);
+    ASSERT_EQ(f->sources().size(), 16u);
+    double first = 0, last = 0;
+    for (std::size_t q = 0; q < 8; ++q) {
+        const std::size_t c = f->sources()[q].cell, i = c / 64, j = (c / 8) % 8, k = c % 8;
+        EXPECT_TRUE(i < 2 && j < 2 && k < 2) << c;  // the children of (0, 0, 0)
+        first += f->sources()[q].watts;
+        last += f->sources()[8 + q].watts;
+        EXPECT_GE(f->sources()[8 + q].cell / 64, 6u);  // the children of (3, 3, 3)
+    }
+    EXPECT_NEAR(first, 0.25, 1e-15);
+    EXPECT_NEAR(last, -0.1, 1e-15);
+    EXPECT_EQ(f->boundary().values, s->boundary().values);
+    for (std::size_t c = 0; c < f->cells(); c += 37) EXPECT_NEAR(f->value(c), 1.0, 1e-14);
+}
+
+// The finer copy has 2 grid cells per direction; the fix's largest grid is 1024.
+TEST(ErrorEstimate, GridsFromFourTo512) {
+    EXPECT_EQ(estimate_grid_problem(4), "");
+    EXPECT_EQ(estimate_grid_problem(9), "");
+    EXPECT_EQ(estimate_grid_problem(512), "");
+    EXPECT_NE(estimate_grid_problem(3), "");
+    EXPECT_NE(estimate_grid_problem(513), "");
+}
+
+// The half copy needs an even grid >= 8: a step it cannot take is reported, not crashed on.
+TEST(ErrorEstimate, HalfCopyRefusesSmallGrids) {
+    auto s = make_solver({1, 1, 1, 2}, 6, {1, 1, 1}, cold_surface(6));
+    s->fill(1);
+    const StepErrors e = estimate_step_errors(*s, 0.1 * s->stable_dt(), "auto", GridCopy::Half);
+    EXPECT_FALSE(e.ok);
+    EXPECT_NE(e.message.find("even grid >= 8"), std::string::npos);
+    EXPECT_TRUE(estimate_step_errors(*s, 0.1 * s->stable_dt(), "auto").ok);
 }
 
 TEST(ErrorEstimate, TimeOrders) {

@@ -275,7 +275,12 @@ TEST(FixArgs, ErrorEstimate) {
         const std::string msg = parse(std::string("grid 8 shape 1 1 2 3 4 initial_temperature 300 ") + text, e);
         EXPECT_NE(msg.find(expect), std::string::npos) << text << " -> " << msg;
     }
-    FixConfig odd;
-    EXPECT_NE(parse("grid 6 shape 1 1 2 3 4 initial_temperature 300 error_estimate every 1", odd)
-                  .find("keyword 'error_estimate' needs an even grid >= 8"), std::string::npos);
+    FixConfig large;
+    EXPECT_NE(parse("grid 600 shape 1 1 2 3 4 initial_temperature 300 error_estimate every 1", large)
+                  .find("keyword 'error_estimate' needs a grid of 4 to 512"), std::string::npos);
+    for (const char* grid : {"grid 4", "grid 9", "grid 512"}) {
+        FixConfig ok;
+        EXPECT_EQ(parse(std::string(grid) + " shape 1 1 2 3 4 initial_temperature 300 error_estimate every 1", ok), "")
+            << grid;
+    }
 }

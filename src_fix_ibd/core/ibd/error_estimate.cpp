@@ -1,6 +1,8 @@
 #include "ibd/error_estimate.hpp"
+#include "ibd/kernel.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <map>
 #include <mutex>
@@ -32,6 +34,30 @@ std::size_t parent_cell(std::size_t c, int n) {
     return ((i / 2) * h + j / 2) * h + k / 2;
 }
 
+// Cell (i, j, k) of grid n (kernels/ibd_kernel.h).
+std::size_t cell_of(int n, int i, int j, int k) { return static_cast<std::size_t>(cell_index(n, i, j, k)); }
+
+// The 3 cells of grid n, with their weights, that interpolate (quadratic Lagrange, in
+// computational coordinates) to the centre of cell `child` of grid 2n along one direction: the
+// parent and its two neighbours, one sided at the grid's ends. The interpolation error of the
+// prolonged field is diffused by the fine step and adds to the difference of the two steps:
+// linear interpolation (its error of the order of the grid error itself) read the sphere's error
+// 2.1-5.9x high, cubic the m = 4 body's at grid 16 6x low; quadratic is within 2 on the m = 4 body
+// at grids 8 to 16 (docs/accuracy.md, "The estimate inside the fix").
+std::array<std::pair<int, double>, 3> child_weights(int child, int n) {
+    constexpr int points = 3;
+    const double x = (child + 0.5) / 2 - 0.5;  // the child's centre in parent cell indices
+    const int start = std::min(std::max(child / 2 - 1, 0), n - points);
+    std::array<std::pair<int, double>, points> w;
+    for (int a = 0; a < points; ++a) {
+        double weight = 1;
+        for (int b = 0; b < points; ++b)
+            if (b != a) weight *= (x - (start + b)) / (a - b);
+        w[a] = {start + a, weight};
+    }
+    return w;
+}
+
 // The scheme a step used: auto reports its choice as "auto: NAME[: ...]".
 std::string scheme_used(const std::string& scheme, const AdvanceResult& r) {
     if (scheme != "auto") return scheme;
@@ -61,10 +87,10 @@ bool failed(const AdvanceResult& r, const char* what, StepErrors& out) {
     return true;
 }
 
-// The patch map of the coarse copies, one per (grid, rules, corner width), kept for the run:
+// The patch map of the copies on other grids, one per (grid, rules, corner width), kept for the run:
 // the step bounds are cached by map address (operator.cpp), so a map made per estimate would be
 // bounded anew each time, and a freed one's address could come back with other rules.
-std::shared_ptr<const PatchMap> coarse_map(int n, const PatchMap& fine) {
+std::shared_ptr<const PatchMap> grid_map(int n, const PatchMap& fine) {
     using Key = std::tuple<int, std::vector<PatchSelector>, double>;
     static std::mutex mutex;
     static std::map<Key, std::shared_ptr<const PatchMap>> maps;
@@ -84,9 +110,9 @@ int scheme_time_order(const std::string& scheme) {
 }
 
 std::string estimate_grid_problem(int grid) {
-    if (grid < kMinEstimateGrid || grid % 2 != 0)
-        return "needs an even grid >= " + std::to_string(kMinEstimateGrid) +
-               " (the grid estimate steps the particle on half the cells per direction)";
+    if (grid < kMinEstimateGrid || grid > kMaxEstimateGrid)
+        return "needs a grid of " + std::to_string(kMinEstimateGrid) + " to " + std::to_string(kMaxEstimateGrid) +
+               " (the grid estimate steps the particle on twice the cells per direction)";
     return "";
 }
 
@@ -123,27 +149,77 @@ std::vector<double> parent_volumes(const Metric& fine) {
     return volume;
 }
 
-std::unique_ptr<ParticleSolver> coarse_copy(const ParticleSolver& solver) {
-    const Metric& fine = solver.metric();
-    const int n = fine.n() / 2;
-    auto metric = MetricCache::global().get(fine.unit_shape(), n, fine.k_ratio());
-    Boundary boundary{coarse_map(n, *solver.boundary().map), solver.boundary().values};
-    auto copy = ParticleSolver::create(solver.precision(), metric, solver.scale(), solver.material(),
+namespace {
+
+// The copy of `solver` on `metric` (its own patch map of the same rules): `field` on the copy's
+// cells, `sources` already on its cells, a fresh ledger (the copy's field is its initial heat).
+std::unique_ptr<ParticleSolver> copy_on_grid(const ParticleSolver& solver, std::shared_ptr<const Metric> metric,
+                                             std::vector<double> field, std::vector<PointSource> sources) {
+    const int n = metric->n();
+    Boundary boundary{grid_map(n, *solver.boundary().map), solver.boundary().values};
+    auto copy = ParticleSolver::create(solver.precision(), std::move(metric), solver.scale(), solver.material(),
                                        boundary);
     copy_setup(solver, *copy);
-    std::vector<PointSource> sources = solver.sources();
-    for (PointSource& s : sources) s.cell = parent_cell(s.cell, fine.n());
     copy->set_sources(std::move(sources));
-    std::vector<double> state = restrict_field(fine, field_of(solver));
+    std::vector<double> state = std::move(field);
     const std::size_t cells = state.size();
     state.resize(cells + ParticleSolver::kLedgerDoubles, 0.0);
     copy->unpack(state.data());
-    state[cells] = copy->energy();  // a fresh ledger: the restricted field is its initial heat
+    state[cells] = copy->energy();  // a fresh ledger: the copied field is its initial heat
     copy->unpack(state.data());
     return copy;
 }
 
-StepErrors estimate_step_errors(const ParticleSolver& solver, double dt, const std::string& scheme) {
+}  // namespace
+
+std::unique_ptr<ParticleSolver> coarse_copy(const ParticleSolver& solver) {
+    const Metric& fine = solver.metric();
+    auto metric = MetricCache::global().get(fine.unit_shape(), fine.n() / 2, fine.k_ratio());
+    std::vector<PointSource> sources = solver.sources();
+    for (PointSource& s : sources) s.cell = parent_cell(s.cell, fine.n());
+    return copy_on_grid(solver, std::move(metric), restrict_field(fine, field_of(solver)), std::move(sources));
+}
+
+std::vector<double> prolong_field(int n, const std::vector<double>& field) {
+    const int m = 2 * n;
+    std::vector<double> fine(static_cast<std::size_t>(m) * m * m);
+    for (int i = 0; i < m; ++i)
+        for (int j = 0; j < m; ++j)
+            for (int k = 0; k < m; ++k) {
+                double v = 0;
+                for (const auto& wi : child_weights(i, n))
+                    for (const auto& wj : child_weights(j, n))
+                        for (const auto& wk : child_weights(k, n))
+                            v += wi.second * wj.second * wk.second * field[cell_of(n, wi.first, wj.first, wk.first)];
+                fine[cell_of(m, i, j, k)] = v;
+            }
+    return fine;
+}
+
+std::unique_ptr<ParticleSolver> fine_copy(const ParticleSolver& solver) {
+    const Metric& coarse = solver.metric();
+    const int n = coarse.n(), m = 2 * n;
+    auto metric = MetricCache::global().get(coarse.unit_shape(), m, coarse.k_ratio());
+    std::vector<PointSource> sources;
+    for (const PointSource& s : solver.sources()) {
+        const std::size_t nn = static_cast<std::size_t>(n);
+        const int i = static_cast<int>(s.cell / (nn * nn)), j = static_cast<int>((s.cell / nn) % nn),
+                  k = static_cast<int>(s.cell % nn);
+        std::vector<std::size_t> children;
+        double volume = 0;
+        for (int di = 0; di < 2; ++di)
+            for (int dj = 0; dj < 2; ++dj)
+                for (int dk = 0; dk < 2; ++dk) {
+                    children.push_back(cell_of(m, 2 * i + di, 2 * j + dj, 2 * k + dk));
+                    volume += metric->volume()[children.back()];
+                }
+        for (std::size_t c : children) sources.push_back({c, s.watts * metric->volume()[c] / volume});
+    }
+    return copy_on_grid(solver, std::move(metric), prolong_field(n, field_of(solver)), std::move(sources));
+}
+
+StepErrors estimate_step_errors(const ParticleSolver& solver, double dt, const std::string& scheme,
+                                GridCopy grid_copy) {
     StepErrors out;
     // The step the run takes, on a copy.
     auto full = copy_solver(solver);
@@ -163,10 +239,28 @@ StepErrors estimate_step_errors(const ParticleSolver& solver, double dt, const s
     const double two_p = std::pow(2.0, p > 0 ? p : 1);
     out.time_K = rms_difference(t_full, field_of(*half), solver.metric().volume()) * two_p / (two_p - 1);
 
+    const double spatial = std::pow(2.0, 2);
+    if (grid_copy == GridCopy::Finer) {
+        // The same step on twice the cells per direction, from the prolonged state; increments
+        // are compared, so that the restriction of the prolonged field (not exactly the field)
+        // cancels.
+        auto fine = fine_copy(solver);
+        const std::vector<double> fine_before = restrict_field(fine->metric(), field_of(*fine));
+        if (failed(fine->advance(dt, out.scheme), "fine step", out)) return out;
+        std::vector<double> fine_step = restrict_field(fine->metric(), field_of(*fine));
+        const std::vector<double> before = field_of(solver);
+        for (std::size_t c = 0; c < fine_step.size(); ++c) fine_step[c] += before[c] - fine_before[c];
+        out.grid_K = rms_difference(fine_step, t_full, solver.metric().volume()) * spatial / (spatial - 1);
+        return out;
+    }
     // The same step on half the cells per direction, from the restricted state.
+    if (solver.metric().n() % 2 != 0 || solver.metric().n() < 8) {
+        out.ok = false;
+        out.message = "the half-grid estimate needs an even grid >= 8";
+        return out;
+    }
     auto coarse = coarse_copy(solver);
     if (failed(coarse->advance(dt, out.scheme), "coarse step", out)) return out;
-    const double spatial = std::pow(2.0, 2);
     out.grid_K = rms_difference(restrict_field(solver.metric(), t_full), field_of(*coarse),
                                 parent_volumes(solver.metric())) /
                  (spatial - 1);
