@@ -59,9 +59,10 @@ def log_errors(log):
 
 # ---- thermo tables -------------------------------------------------------------------------
 
-def thermo_blocks(log):
+def thermo_blocks(log, value=float):
     """The thermo tables of a log, one per `run`: a list of blocks, each a list of
-    {column: value} rows (a row starts with its integer step and has one value per column)."""
+    {column: value} rows (a row starts with its integer step and has one value per column).
+    value=str keeps the printed words (bit-for-bit comparisons of %.17g output)."""
     blocks, head = [], None
     for line in open(log, errors="replace"):
         w = line.split()
@@ -72,15 +73,15 @@ def thermo_blocks(log):
             head = None
         elif head and w and len(w) == len(head) and _INTEGER.fullmatch(w[0]):
             try:
-                blocks[-1].append(dict(zip(head, map(float, w))))
+                blocks[-1].append(dict(zip(head, map(value, w))))
             except ValueError:
                 pass
     return blocks
 
 
-def thermo_rows(log):
+def thermo_rows(log, value=float):
     """Every thermo row of a log, all runs in order."""
-    return [row for block in thermo_blocks(log) for row in block]
+    return [row for block in thermo_blocks(log, value) for row in block]
 
 
 def last_thermo(log):

@@ -122,13 +122,14 @@ FixIbdSuperquadric::FixIbdSuperquadric(LAMMPS* lammps, int narg, char** arg) : F
     count_walls();
 
     scalar_flag = vector_flag = 1;
-    size_vector = kVector + kBooked + static_cast<int>(walls_.size());
+    size_vector = first_estimate_entry() + estimate_entries();
     global_freq = 1;
     extscalar = 1;
     extvector = -1;  // per component: energies are extensive, the relative imbalance is not
     extlist = new int[size_vector];
     std::fill(extlist, extlist + size_vector, 1);
     extlist[5] = extlist[kVector - 1] = 0;  // imbalance / largest term, bytes per particle
+    std::fill(extlist + first_estimate_entry(), extlist + size_vector, 0);  // error estimates, K
     peratom_flag = 1;
     size_peratom_cols = kColumns;
     peratom_freq = 1;
@@ -256,6 +257,7 @@ void FixIbdSuperquadric::setup(int) {
 
 void FixIbdSuperquadric::post_run() {
     fold_tallies();
+    report_estimates();
     timing_.report(world, id, screen, logfile);
 }
 
@@ -398,6 +400,7 @@ void FixIbdSuperquadric::thermal_step() {
     apply_boundaries();
     timing_.end();
     gather_sources();
+    estimate_errors(dt);
     plan_counts_ = {0, 0, 0};
     std::vector<long> bad_cell(n, -1);
     const std::vector<double> generated_before = generated_heat();
@@ -892,6 +895,7 @@ double FixIbdSuperquadric::compute_scalar() {
 double FixIbdSuperquadric::compute_vector(int k) {
     const auto timed = timing_.entry();
     const auto thermo = timing_.section(ibd::lig::kOutput);
+    if (k >= first_estimate_entry()) return estimate_entry(k - first_estimate_entry());
     if (k >= kVector) {
         const double local = k < kVector + kBooked ? booked_J_[k - kVector] : wall_J_[k - kVector - kBooked];
         double sum = 0;

@@ -13,6 +13,9 @@ endif()
 add_executable(test_embedded test_embedded.cpp)
 target_link_libraries(test_embedded PRIVATE ibd_liggghts ibd_test_mpi_main)
 gtest_discover_tests(test_embedded PROPERTIES LABELS liggghts DISCOVERY_TIMEOUT 60)
+add_executable(test_embedded_estimate test_embedded_estimate.cpp)
+target_link_libraries(test_embedded_estimate PRIVATE ibd_liggghts ibd_test_mpi_main)
+gtest_discover_tests(test_embedded_estimate PROPERTIES LABELS liggghts DISCOVERY_TIMEOUT 60)
 
 set(run ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_case.py)
 set(exe --exe $<TARGET_FILE:liggghts-ibd>)
@@ -191,3 +194,11 @@ add_test(NAME liggghts.timing_breakdown
          COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/timing_breakdown.py --exe $<TARGET_FILE:liggghts-ibd>
                  --deck ${decks}/in.poured_bed_2000 --work ${work}/timing_breakdown --np 1 2)
 set_tests_properties(liggghts.timing_breakdown PROPERTIES LABELS liggghts TIMEOUT 120)
+
+# error_estimate (docs/accuracy.md): per-atom results bit for bit with and without it, the four
+# estimate entries the same bits on np 1 and np 2, the end-of-run log line.
+add_test(NAME liggghts.error_estimate_np12
+         COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/error_estimate.py $<TARGET_FILE:liggghts-ibd>
+                 --deck ${CMAKE_CURRENT_SOURCE_DIR}/decks/in.error_estimate --data ${decks}/data.ballistic
+                 --work ${work}/error_estimate)
+set_tests_properties(liggghts.error_estimate_np12 PROPERTIES LABELS liggghts TIMEOUT 120)
