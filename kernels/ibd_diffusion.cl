@@ -16,8 +16,9 @@
  * for particles that need fewer this advance (info[0]); `done` sub-steps were run before.
  *
  * Per-particle rows (src_fix_ibd/core/ibd/pool.hpp PoolPlan): params[p * pstride + ...] =
- * flux_scale, area_scale, step_scale, unused, patch table; info[3 p ..] = sub-steps, first
- * source, end of sources.
+ * flux_scale, area_scale, step_scale, 1 / (rho c_p L^3), patch table; info[IBD_INFO_STRIDE p ..]
+ * = sub-steps, first source, end of sources, (RKL2), (RKL2), scheme (ibd_kernel.h). The fused
+ * kernel of ibd_fused.cl replaces this one where the grid's planes fit the local memory.
  */
 #ifdef IBD_DOUBLE
 #pragma OPENCL EXTENSION cl_khr_fp64 : enable
@@ -31,8 +32,6 @@
 #define IBD_FN static inline
 #include "ibd_kernel.h"
 
-#define IBD_PARAM_HEAD 4
-
 /* Cell coordinates of linear index c (x slowest), see ibd_cell. */
 static inline void ibd_cell_coords(int n, int c, int* p0, int* p1, int* p2) {
     *p0 = c / (n * n);
@@ -44,7 +43,7 @@ __kernel void ibd_euler_packet(int n, int done, int steps,
                                int first_particle,  /* row of work-group 0 in params/info */
                                __global ibd_real* fields,
                                int field_first,     /* work-group w owns particle field_first + w */
-                               __global ibd_real* scratch, /* 4 cells per work-group */
+                               __global ibd_real* scratch, /* IBD_SCRATCH_FIELDS cells per work-group */
                                __global const ibd_real* kface,
                                __global const ibd_real* barea,
                                __global const uchar* bpatch,
@@ -58,12 +57,13 @@ __kernel void ibd_euler_packet(int n, int done, int steps,
     const int cells = n * n * n;
     const int lid = (int)get_local_id(0), lsize = (int)get_local_size(0);
     __global ibd_real* t = fields + (size_t)(field_first + w) * (size_t)cells;
-    __global ibd_real* g = scratch + (size_t)w * 4 * (size_t)cells;
+    __global ibd_real* g = scratch + (size_t)w * IBD_SCRATCH_FIELDS * (size_t)cells;
     __global ibd_real* r = g + 3 * cells;
     __global const ibd_real* row = params + (size_t)p * (size_t)pstride;
     const ibd_real flux_scale = row[0], area_scale = row[1], step_scale = row[2];
     __global const ibd_real* patch = row + IBD_PARAM_HEAD;
-    const int nsub = info[3 * p], src_begin = info[3 * p + 1], src_end = info[3 * p + 2];
+    __global const int* in = info + IBD_INFO_STRIDE * p;
+    const int nsub = in[5] == IBD_SCHEME_EULER ? in[0] : 0, src_begin = in[1], src_end = in[2];
     int todo = nsub - done;
     if (todo > steps) todo = steps;  /* uniform over the work-group */
     int p0, p1, p2;

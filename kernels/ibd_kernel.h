@@ -60,6 +60,26 @@
 #define IBD_PATCH_STRIDE 4
 #endif
 
+#ifndef IBD_LAYOUT_DEFINED
+#define IBD_LAYOUT_DEFINED
+/* Per-particle tables of a pool advance (src_fix_ibd/core/ibd/pool.hpp PoolPlan), read by the
+ * OpenCL kernels: a parameter row is IBD_PARAM_HEAD numbers (flux_scale, area_scale,
+ * step_scale, 1 / (rho c_p L^3)) followed by the patch table; an info row is IBD_INFO_STRIDE
+ * ints (sub-steps, first source, end of sources, first RKL2 coefficient, RKL2 stages, scheme
+ * IBD_SCHEME_*). Scratch per particle, in cell arrays: IBD_SCRATCH_FIELDS for the two-pass Euler
+ * kernel (gradients, residual), IBD_RKL2_SCRATCH_FIELDS for the fused RKL2 kernel (M(Y0), three
+ * stage increments, the stage field), IBD_FCT_SCRATCH_FIELDS plus three face blocks for
+ * euler-fct (gradients, residual, low-order field, R+, R-; the cross fluxes). */
+#define IBD_PARAM_HEAD 4
+#define IBD_INFO_STRIDE 6
+#define IBD_SCRATCH_FIELDS 4
+#define IBD_RKL2_SCRATCH_FIELDS 5
+#define IBD_FCT_SCRATCH_FIELDS 7
+#define IBD_SCHEME_EULER 0
+#define IBD_SCHEME_RKL2 1
+#define IBD_SCHEME_FCT 2
+#endif
+
 /* Index of cell p = (p0,p1,p2). */
 IBD_FN int ibd_cell(int n, int p0, int p1, int p2) { return (p0 * n + p1) * n + p2; }
 
@@ -85,20 +105,59 @@ IBD_FN ibd_real ibd_interior_flux(ibd_real kdd, ibd_real kde, ibd_real kdf,
            (ibd_real)0.5 * (kde * (ge_low + ge_high) + kdf * (gf_low + gf_high));
 }
 
+/* ibd_interior_flux with the cross coefficients pre-halved (kde_half = Khat_de / 2, kdf_half =
+ * Khat_df / 2, the fused sweeps' tables): halving is exact, so the result is bit-identical. */
+IBD_FN ibd_real ibd_interior_flux_halved(ibd_real kdd, ibd_real kde_half, ibd_real kdf_half,
+                                         ibd_real t_low, ibd_real t_high,
+                                         ibd_real ge_low, ibd_real ge_high,
+                                         ibd_real gf_low, ibd_real gf_high) {
+    return kdd * (t_high - t_low) + (kde_half * (ge_low + ge_high) + kdf_half * (gf_low + gf_high));
+}
+
 /* Boundary face flux, heat gained by cell P (temperature tp), in watts. The normal gradient
  * uses the half-cell distance to the face; tangential derivatives of the boundary data are
  * left out (they vanish for data uniform on a patch). Robin: the convective resistance
  * 1/(h A) in series with the half-cell conduction resistance 1/G. */
 IBD_FN ibd_real ibd_boundary_flux(int type, ibd_real value, ibd_real h_conv, ibd_real t_inf,
                                   ibd_real kdd, ibd_real area, ibd_real tp,
-                                  ibd_real flux_scale, ibd_real area_scale) {
+                                  ibd_real flux_scale, ibd_real area_scale);
+
+/* A boundary face as three numbers, heat into the cell = coef (target - T_P) + q (the fused
+ * sweeps prepare them once per particle): Dirichlet coef = G, target = the value; Robin coef =
+ * G h A / (G + h A), target = t_inf; Neumann q = value A. The products are associated as in
+ * ibd_boundary_flux, G = (2 flux_scale) kdd, h A = (h_conv area_scale) area, so both give the
+ * same bits. */
+IBD_FN void ibd_boundary_coefficients(int type, ibd_real value, ibd_real h_conv, ibd_real t_inf,
+                                      ibd_real kdd, ibd_real area, ibd_real flux_scale,
+                                      ibd_real area_scale, ibd_real* coef, ibd_real* target,
+                                      ibd_real* q) {
     ibd_real g = (ibd_real)2 * flux_scale * kdd;
-    if (type == IBD_BC_DIRICHLET) return g * (value - tp);
-    if (type == IBD_BC_ROBIN) {
+    *coef = (ibd_real)0;
+    *target = (ibd_real)0;
+    *q = (ibd_real)0;
+    if (type == IBD_BC_DIRICHLET) {
+        *coef = g;
+        *target = value;
+    } else if (type == IBD_BC_ROBIN) {
         ibd_real ha = h_conv * area_scale * area;
-        return ha > (ibd_real)0 ? (t_inf - tp) * (g * ha / (g + ha)) : (ibd_real)0;
+        *coef = ha > (ibd_real)0 ? g * ha / (g + ha) : (ibd_real)0;
+        *target = t_inf;
+    } else {
+        *q = value * area_scale * area;
     }
-    return value * area_scale * area;
+}
+
+IBD_FN ibd_real ibd_boundary_heat(ibd_real coef, ibd_real target, ibd_real q, ibd_real tp) {
+    return coef * (target - tp) + q;
+}
+
+IBD_FN ibd_real ibd_boundary_flux(int type, ibd_real value, ibd_real h_conv, ibd_real t_inf,
+                                  ibd_real kdd, ibd_real area, ibd_real tp,
+                                  ibd_real flux_scale, ibd_real area_scale) {
+    ibd_real coef, target, q;
+    ibd_boundary_coefficients(type, value, h_conv, t_inf, kdd, area, flux_scale, area_scale,
+                              &coef, &target, &q);
+    return ibd_boundary_heat(coef, target, q, tp);
 }
 
 /* Per-index gradients next to a boundary face, second order in h (docs/method.md section 2.3):
@@ -129,6 +188,34 @@ IBD_FN int ibd_second_order_gradient(int n, int pe, int pf) {
     return n >= 3 && pe > 0 && pe < n - 1 && pf > 0 && pf < n - 1;
 }
 
+/* One-sided per-index gradient at a cell next to a low (index 0) or high (index n - 1) boundary
+ * face along e: the second-order forms above where `second` (ibd_second_order_gradient), else the
+ * first-order difference to the inner neighbour t1 and the face (a Dirichlet value tb half a cell
+ * away) or the cell itself. t2 is read only when `second`. */
+IBD_FN ibd_real ibd_gradient_low(int second, int dirichlet, ibd_real tb, ibd_real t0,
+                                 ibd_real t1, ibd_real t2) {
+    if (!second) return (t1 - (dirichlet ? tb : t0)) / (dirichlet ? (ibd_real)1.5 : (ibd_real)1);
+    return dirichlet ? ibd_gradient_low_dirichlet(tb, t0, t1) : ibd_gradient_low_flux(t0, t1, t2);
+}
+IBD_FN ibd_real ibd_gradient_high(int second, int dirichlet, ibd_real tb, ibd_real t0,
+                                  ibd_real t1, ibd_real t2) {
+    if (!second) return ((dirichlet ? tb : t0) - t1) / (dirichlet ? (ibd_real)1.5 : (ibd_real)1);
+    return dirichlet ? ibd_gradient_high_dirichlet(tb, t0, t1) : ibd_gradient_high_flux(t0, t1, t2);
+}
+
+/* Sums of a cell's six face fluxes in units of flux_scale, times flux_scale (the order of
+ * ibd_cell_residual): an inner cell ((Xh - Xl) + (Yh - Yl)) + (Zh - Zl); a cell next to the
+ * boundary (((((Xh - Xl) + Yh) - Yl) + Zh) - Zl), its boundary faces 0, plus b, its boundary
+ * heat summed 0 + x + y + z. */
+IBD_FN ibd_real ibd_inner_sum(ibd_real fs, ibd_real xl, ibd_real xh, ibd_real yl, ibd_real yh,
+                              ibd_real zl, ibd_real zh) {
+    return fs * (((xh - xl) + (yh - yl)) + (zh - zl));
+}
+IBD_FN ibd_real ibd_edge_sum(ibd_real fs, ibd_real xl, ibd_real xh, ibd_real yl, ibd_real yh,
+                             ibd_real zl, ibd_real zh, ibd_real b) {
+    return fs * (((((xh - xl) + yh) - yl) + zh) - zl) + b;
+}
+
 /* Per-index gradient h dT/dxi_e at cell p: centred inside; next to a boundary face the
  * second-order one-sided forms above, or (ibd_second_order_gradient false) the first-order ones:
  * the missing neighbour is the boundary face, a Dirichlet value half a cell away, otherwise the
@@ -143,16 +230,16 @@ IBD_FN ibd_real ibd_tangent_gradient(int n, int p0, int p1, int p2, int e,
     int s = ibd_stride(n, e);
     int pe = p[(e + 1) % 3], pf = p[(e + 2) % 3];
     if (p[e] > 0 && p[e] < n - 1) return (t[c + s] - t[c - s]) / (ibd_real)2;
-    if (ibd_second_order_gradient(n, pe, pf)) {
+    if (n >= 2) {
         int side = p[e] == 0 ? 0 : 1;
+        int second = ibd_second_order_gradient(n, pe, pf);
+        int two = second ? 2 * s : s; /* t2 is read only by the second-order forms */
         IBD_GLOBAL const ibd_real* q = patch + IBD_PATCH_STRIDE * bpatch[ibd_bface(n, e, side, pe, pf)];
         int dirichlet = (int)q[0] == IBD_BC_DIRICHLET;
-        if (side == 0)
-            return dirichlet ? ibd_gradient_low_dirichlet(q[1], t[c], t[c + s])
-                             : ibd_gradient_low_flux(t[c], t[c + s], t[c + 2 * s]);
-        return dirichlet ? ibd_gradient_high_dirichlet(q[1], t[c], t[c - s])
-                         : ibd_gradient_high_flux(t[c], t[c - s], t[c - 2 * s]);
+        if (side == 0) return ibd_gradient_low(second, dirichlet, q[1], t[c], t[c + s], t[c + two]);
+        return ibd_gradient_high(second, dirichlet, q[1], t[c], t[c - s], t[c - two]);
     }
+    /* one cell across: both neighbours are boundary faces */
     ibd_real lo, hi, dist = (ibd_real)0;
     if (p[e] > 0) {
         lo = t[c - s]; dist += (ibd_real)1;
@@ -233,13 +320,13 @@ IBD_FN ibd_real ibd_inner_cell_residual(int n, int i, int j, int k,
     IBD_GLOBAL const ibd_real* ky = kface + 3 * block;
     IBD_GLOBAL const ibd_real* kz = kface + 6 * block;
     /* x faces: e = y, f = z; y faces: e = z, f = x; z faces: e = x, f = y */
-    ibd_real r = ibd_face_flux_at(kx, block, ibd_face(n, i + 1, j, k), c, c + sx, t, gy, gz) -
-                 ibd_face_flux_at(kx, block, ibd_face(n, i, j, k), c - sx, c, t, gy, gz);
-    r += ibd_face_flux_at(ky, block, ibd_face(n, j + 1, k, i), c, c + sy, t, gz, gx) -
-         ibd_face_flux_at(ky, block, ibd_face(n, j, k, i), c - sy, c, t, gz, gx);
-    r += ibd_face_flux_at(kz, block, ibd_face(n, k + 1, i, j), c, c + 1, t, gx, gy) -
-         ibd_face_flux_at(kz, block, ibd_face(n, k, i, j), c - 1, c, t, gx, gy);
-    return flux_scale * r;
+    return ibd_inner_sum(flux_scale,
+                         ibd_face_flux_at(kx, block, ibd_face(n, i, j, k), c - sx, c, t, gy, gz),
+                         ibd_face_flux_at(kx, block, ibd_face(n, i + 1, j, k), c, c + sx, t, gy, gz),
+                         ibd_face_flux_at(ky, block, ibd_face(n, j, k, i), c - sy, c, t, gz, gx),
+                         ibd_face_flux_at(ky, block, ibd_face(n, j + 1, k, i), c, c + sy, t, gz, gx),
+                         ibd_face_flux_at(kz, block, ibd_face(n, k, i, j), c - 1, c, t, gx, gy),
+                         ibd_face_flux_at(kz, block, ibd_face(n, k + 1, i, j), c, c + 1, t, gx, gy));
 }
 
 /* Heat gained by cell p through its boundary face (d, side), in watts. */

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "ibd/kernel.hpp"
+#include "ibd/sweep.hpp"
 #include "opencl/ocl.hpp"
 
 #ifdef _OPENMP
@@ -21,7 +22,9 @@ namespace ibd::ocl {
 
 namespace {
 
-constexpr const char* kKernelFile = "ibd_diffusion.cl";
+constexpr const char* kKernelFile = "ibd_diffusion.cl";  // two-pass Euler (any grid)
+constexpr const char* kFusedFile = "ibd_fused.cl";       // fused Euler and RKL2 (per grid)
+constexpr const char* kFctFile = "ibd_fct.cl";           // euler-fct (per grid)
 constexpr std::size_t kDefaultPacket = 64;
 constexpr std::size_t kMaxChunk = 256;
 
@@ -52,7 +55,7 @@ template <class Real> void nan_fill(Real* x, std::size_t count, int threads) {
 // buffer and the kernel scratch, on its own in-order queue.
 template <class Real> struct Slot {
     cl::CommandQueue queue;
-    cl::Buffer pinned, fields, scratch;
+    cl::Buffer pinned, fields, scratch;  // scratch: Impl::scratch_values() reals
     Real* host = nullptr;
     std::size_t capacity = 0, scratch_capacity = 0;  // values
     cl::Event downloaded;
@@ -66,15 +69,25 @@ template <class Real> struct OpenClEngine<Real>::Impl {
     std::string options;
     cl::Program program;
     cl::Kernel kernel, fill_nan;
+    // Per grid (built by prepare_programs): the fused Euler / RKL2 kernels and euler-fct.
+    int grid = -1;
+    bool fused = false;  // the fused kernels fit the device (local memory, n >= 3)
+    std::string grid_options;
+    cl::Kernel euler_fused, rkl2_fused, fct;
+    std::size_t local_mem = 0;
     std::vector<Slot<Real>> slots;
     // Shared tables (metric + patch map), uploaded once per pool geometry.
     const Metric* metric_key = nullptr;
     const PatchMap* map_key = nullptr;
-    cl::Buffer kface, barea, bpatch, inv_vol;
+    cl::Buffer kface, barea, bpatch, inv_vol, table;
+    int table_stride = 0, table_yoff = 0, table_zoff = 0;
     std::size_t fixed_bytes = 0;
     // Per-advance tables.
-    cl::Buffer params, info, src_cell, src_watts;
-    std::size_t params_cap = 0, info_cap = 0, src_cell_cap = 0, src_watts_cap = 0;
+    cl::Buffer params, info, src_cell, src_watts, coef, acc;
+    std::size_t params_cap = 0, info_cap = 0, src_cell_cap = 0, src_watts_cap = 0, coef_cap = 0,
+                acc_cap = 0;
+    unsigned schemes = 0;            // PoolPlan::schemes of the advance in progress
+    std::size_t scratch_per = 0;     // scratch reals per particle of the advance in progress
     // Resident mode.
     cl::Buffer resident;
     std::size_t resident_cap = 0;
@@ -100,6 +113,9 @@ template <class Real> struct OpenClEngine<Real>::Impl {
     }
 
     void upload_geometry(const ParticlePool<Real>& pool);
+    void prepare_programs(int n);
+    void upload_plan(const PoolPlan<Real>& plan, std::size_t cells);
+    std::size_t scratch_values() const { return std::max<std::size_t>(chunk * scratch_per, 1); }
     void size_packets(const ParticlePool<Real>& pool);
     void launch(cl::CommandQueue& q, const ParticlePool<Real>& pool, const cl::Buffer& fields,
                 const cl::Buffer& scratch, std::size_t first, std::size_t count,
@@ -133,6 +149,7 @@ template <class Real> OpenClEngine<Real>::OpenClEngine(const EngineOptions& o) :
                                      "' has no cl_khr_fp64: use --precision float");
         m.options = build_options(dbl, o.contract);
         m.program = ProgramCache::global().get(m.dev, kKernelFile, m.options);
+        m.local_mem = m.dev.device.template getInfo<CL_DEVICE_LOCAL_MEM_SIZE>();
         m.kernel = cl::Kernel(m.program, "ibd_euler_packet");
         m.fill_nan = cl::Kernel(m.program, "ibd_fill_nan");
         m.slots.resize(static_cast<std::size_t>(o.queues));
@@ -189,9 +206,65 @@ template <class Real> void OpenClEngine<Real>::Impl::upload_geometry(const Parti
     upload(barea, cap[1], ba);
     upload(inv_vol, cap[2], iv);
     upload(bpatch, cap[3], ids);
-    fixed_bytes = (kf.size() + ba.size() + iv.size()) * sizeof(Real) + ids.size();
+    // The fused kernels read the sweep's re-laid coefficients (sweep.hpp SweepTable).
+    const std::shared_ptr<const SweepTable<Real>> st = sweep_table<Real>(pool.metric_ptr());
+    const std::vector<Real> tab(st->plane(0), st->plane(0) + st->n() * st->plane_stride());
+    std::size_t tcap = 0;
+    upload(table, tcap, tab);
+    table_stride = static_cast<int>(st->plane_stride());
+    table_yoff = static_cast<int>(st->y_offset());
+    table_zoff = static_cast<int>(st->z_offset());
+    fixed_bytes = (kf.size() + ba.size() + iv.size() + tab.size()) * sizeof(Real) + ids.size();
     metric_key = &g;
     map_key = &pool.map();
+}
+
+// The per-grid programs: grid and work-group size are compile-time constants of the fused
+// kernels (-D IBD_GRID, -D IBD_LOCAL), so each grid a run uses is built once (and cached).
+template <class Real> void OpenClEngine<Real>::Impl::prepare_programs(int n) {
+    if (n == grid) return;
+    const std::size_t planes_bytes = (12 * static_cast<std::size_t>(n) * n + n + 1) * sizeof(Real);
+    fused = n >= 3 && planes_bytes + 1024 <= local_mem;
+    std::ostringstream o;
+    o << options << " -D IBD_GRID=" << n << " -D IBD_LOCAL=" << local;
+    if (dev.has_fp64 && sizeof(Real) != sizeof(double)) o << " -D IBD_FP64=1";
+    grid_options = o.str();
+    if (fused) {
+        cl::Program f = ProgramCache::global().get(dev, kFusedFile, grid_options);
+        euler_fused = cl::Kernel(f, "ibd_euler_fused");
+        rkl2_fused = cl::Kernel(f, "ibd_rkl2_fused");
+    }
+    fct = cl::Kernel();  // built when a plan first asks for euler-fct (upload_plan)
+    grid = n;
+    log("grid " + std::to_string(n) + ": " + (fused ? "fused kernels" : "two-pass euler kernel") +
+        ", options " + grid_options);
+}
+
+template <class Real>
+void OpenClEngine<Real>::Impl::upload_plan(const PoolPlan<Real>& plan, std::size_t cells) {
+    upload(params, params_cap, plan.params);
+    upload(info, info_cap, plan.info);
+    upload(src_cell, src_cell_cap, plan.src_cell);
+    upload(src_watts, src_watts_cap, plan.src_watts);
+    schemes = plan.schemes;
+    const bool rkl2 = schemes & (1u << int(PoolScheme::Rkl2));
+    const bool fct_used = schemes & (1u << int(PoolScheme::EulerFct));
+    if (rkl2 && !fused)
+        throw std::runtime_error("opencl: scheme rkl2 needs the fused kernel, which does not fit grid " +
+                                 std::to_string(grid) + " on '" + dev.device_name + "' (local memory " +
+                                 std::to_string(local_mem) + " B): use scheme euler or backend cpu");
+    if (rkl2) upload(coef, coef_cap, plan.coef);
+    if (fct_used && fct() == nullptr)
+        fct = cl::Kernel(ProgramCache::global().get(dev, kFctFile, grid_options), "ibd_fct_packet");
+    if (fct_used) {  // h and 1 / (rho c_p L^3) in the kernel's accumulation type
+        if (dev.has_fp64) upload(acc, acc_cap, plan.acc);
+        else upload(acc, acc_cap, std::vector<float>(plan.acc.begin(), plan.acc.end()));
+    }
+    const std::size_t block = static_cast<std::size_t>(grid + 1) * grid * grid;
+    scratch_per = 0;
+    if (schemes & 1u) scratch_per = fused ? 0 : IBD_SCRATCH_FIELDS * cells;
+    if (rkl2) scratch_per = std::max<std::size_t>(scratch_per, IBD_RKL2_SCRATCH_FIELDS * cells);
+    if (fct_used) scratch_per = std::max(scratch_per, IBD_FCT_SCRATCH_FIELDS * cells + 3 * block);
 }
 
 template <class Real> void OpenClEngine<Real>::Impl::size_packets(const ParticlePool<Real>& pool) {
@@ -230,31 +303,53 @@ void OpenClEngine<Real>::Impl::launch(cl::CommandQueue& q, const ParticlePool<Re
                                       int pstride) {
     // Kernel arguments are captured at enqueue time, so one kernel object serves all queues.
     if (opt.poison) {  // stale scratch must never be read: start every packet from NaN
-        const std::size_t values = 4 * chunk * pool.cells();
+        const std::size_t values = scratch_values();
         fill_nan.setArg(0, scratch);
         fill_nan.setArg(1, static_cast<int>(values));
         q.enqueueNDRangeKernel(fill_nan, cl::NullRange, cl::NDRange(values), cl::NullRange);
     }
     for (std::size_t c0 = 0; c0 < count; c0 += chunk) {
         const std::size_t c = std::min(chunk, count - c0);
-        int a = 0;
-        kernel.setArg(a++, pool.n());
-        kernel.setArg(a++, static_cast<int>(done));
-        kernel.setArg(a++, static_cast<int>(steps));
-        kernel.setArg(a++, static_cast<int>(first + c0));
-        kernel.setArg(a++, fields);
-        kernel.setArg(a++, static_cast<int>(field_first + c0));
-        kernel.setArg(a++, scratch);
-        kernel.setArg(a++, kface);
-        kernel.setArg(a++, barea);
-        kernel.setArg(a++, bpatch);
-        kernel.setArg(a++, inv_vol);
-        kernel.setArg(a++, params);
-        kernel.setArg(a++, pstride);
-        kernel.setArg(a++, info);
-        kernel.setArg(a++, src_cell);
-        kernel.setArg(a++, src_watts);
-        q.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(c * local), cl::NDRange(local));
+        // Each kernel skips the particles of the other schemes.
+        for (int sch = 0; sch < 3; ++sch) {
+            if (!(schemes & (1u << sch))) continue;
+            cl::Kernel& k = sch == int(PoolScheme::EulerFct) ? fct
+                          : sch == int(PoolScheme::Rkl2)   ? rkl2_fused
+                          : fused                          ? euler_fused
+                                                           : kernel;
+            const bool two_pass = sch == int(PoolScheme::Euler) && !fused;
+            int a = 0;
+            if (two_pass) k.setArg(a++, pool.n());
+            k.setArg(a++, static_cast<int>(done));
+            k.setArg(a++, static_cast<int>(steps));
+            k.setArg(a++, static_cast<int>(first + c0));
+            k.setArg(a++, fields);
+            k.setArg(a++, static_cast<int>(field_first + c0));
+            if (sch != int(PoolScheme::Euler) || two_pass) k.setArg(a++, scratch);
+            if (sch != int(PoolScheme::EulerFct) && !two_pass) {
+                k.setArg(a++, table);
+                k.setArg(a++, table_stride);
+                k.setArg(a++, table_yoff);
+                k.setArg(a++, table_zoff);
+            }
+            k.setArg(a++, kface);
+            k.setArg(a++, barea);
+            k.setArg(a++, bpatch);
+            k.setArg(a++, inv_vol);
+            k.setArg(a++, params);
+            k.setArg(a++, pstride);
+            k.setArg(a++, info);
+            k.setArg(a++, src_cell);
+            k.setArg(a++, src_watts);
+            if (sch == int(PoolScheme::Rkl2)) k.setArg(a++, coef);
+            if (sch == int(PoolScheme::EulerFct)) k.setArg(a++, acc);
+            if (sch != int(PoolScheme::EulerFct) && !two_pass) {  // ibd_fused.cl IBD_LOCAL_ARGS
+                const std::size_t n = static_cast<std::size_t>(grid), nn = n * n;
+                for (const std::size_t reals : {6 * nn, nn, 2 * nn, nn + n, nn + 1, nn})
+                    k.setArg(a++, cl::Local(reals * sizeof(Real)));
+            }
+            q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(c * local), cl::NDRange(local));
+        }
     }
 }
 
@@ -267,8 +362,8 @@ void OpenClEngine<Real>::Impl::run_resident(ParticlePool<Real>& pool, const Pool
     }
     resident_scratch.resize(slots.size());
     for (cl::Buffer& b : resident_scratch)
-        if (b() == nullptr || b.getInfo<CL_MEM_SIZE>() < 4 * chunk * cells * sizeof(Real))
-            b = device_buffer<Real>(dev.context, 4 * chunk * cells);
+        if (b() == nullptr || b.getInfo<CL_MEM_SIZE>() < scratch_values() * sizeof(Real))
+            b = device_buffer<Real>(dev.context, scratch_values());
     slots[0].queue.enqueueWriteBuffer(resident, CL_TRUE, 0, total * sizeof(Real), pool.data());
     if (opt.poison) nan_fill(pool.data(), total, threads());
     if (opt.on_device) opt.on_device(0, pool.size());
@@ -287,16 +382,21 @@ void OpenClEngine<Real>::Impl::run_resident(ParticlePool<Real>& pool, const Pool
 template <class Real>
 void OpenClEngine<Real>::Impl::ensure_slot(Slot<Real>& s, std::size_t particles, std::size_t cells) {
     const std::size_t need = particles * cells;
-    if (s.capacity >= need && s.scratch_capacity >= 4 * chunk * cells) return;
+    if (s.capacity >= need && s.scratch_capacity >= scratch_values()) return;
+    if (s.capacity >= need) {  // only the scratch grows (a scheme with more of it)
+        s.scratch = device_buffer<Real>(dev.context, scratch_values());
+        s.scratch_capacity = scratch_values();
+        return;
+    }
     if (s.host) s.queue.enqueueUnmapMemObject(s.pinned, s.host);
     s.queue.finish();
     s.pinned = cl::Buffer(dev.context, CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR, need * sizeof(Real));
     s.host = static_cast<Real*>(s.queue.enqueueMapBuffer(
         s.pinned, CL_TRUE, CL_MAP_READ | CL_MAP_WRITE, 0, need * sizeof(Real)));
     s.fields = device_buffer<Real>(dev.context, need);
-    s.scratch = device_buffer<Real>(dev.context, 4 * chunk * cells);
+    s.scratch = device_buffer<Real>(dev.context, scratch_values());
     s.capacity = need;
-    s.scratch_capacity = 4 * chunk * cells;
+    s.scratch_capacity = scratch_values();
 }
 
 // Pool -> pinned buffer (and poison the pool copy).
@@ -359,18 +459,16 @@ PoolAdvanceReport OpenClEngine<Real>::advance(ParticlePool<Real>& pool, double d
     Impl& m = *impl_;
     PoolAdvanceReport rep;
     if (pool.size() == 0) return rep;
-    const PoolPlan<Real> plan = pool.plan(dt);
+    const PoolPlan<Real> plan = pool.plan(dt, this->scheme());
     // Stored heat at the start, for the ledger (see below).
     std::vector<double> e0(pool.size());
     for (std::size_t i = 0; i < pool.size(); ++i) e0[i] = pool.energy(i);
     m.bytes = 0;
     try {
         m.upload_geometry(pool);
-        m.upload(m.params, m.params_cap, plan.params);
-        m.upload(m.info, m.info_cap, plan.info);
-        m.upload(m.src_cell, m.src_cell_cap, plan.src_cell);
-        m.upload(m.src_watts, m.src_watts_cap, plan.src_watts);
+        m.prepare_programs(pool.n());
         m.size_packets(pool);
+        m.upload_plan(plan, pool.cells());
         if (m.opt.mode == "resident") m.run_resident(pool, plan);
         else m.run_swapped(pool, plan);
     } catch (const cl::Error& e) {
@@ -390,7 +488,7 @@ PoolAdvanceReport OpenClEngine<Real>::advance(ParticlePool<Real>& pool, double d
         rep.particle_substeps += nsub;
     }
     rep.max_substeps = plan.max_substeps;
-    rep.cell_updates = static_cast<double>(rep.particle_substeps) * static_cast<double>(pool.cells());
+    rep.cell_updates = static_cast<double>(plan.sweeps) * static_cast<double>(pool.cells());
     rep.bytes_host_device = m.bytes;
     rep.bad_particle = first_bad_particle(pool);
     if (rep.bad_particle >= 0) {

@@ -63,6 +63,8 @@ public:
     explicit OpenClEngine(const EngineOptions& options);
     ~OpenClEngine() override;
     std::string name() const override { return "opencl"; }
+    // auto: per particle the choice of the scheme "auto" where that is euler, else rkl2.
+    std::string schemes() const override { return "euler|rkl2|euler-fct|auto"; }
     PoolAdvanceReport advance(ParticlePool<Real>& pool, double dt) override;
     // Valid after the first advance (packet sizes depend on the pool).
     EngineInfo info() const;

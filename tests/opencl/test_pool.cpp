@@ -78,8 +78,8 @@ TEST(Pool, LayoutIsParticleMajorCellsContiguous) {
     EXPECT_EQ(plan.param_stride, ibd::kPoolParamHead + 4 * 4);  // 3 rules + adiabatic
     EXPECT_EQ(plan.info.size(), 3u * ibd::kPoolInfoStride);
     EXPECT_EQ(plan.src_cell.size(), 9u);  // 3 sources each
-    EXPECT_EQ(plan.info[1 * 3 + 1], 3);   // particle 1's first source
-    EXPECT_EQ(plan.info[1 * 3 + 2], 6);
+    EXPECT_EQ(plan.info[1 * ibd::kPoolInfoStride + 1], 3);   // particle 1's first source
+    EXPECT_EQ(plan.info[1 * ibd::kPoolInfoStride + 2], 6);
     EXPECT_EQ(plan.params[1 * plan.param_stride + ibd::kPoolParamHead + 4 + 1], 360.0f);
 }
 

@@ -22,6 +22,45 @@
 
 namespace ibd {
 
+template <class Real>
+double fct_low_order_limit(const OperatorView<Real>& op, const Real* inv_vol, double inv_mass_scale) {
+    const int n = op.n;
+    const std::size_t block = static_cast<std::size_t>(n + 1) * n * n;
+    auto mass = [&](std::size_t c) { return 1.0 / (inv_vol[c] * inv_mass_scale); };
+    double limit = std::numeric_limits<double>::infinity();
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            for (int k = 0; k < n; ++k) {
+                const int p[3] = {i, j, k};
+                double diag = 0;
+                for (int d = 0; d < 3; ++d) {
+                    const int e = (d + 1) % 3, f = (d + 2) % 3;
+                    for (int side = 0; side < 2; ++side) {
+                        const int pd = p[d] + side;  // face coordinate along d
+                        const double kdd = op.kface[(d * 3) * block + kernel_double::ibd_face(n, pd, p[e], p[f])];
+                        const bool boundary = (side == 0 && p[d] == 0) || (side == 1 && p[d] == n - 1);
+                        if (!boundary) {
+                            diag += op.flux_scale * kdd;
+                            continue;
+                        }
+                        // Boundary conductance: the kernel's flux with T_P = 1 and zero data.
+                        const Real* q = op.patch + IBD_PATCH_STRIDE * op.bpatch[bface_index(n, d, side, p[e], p[f])];
+                        const int type = static_cast<int>(q[0]);
+                        if (type == IBD_BC_NEUMANN) continue;
+                        const double area = op.barea[bface_index(n, d, side, p[e], p[f])];
+                        diag -= kernel_double::ibd_boundary_flux(type, 0.0, q[2], 0.0, kdd, area, 1.0,
+                                                                op.flux_scale, op.area_scale);
+                    }
+                }
+                const std::size_t c = static_cast<std::size_t>(cell_index(n, i, j, k));
+                if (diag > 0) limit = std::min(limit, mass(c) / diag);
+            }
+    return limit;
+}
+
+template double fct_low_order_limit<double>(const OperatorView<double>&, const double*, double);
+template double fct_low_order_limit<float>(const OperatorView<float>&, const float*, double);
+
 namespace {
 
 template <class Real> struct FctStep {
@@ -46,38 +85,7 @@ template <class Real> struct FctStep {
     double mass(std::size_t c) const { return 1.0 / (s.inv_vol[c] * s.inv_mass_scale); }
 
     // Largest step for which the low-order update is a convex combination.
-    double low_order_limit() const {
-        const OperatorView<Real>& op = s.op;
-        double limit = std::numeric_limits<double>::infinity();
-        for (int i = 0; i < n; ++i)
-            for (int j = 0; j < n; ++j)
-                for (int k = 0; k < n; ++k) {
-                    const int p[3] = {i, j, k};
-                    double diag = 0;
-                    for (int d = 0; d < 3; ++d) {
-                        const int e = (d + 1) % 3, f = (d + 2) % 3;
-                        for (int side = 0; side < 2; ++side) {
-                            const int pd = p[d] + side;  // face coordinate along d
-                            const double kdd = op.kface[(d * 3) * block + kernel_double::ibd_face(n, pd, p[e], p[f])];
-                            const bool boundary = (side == 0 && p[d] == 0) || (side == 1 && p[d] == n - 1);
-                            if (!boundary) {
-                                diag += op.flux_scale * kdd;
-                                continue;
-                            }
-                            // Boundary conductance: the kernel's flux with T_P = 1 and zero data.
-                            const Real* q = op.patch + IBD_PATCH_STRIDE * op.bpatch[bface_index(n, d, side, p[e], p[f])];
-                            const int type = static_cast<int>(q[0]);
-                            if (type == IBD_BC_NEUMANN) continue;
-                            const double area = op.barea[bface_index(n, d, side, p[e], p[f])];
-                            diag -= kernel_double::ibd_boundary_flux(type, 0.0, q[2], 0.0, kdd, area, 1.0,
-                                                                    op.flux_scale, op.area_scale);
-                        }
-                    }
-                    const std::size_t c = static_cast<std::size_t>(cell_index(n, i, j, k));
-                    if (diag > 0) limit = std::min(limit, mass(c) / diag);
-                }
-        return limit;
-    }
+    double low_order_limit() const { return fct_low_order_limit(s.op, s.inv_vol, s.inv_mass_scale); }
 
     // One limited step of length h. Returns the heat that entered through the boundary, J.
     double step(double h) {

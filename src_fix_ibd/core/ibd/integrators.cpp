@@ -309,13 +309,17 @@ constexpr double kAutoTolerance = 1e-3;
 
 constexpr double kEulerPerRkl2Stage = 2;
 
-const char* auto_choice(double dt, double dt_explicit, double dt_stable, double rate) {
+}  // namespace
+
+const char* schemes::auto_choice(double dt, double dt_explicit, double dt_stable, double rate) {
     if (dt <= dt_explicit) return "euler";
     if (std::ceil(dt / dt_explicit) <= kEulerPerRkl2Stage * rkl2_stages(dt / dt_stable)) return "euler";
     const double z = M_PI * M_PI * rate * dt;
     if (z * z / 12.0 > kAutoTolerance) return "implicit-be";
     return rkl2_stages(dt / dt_stable) <= kRkl2StableStages ? "rkl2" : "trbdf2";
 }
+
+namespace {
 
 template <class Real> AdvanceResult advance_auto(Stepper<Real>& s, double dt) {
     AdvanceResult res;

@@ -9,7 +9,9 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "ibd/fct.hpp"
 #include "ibd/integrator.hpp"
+#include "ibd/schemes.hpp"
 #include "ibd/kernel.hpp"
 #include "ibd/sweep.hpp"
 
@@ -193,7 +195,44 @@ template <class Real> void ParticlePool<Real>::unpack(std::size_t i, const doubl
     ledger_[i].generated_J = in[cells_ + 3];
 }
 
-template <class Real> PoolPlan<Real> ParticlePool<Real>::plan(double dt) const {
+const char* pool_scheme_name(PoolScheme s) {
+    switch (s) {
+        case PoolScheme::Rkl2: return "rkl2";
+        case PoolScheme::EulerFct: return "euler-fct";
+        default: return "euler";
+    }
+}
+
+template <class Real> bool PoolEngine<Real>::runs(const std::string& scheme) const {
+    const std::string list = "|" + schemes() + "|";
+    return list.find("|" + scheme + "|") != std::string::npos;
+}
+
+template <class Real> void PoolEngine<Real>::set_scheme(const std::string& scheme) {
+    if (!runs(scheme))
+        throw std::invalid_argument("backend " + name() + " does not run scheme '" + scheme +
+                                    "' (it runs " + schemes() + ")");
+    scheme_ = scheme;
+}
+
+namespace {
+
+// The scheme particle i of `pool` takes for an advance by dt (ParticlePool::plan).
+template <class Real>
+PoolScheme particle_scheme(const ParticlePool<Real>& pool, std::size_t i, double dt, const std::string& scheme) {
+    if (scheme == "euler") return PoolScheme::Euler;
+    if (scheme == "rkl2") return PoolScheme::Rkl2;
+    if (scheme == "euler-fct") return PoolScheme::EulerFct;
+    if (scheme != "auto") throw std::invalid_argument("pool: no engine runs scheme '" + scheme + "'");
+    const OperatorView<Real> op = pool.view(i);
+    const double rate = double(op.flux_scale) / pool.mass_scale(i) * op.n / 2.0;  // diffusion_rate
+    const std::string pick = schemes::auto_choice(dt, pool.substep_limit(i), pool.stable_dt(i), rate);
+    return pick == "euler" ? PoolScheme::Euler : PoolScheme::Rkl2;
+}
+
+}  // namespace
+
+template <class Real> PoolPlan<Real> ParticlePool<Real>::plan(double dt, const std::string& scheme) const {
     PoolPlan<Real> p;
     const std::size_t np = size();
     const std::size_t ps = patch_count() * IBD_PATCH_STRIDE;
@@ -201,20 +240,55 @@ template <class Real> PoolPlan<Real> ParticlePool<Real>::plan(double dt) const {
     p.params.assign(np * p.param_stride, Real(0));
     p.info.assign(np * kPoolInfoStride, 0);
     p.h.resize(np);
+    p.acc.assign(2 * np, 0.0);
+    std::vector<PointSource> sorted;
     for (std::size_t i = 0; i < np; ++i) {
-        const long nsub = substeps(i, dt);
-        p.h[i] = dt / nsub;
+        const PoolScheme how = particle_scheme(*this, i, dt, scheme);
         const OperatorView<Real> op = view(i);
+        long nsub = 0;
+        int* info = p.info.data() + i * kPoolInfoStride;
+        if (how == PoolScheme::Rkl2) {  // advance_rkl2's plan (no T-dependent source here)
+            const schemes::Rkl2Plan r = schemes::rkl2_plan(dt, stable_[i], std::numeric_limits<double>::infinity());
+            nsub = r.super_steps;
+            p.h[i] = r.tau;
+            info[3] = static_cast<int>(p.coef.size());
+            info[4] = r.stages;
+            const std::vector<double> k = schemes::rkl2_coefficients(r.stages);
+            // Real(mu), Real(nu), Real(mu~ tau), Real(gamma~ tau), as Rkl2Step::combine rounds
+            p.coef.push_back(static_cast<Real>(k[0] * r.tau));
+            for (std::size_t j = 1; j < k.size(); j += 4)
+                p.coef.insert(p.coef.end(), {static_cast<Real>(k[j]), static_cast<Real>(k[j + 1]),
+                                             static_cast<Real>(k[j + 2] * r.tau), static_cast<Real>(k[j + 3] * r.tau)});
+            p.sweeps += nsub * r.stages;
+        } else if (how == PoolScheme::EulerFct) {  // advance_euler_fct's sub-steps
+            const double limit = std::min(fct_low_order_limit(op, metric_->inv_volume<Real>().data(), 1.0 / mass_scale(i)),
+                                          stable_[i]);
+            nsub = static_cast<long>(std::max(1.0, std::ceil(dt / limit * (1.0 - 1e-12))));
+            p.h[i] = dt / nsub;
+            p.sweeps += nsub;
+        } else {
+            nsub = substeps(i, dt);
+            p.h[i] = dt / nsub;
+            p.sweeps += nsub;
+        }
+        p.acc[2 * i] = p.h[i];
+        p.acc[2 * i + 1] = 1.0 / mass_scale(i);
         Real* row = p.params.data() + i * p.param_stride;
         row[0] = op.flux_scale;
         row[1] = op.area_scale;
         // Same rounding as advance_euler: Real(inv_mass_scale * h) (integrators.cpp).
         row[2] = static_cast<Real>(1.0 / mass_scale(i) * p.h[i]);
+        row[3] = static_cast<Real>(1.0 / mass_scale(i));  // Stepper::rate's scale
         std::copy(op.patch, op.patch + ps, row + kPoolParamHead);
-        int* info = p.info.data() + i * kPoolInfoStride;
         info[0] = static_cast<int>(nsub);
+        info[5] = static_cast<int>(how);
+        p.schemes |= 1u << static_cast<int>(how);
+        // Sorted by cell, stable: each cell adds its sources in the given order, as the sweeps do.
+        sorted = sources_[i];
+        std::stable_sort(sorted.begin(), sorted.end(),
+                         [](const PointSource& a, const PointSource& b) { return a.cell < b.cell; });
         info[1] = static_cast<int>(p.src_cell.size());
-        for (const PointSource& s : sources_[i]) {
+        for (const PointSource& s : sorted) {
             p.src_cell.push_back(static_cast<int>(s.cell));
             p.src_watts.push_back(static_cast<Real>(s.watts));
         }
@@ -401,6 +475,8 @@ template std::unique_ptr<PoolEngine<float>> make_pool_engine<float>(const std::s
 
 template class ParticlePool<double>;
 template class ParticlePool<float>;
+template class PoolEngine<double>;
+template class PoolEngine<float>;
 template class CpuPoolEngine<double>;
 template class CpuPoolEngine<float>;
 template long first_bad_particle<double>(const ParticlePool<double>&);

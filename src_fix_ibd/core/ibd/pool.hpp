@@ -33,21 +33,32 @@
 
 namespace ibd {
 
-// Per-particle parameters the kernels read, one row of `param_stride` numbers per particle:
+// The schemes a pool engine may run (docs/opencl.md); ids as stored in the plan.
+enum class PoolScheme : int { Euler = 0, Rkl2 = 1, EulerFct = 2 };
+const char* pool_scheme_name(PoolScheme s);
+
+// Per-particle parameters the kernels read, one row of `param_stride` numbers per particle
+// (layout constants of kernels/ibd_kernel.h):
 //   [0] flux_scale = k L h, [1] area_scale = L^2, [2] step_scale = h_sub / (rho c_p L^3),
-//   [3] unused, [4 ..] the packed patch table (IBD_PATCH_STRIDE per patch).
-// `info` holds three ints per particle: sub-steps this advance, first source, end of sources.
+//   [3] 1 / (rho c_p L^3), [IBD_PARAM_HEAD ..] the packed patch table (IBD_PATCH_STRIDE per patch).
+// `info` holds IBD_INFO_STRIDE ints per particle: sub-steps this advance (rkl2: super-steps),
+// first source, end of sources (sources sorted by cell, stable), first RKL2 coefficient in
+// `coef`, RKL2 stages, scheme (PoolScheme).
 template <class Real> struct PoolPlan {
     int param_stride = 0;
     long max_substeps = 0;
+    long sweeps = 0;        // residual evaluations of all particles (rkl2: stages)
+    unsigned schemes = 0;   // bit (1 << PoolScheme) for each scheme some particle runs
     std::vector<Real> params;
     std::vector<int> info;
     std::vector<int> src_cell;
     std::vector<Real> src_watts;
-    std::vector<double> h;  // sub-step of each particle, s
+    std::vector<Real> coef;   // RKL2: mu~_1 tau, then per stage mu, nu, mu~ tau, gamma~ tau
+    std::vector<double> acc;  // euler-fct: per particle h (s) and 1 / (rho c_p L^3)
+    std::vector<double> h;    // sub-step (rkl2: super-step) of each particle, s
 };
-constexpr int kPoolParamHead = 4;
-constexpr int kPoolInfoStride = 3;
+constexpr int kPoolParamHead = IBD_PARAM_HEAD;
+constexpr int kPoolInfoStride = IBD_INFO_STRIDE;
 
 template <class Real> class ParticlePool {
 public:
@@ -114,8 +125,11 @@ public:
     void pack(std::size_t i, double* out) const;
     void unpack(std::size_t i, const double* in);
 
-    // The tables an engine uploads for one advance by dt.
-    PoolPlan<Real> plan(double dt) const;
+    // The tables an engine uploads for one advance by dt: per particle the sub-steps of the
+    // scheme's rule (euler: the euler scheme's; rkl2 / euler-fct: as advance_rkl2 /
+    // advance_euler_fct; auto: `auto_choice`, where it names a scheme the engine cannot run
+    // (trbdf2, implicit-be) rkl2).
+    PoolPlan<Real> plan(double dt, const std::string& scheme = "euler") const;
 
     std::size_t field_bytes() const { return field_.size() * sizeof(Real); }
     // Bytes held per particle (field + patch table + scalars), metric not included.
@@ -153,7 +167,17 @@ template <class Real> class PoolEngine {
 public:
     virtual ~PoolEngine() = default;
     virtual std::string name() const = 0;
+    // Advances every particle by dt with the scheme set by set_scheme (default euler).
     virtual PoolAdvanceReport advance(ParticlePool<Real>& pool, double dt) = 0;
+    // The scheme names this engine runs, "euler|..." (the fix checks its scheme keyword here).
+    virtual std::string schemes() const { return "euler"; }
+    bool runs(const std::string& scheme) const;
+    // Throws std::invalid_argument naming the scheme and those the engine runs.
+    void set_scheme(const std::string& scheme);
+    const std::string& scheme() const { return scheme_; }
+
+private:
+    std::string scheme_ = "euler";
 };
 
 // The OpenMP CPU engine: forward Euler with each particle's own sub-cycling, OpenMP over

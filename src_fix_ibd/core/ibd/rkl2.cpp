@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <vector>
 
 #include "ibd/schemes.hpp"
 
@@ -49,25 +50,23 @@ template <class Real> struct Rkl2Step {
         return boundary_heat_rate(s.op, field);
     }
 
-    // One super-step of `stages` stages and length tau; returns the heat it let in.
-    StageHeat run(int stages, double tau) {
-        const double w1 = 4.0 / (double(stages) * stages + stages - 2.0);
+    // One super-step of `stages` stages and length tau (k = rkl2_coefficients(stages)); returns
+    // the heat it let in.
+    StageHeat run(int stages, double tau, const std::vector<double>& k) {
         const double src = s.source_rate();
         std::memcpy(y0, s.t, s.cells * sizeof(Real));
         s.rate(y0, m0);
         const double b_y0 = boundary_heat_rate(s.op, y0), g_y0 = s.generated_rate(y0);
         // Stage 1: D1 = mu~_1 tau M(Y0); D0 = 0.
-        const double mut1 = rkl2_b(1) * w1;
+        const double mut1 = k[0];
         Real* prev2 = buf[2];
         Real* prev1 = buf[0];
         std::fill(prev2, prev2 + s.cells, Real(0));
         for (std::size_t c = 0; c < s.cells; ++c) prev1[c] = Real(mut1 * tau) * m0[c];
         StageHeat h2{}, h1{mut1 * tau * b_y0, mut1 * tau * src, mut1 * tau * g_y0};
         for (int j = 2; j <= stages; ++j) {
-            const double bj = rkl2_b(j), bj1 = rkl2_b(j - 1), bj2 = rkl2_b(j - 2);
-            const double mu = (2.0 * j - 1.0) / j * bj / bj1;
-            const double nu = -(j - 1.0) / j * bj / bj2;
-            const double mut = mu * w1, gat = -(1.0 - bj1) * mut;
+            const double* kj = k.data() + 1 + 4 * (j - 2);
+            const double mu = kj[0], nu = kj[1], mut = kj[2], gat = kj[3];
             double g_prev = 0;
             const double b_prev = stage_rate(prev1, g_prev);
             Real* out = buf[(j - 1) % 3];
@@ -87,6 +86,32 @@ template <class Real> struct Rkl2Step {
 
 }  // namespace
 
+std::vector<double> rkl2_coefficients(int stages) {
+    const double w1 = 4.0 / (double(stages) * stages + stages - 2.0);
+    std::vector<double> k{rkl2_b(1) * w1};
+    for (int j = 2; j <= stages; ++j) {
+        const double bj = rkl2_b(j), bj1 = rkl2_b(j - 1), bj2 = rkl2_b(j - 2);
+        const double mu = (2.0 * j - 1.0) / j * bj / bj1;
+        const double nu = -(j - 1.0) / j * bj / bj2;
+        const double mut = mu * w1, gat = -(1.0 - bj1) * mut;
+        k.insert(k.end(), {mu, nu, mut, gat});
+    }
+    return k;
+}
+
+Rkl2Plan rkl2_plan(double dt, double dt_stable, double dt_source) {
+    constexpr double kStages = kRkl2StableStages;
+    const double max_ratio = (kStages * kStages + kStages - 2.0) / 4.0;
+    const double ratio = dt / dt_stable;
+    // Super-steps also resolve a T-dependent source's growth (Stepper::dt_source).
+    const double need = std::max({1.0, std::ceil(ratio / max_ratio), std::ceil(dt / dt_source * (1.0 - 1e-12))});
+    Rkl2Plan p;
+    p.super_steps = static_cast<long>(std::min(need, 1e18));
+    p.tau = dt / p.super_steps;
+    p.stages = rkl2_stages(p.tau / dt_stable);
+    return p;
+}
+
 int rkl2_stages(double ratio) {
     if (!(ratio > 1.0)) return 2;
     const double s = std::ceil((std::sqrt(9.0 + 16.0 * ratio) - 1.0) / 2.0 - 1e-12);
@@ -99,19 +124,20 @@ template <class Real> AdvanceResult advance_rkl2(Stepper<Real>& s, double dt) {
     constexpr double kStages = kRkl2StableStages;
     const double max_ratio = (kStages * kStages + kStages - 2.0) / 4.0;
     const double ratio = dt / s.dt_stable;
-    // Super-steps also resolve a T-dependent source's growth (Stepper::dt_source).
     const double need = std::max({1.0, std::ceil(ratio / max_ratio), std::ceil(dt / s.dt_source * (1.0 - 1e-12))});
     // Sweeps estimated before any work, in double: n super-steps of at most kStages stages.
     if (!check_sweeps(s, dt, need * std::min(double(rkl2_stages(ratio)), kStages),
                       "rkl2 super-steps of at most 32 stages", res))
         return res;
-    const long n = static_cast<long>(need);
-    const double tau = dt / n;
-    const int stages = rkl2_stages(tau / s.dt_stable);
+    const Rkl2Plan plan = rkl2_plan(dt, s.dt_stable, s.dt_source);
+    const long n = plan.super_steps;
+    const double tau = plan.tau;
+    const int stages = plan.stages;
+    const std::vector<double> coef = rkl2_coefficients(stages);
     Rkl2Step<Real> step{s, s.scratch(0), s.scratch(1), s.scratch(2), s.scratch(3),
                         {s.scratch(4), s.scratch(5), s.scratch(6)}};
     for (long k = 0; k < n; ++k) {
-        const StageHeat heat = step.run(stages, tau);
+        const StageHeat heat = step.run(stages, tau, coef);
         s.ledger->boundary_J += heat.boundary;
         s.ledger->source_J += heat.source;
         s.ledger->generated_J += heat.generated;

@@ -2,6 +2,8 @@
 // integrators.cpp (euler there, rkl2 in rkl2.cpp, the theta schemes in implicit.cpp).
 // Not part of the public core API: callers go through scheme_table()/find_scheme().
 #pragma once
+#include <vector>
+
 #include "ibd/integrator.hpp"
 
 namespace ibd::schemes {
@@ -31,6 +33,20 @@ int rkl2_stages(double ratio);  // smallest s >= 2 with (s^2 + s - 2)/4 >= ratio
 // (m = 20, 10:1:1, grid 48) to 540 (docs/integrators.md, "RKL2 on a complex spectrum").
 constexpr int kRkl2StableStages = 32;
 template <class Real> AdvanceResult advance_rkl2(Stepper<Real>& s, double dt);
+// How advance_rkl2 covers dt: super_steps equal super-steps of length tau, `stages` each
+// (within kRkl2StableStages, and resolving a T-dependent source, dt_source).
+struct Rkl2Plan {
+    long super_steps = 1;
+    int stages = 2;
+    double tau = 0;
+};
+Rkl2Plan rkl2_plan(double dt, double dt_stable, double dt_source);
+// The stage recurrence of eq. (16)-(17) for `stages` stages: [0] = mu~_1, then for each stage
+// j = 2 .. stages the four numbers mu_j, nu_j, mu~_j, gamma~_j (times tau where they are used).
+std::vector<double> rkl2_coefficients(int stages);
+
+// The scheme "auto" picks at step dt (integrators.cpp): euler, rkl2, trbdf2 or implicit-be.
+const char* auto_choice(double dt, double dt_explicit, double dt_stable, double rate);
 
 // theta scheme on the assembled matrix (theta = 1/2 Crank-Nicolson, 1 backward Euler),
 // BiCGSTAB + ILUT in double precision, implicit.cpp.

@@ -1,0 +1,353 @@
+/*
+ * ibd_fused.cl -- the fused sub-step of the IBD diffusion operator for a packet of particles:
+ * forward Euler in place and the RKL2 stages (docs/method.md section 3), the per-face
+ * arithmetic of kernels/ibd_kernel.h in the order of the CPU engine's fused sweep
+ * (src_fix_ibd/core/ibd/sweep.cpp), so that both give the same bits without contraction.
+ *
+ * Build options (src_fix_ibd/opencl/program.cpp): -I <kernels dir> -D ibd_real=float|double,
+ * -D IBD_DOUBLE=1 (cl_khr_fp64), -D IBD_NO_CONTRACT=1, and per scene -D IBD_GRID=n (cells per
+ * direction, n >= 3: the loops and local arrays are sized at compile time) and -D IBD_LOCAL=L
+ * (work-items per particle).
+ *
+ * One work-group per particle. A sub-step is one pass over the x-planes p = 0 .. n-1: the
+ * gradients of plane p+1, then every face flux of plane p once (its y and z faces and the x
+ * face towards p+1), then the residual of plane p from those fluxes, consumed at once (Euler:
+ * the plane is advanced in place, nothing later reads its old values; RKL2: the stage
+ * combination is written). Gradients of two planes and the face fluxes live in local memory;
+ * the field is read once and written once per sub-step, no global scratch is touched. The
+ * x gradients of plane n-1 read planes n-2 and n-3, which the in-place pass has advanced by then,
+ * so they are taken first. Point sources are added plane by plane (sorted by cell, stable, so
+ * each cell adds its sources in the order given).
+ *
+ * Per-particle rows (IBD_PARAM_HEAD, IBD_INFO_STRIDE in ibd_kernel.h): params = flux_scale,
+ * area_scale, step_scale, 1 / (rho c_p L^3), patch table; info = sub-steps (RKL2: super-steps), first
+ * source, end of sources, first RKL2 coefficient, RKL2 stages, scheme; kernels skip the
+ * particles of other schemes.
+ * The coefficient table (RKL2): for particle p at info[3]: the stage-1 factor, then per stage
+ * j = 2 .. s the four numbers mu, nu, mu~ tau, gamma~ tau (src_fix_ibd/core/ibd/rkl2.cpp).
+ */
+#ifdef IBD_DOUBLE
+#pragma OPENCL EXTENSION cl_khr_fp64 : enable
+#endif
+#ifdef IBD_NO_CONTRACT
+#pragma OPENCL FP_CONTRACT OFF
+#endif
+#ifndef ibd_real
+#define ibd_real float
+#endif
+#ifndef IBD_GRID
+#define IBD_GRID 8
+#endif
+#ifndef IBD_LOCAL
+#define IBD_LOCAL 1
+#endif
+#define IBD_FN static inline
+#include "ibd_kernel.h"
+
+#define N IBD_GRID
+#define NN (IBD_GRID * IBD_GRID)
+#define L IBD_LOCAL
+
+/* What the pass does with the residual r of cell c (W, sources included). */
+#define IBD_MODE_EULER 0 /* t[c] += step_scale r inv_vol[c], in place */
+#define IBD_MODE_RATE0 1 /* m0 = r inv_vol scale; d1 = e1 m0; d2 = 0 (first RKL2 stage) */
+#define IBD_MODE_STAGE 2 /* out = c1 d1 + c2 d2 + e1 (r inv_vol scale) + e0 m0 */
+
+/* Local arrays of one work-group (kernel arguments, restrict, so that the compiler may
+ * vectorise the plane loops without alias checks). */
+typedef struct {
+    __local ibd_real* g;      /* gradients of two planes: [parity][gx, gy, gz][NN] */
+    __local ibd_real* gxlast; /* x gradients of plane n-1: NN */
+    __local ibd_real* fx;     /* x-face fluxes: [parity of the plane below the face][NN] */
+    __local ibd_real* fy;     /* y-face fluxes below cell c, NN + n (faces 0 and n stay 0) */
+    __local ibd_real* fz;     /* z-face fluxes below cell c, NN + 1 (k = 0 and the end stay 0) */
+    __local ibd_real* rp;     /* residual of a plane: NN */
+} ibd_planes;
+
+/* Local reals per work-group the kernels take (IBD_LOCAL_ARGS arguments, in this order). */
+#define IBD_LOCAL_ARGS __local ibd_real* restrict lg, __local ibd_real* restrict lgx, \
+                       __local ibd_real* restrict lfx, __local ibd_real* restrict lfy, \
+                       __local ibd_real* restrict lfz, __local ibd_real* restrict lrp
+#define IBD_PLANES(w) ibd_planes w; w.g = lg; w.gxlast = lgx; w.fx = lfx; w.fy = lfy; w.fz = lfz; w.rp = lrp
+
+/* Per-index gradient next to boundary face (d, side) at tangential (pe, pf), t0 the cell, t1
+ * and t2 one and two cells inward (ibd_tangent_gradient). */
+static inline ibd_real boundary_gradient(int d, int side, int pe, int pf, ibd_real t0, ibd_real t1,
+                                         ibd_real t2, __global const uchar* bpatch,
+                                         __global const ibd_real* patch) {
+    __global const ibd_real* q = patch + IBD_PATCH_STRIDE * bpatch[ibd_bface(N, d, side, pe, pf)];
+    const int dirichlet = (int)q[0] == IBD_BC_DIRICHLET;
+    const int second = ibd_second_order_gradient(N, pe, pf);
+    return side == 0 ? ibd_gradient_low(second, dirichlet, q[1], t0, t1, t2)
+                     : ibd_gradient_high(second, dirichlet, q[1], t0, t1, t2);
+}
+
+/* Gradients of plane q into g[(q & 1)]: centred differences over whole rows and planes first
+ * (branch-free loops that vectorise), then the cells next to a boundary face redone. */
+static inline void plane_gradients(int q, __global const ibd_real* t, const ibd_planes* w,
+                                   __global const uchar* bpatch, __global const ibd_real* patch,
+                                   int lid) {
+    __local ibd_real* gx = w->g + (q & 1) * 3 * NN;
+    __local ibd_real* gy = gx + NN;
+    __local ibd_real* gz = gx + 2 * NN;
+    __global const ibd_real* tq = t + q * NN;
+    const ibd_real one_half = (ibd_real)0.5;
+    if (q > 0 && q < N - 1) {
+        for (int c = lid; c < NN; c += L) gx[c] = (tq[c + NN] - tq[c - NN]) * one_half;
+    } else if (q == 0) {
+        for (int c = lid; c < NN; c += L)
+            gx[c] = boundary_gradient(0, 0, c / N, c % N, tq[c], tq[c + NN], tq[c + 2 * NN], bpatch, patch);
+    } else {
+        for (int c = lid; c < NN; c += L) gx[c] = w->gxlast[c];
+    }
+    for (int c = N + lid; c < NN - N; c += L) gy[c] = (tq[c + N] - tq[c - N]) * one_half;
+    for (int c = 1 + lid; c < NN - 1; c += L) gz[c] = (tq[c + 1] - tq[c - 1]) * one_half;
+    barrier(CLK_LOCAL_MEM_FENCE);
+    for (int k = lid; k < N; k += L) {  /* rows 0 and n-1: the y boundary faces */
+        gy[k] = boundary_gradient(1, 0, k, q, tq[k], tq[k + N], tq[k + 2 * N], bpatch, patch);
+        const int c = NN - N + k;
+        gy[c] = boundary_gradient(1, 1, k, q, tq[c], tq[c - N], tq[c - 2 * N], bpatch, patch);
+    }
+    for (int j = lid; j < N; j += L) {  /* row ends: the z boundary faces */
+        const int c0 = j * N, c1 = c0 + N - 1;
+        gz[c0] = boundary_gradient(2, 0, q, j, tq[c0], tq[c0 + 1], tq[c0 + 2], bpatch, patch);
+        gz[c1] = boundary_gradient(2, 1, q, j, tq[c1], tq[c1 - 1], tq[c1 - 2], bpatch, patch);
+    }
+}
+
+/* x gradients of plane n-1, before the in-place pass advances planes n-3 and n-2. */
+static inline void last_plane_x_gradients(__global const ibd_real* t, const ibd_planes* w,
+                                          __global const uchar* bpatch,
+                                          __global const ibd_real* patch, int lid) {
+    __global const ibd_real* tq = t + (N - 1) * NN;
+    for (int c = lid; c < NN; c += L)
+        w->gxlast[c] = boundary_gradient(0, 1, c / N, c % N, tq[c], tq[c - NN], tq[c - 2 * NN], bpatch, patch);
+}
+
+/* Every face flux of plane p once (ibd_interior_flux_halved on the sweep table, sweep.hpp
+ * SweepTable): fx of the face towards p+1, fy / fz of the faces below each cell (the z faces
+ * at k = 0 are boundary faces: 0). */
+static inline void plane_fluxes(int p, __global const ibd_real* t, const ibd_planes* w,
+                                __global const ibd_real* table, int stride, int yoff, int zoff,
+                                int lid) {
+    __global const ibd_real* tp = t + p * NN;
+    __local const ibd_real* gx = w->g + (p & 1) * 3 * NN;
+    __local const ibd_real* gy = gx + NN;
+    __local const ibd_real* gz = gx + 2 * NN;
+    __local const ibd_real* hy = w->g + ((p + 1) & 1) * 3 * NN + NN; /* plane p+1 */
+    __local const ibd_real* hz = hy + NN;
+    __global const ibd_real* kp = table + p * stride;
+    __global const ibd_real* kx = kp;
+    __global const ibd_real* ky = kp + yoff;
+    __global const ibd_real* kz = kp + zoff;
+    __local ibd_real* fx = w->fx + (p & 1) * NN;
+    if (p + 1 < N)
+        for (int c = lid; c < NN; c += L)
+            fx[c] = ibd_interior_flux_halved(kx[c], kx[NN + c], kx[2 * NN + c], tp[c], tp[c + NN],
+                                             gy[c], hy[c], gz[c], hz[c]);
+    for (int c = N + lid; c < NN; c += L)
+        w->fy[c] = ibd_interior_flux_halved(ky[c], ky[(N + 1) * N + c], ky[2 * (N + 1) * N + c],
+                                            tp[c - N], tp[c], gz[c - N], gz[c], gx[c - N], gx[c]);
+    for (int c = 1 + lid; c < NN; c += L) {
+        const ibd_real v = ibd_interior_flux_halved(kz[c], kz[NN + c], kz[2 * NN + c], tp[c - 1],
+                                                    tp[c], gx[c - 1], gx[c], gy[c - 1], gy[c]);
+        w->fz[c] = c % N ? v : (ibd_real)0;
+    }
+}
+
+/* Heat gained by cell (p, j, k) of plane p from its six faces, W (sources excluded). */
+static inline ibd_real cell_residual(int p, int j, int k, __global const ibd_real* t,
+                                     const ibd_planes* w, __global const ibd_real* kface,
+                                     __global const ibd_real* barea, __global const uchar* bpatch,
+                                     __global const ibd_real* patch, ibd_real fs, ibd_real as) {
+    const int c = j * N + k;
+    const ibd_real zero = (ibd_real)0;
+    const ibd_real xl = p > 0 ? w->fx[((p - 1) & 1) * NN + c] : zero;
+    const ibd_real xh = p < N - 1 ? w->fx[(p & 1) * NN + c] : zero;
+    const ibd_real yl = w->fy[c], yh = w->fy[c + N], zl = w->fz[c], zh = w->fz[c + 1];
+    if (ibd_is_inner(N, p, j, k)) return ibd_inner_sum(fs, xl, xh, yl, yh, zl, zh);
+    ibd_real b = zero;
+    for (int d = 0; d < 3; ++d) {
+        const int pd = d == 0 ? p : (d == 1 ? j : k);
+        if (pd == 0) b = b + ibd_cell_boundary_flux(N, d, 0, p, j, k, t, kface, barea, bpatch, patch, fs, as);
+        if (pd == N - 1) b = b + ibd_cell_boundary_flux(N, d, 1, p, j, k, t, kface, barea, bpatch, patch, fs, as);
+    }
+    return ibd_edge_sum(fs, xl, xh, yl, yh, zl, zh, b);
+}
+
+/* Residual of plane p into w->rp: inside the planes one branch-free loop with the inner-cell
+ * sum, then the 4 (n - 1) cells next to a y or z boundary face redone; boundary planes cell by
+ * cell. */
+static inline void plane_residual(int p, __global const ibd_real* t, const ibd_planes* w,
+                                  __global const ibd_real* kface, __global const ibd_real* barea,
+                                  __global const uchar* bpatch, __global const ibd_real* patch,
+                                  ibd_real fs, ibd_real as, int lid) {
+    if (p == 0 || p == N - 1) {
+        for (int c = lid; c < NN; c += L)
+            w->rp[c] = cell_residual(p, c / N, c % N, t, w, kface, barea, bpatch, patch, fs, as);
+        return;
+    }
+    __local const ibd_real* xl = w->fx + ((p - 1) & 1) * NN;
+    __local const ibd_real* xh = w->fx + (p & 1) * NN;
+    for (int c = lid; c < NN; c += L)
+        w->rp[c] = ibd_inner_sum(fs, xl[c], xh[c], w->fy[c], w->fy[c + N], w->fz[c], w->fz[c + 1]);
+    barrier(CLK_LOCAL_MEM_FENCE);
+    for (int e = lid; e < 4 * (N - 1); e += L) {
+        /* the ring of the plane: rows 0 and n-1 (k = 0 .. n-1), then the row ends 1 .. n-2 */
+        int j, k;
+        if (e < 2 * N) { j = e < N ? 0 : N - 1; k = e % N; }
+        else { j = 1 + (e - 2 * N) / 2; k = (e - 2 * N) % 2 ? N - 1 : 0; }
+        w->rp[j * N + k] = cell_residual(p, j, k, t, w, kface, barea, bpatch, patch, fs, as);
+    }
+}
+
+/* The stage coefficients of one pass (IBD_MODE_RATE0: e1 only). */
+typedef struct {
+    ibd_real c1, c2, e1, e0, scale;
+} ibd_stage;
+
+/* Consumes the residual r of cell cg (global index within the particle). */
+static inline void consume(int mode, int cg, ibd_real r, __global ibd_real* t,
+                           __global const ibd_real* inv_vol, ibd_real step_scale, ibd_stage st,
+                           __global ibd_real* m0, __global ibd_real* d1, __global ibd_real* d2,
+                           __global ibd_real* out) {
+    if (mode == IBD_MODE_EULER) {
+        t[cg] += step_scale * r * inv_vol[cg];
+    } else if (mode == IBD_MODE_RATE0) {
+        const ibd_real v = r * (inv_vol[cg] * st.scale);
+        m0[cg] = v;
+        d1[cg] = st.e1 * v;
+        d2[cg] = (ibd_real)0;
+    } else {
+        const ibd_real v = r * (inv_vol[cg] * st.scale);
+        out[cg] = st.c1 * d1[cg] + st.c2 * d2[cg] + st.e1 * v + st.e0 * m0[cg];
+    }
+}
+
+/* One pass over the planes of field t (advanced in place in IBD_MODE_EULER). */
+static inline void fused_pass(int mode, __global ibd_real* t, const ibd_planes* w,
+                              __global const ibd_real* table, int stride, int yoff, int zoff,
+                              __global const ibd_real* kface, __global const ibd_real* barea,
+                              __global const uchar* bpatch, __global const ibd_real* inv_vol,
+                              __global const ibd_real* row, int src_begin, int src_end,
+                              __global const int* src_cell, __global const ibd_real* src_watts,
+                              ibd_stage st, __global ibd_real* m0, __global ibd_real* d1,
+                              __global ibd_real* d2, __global ibd_real* out, int lid) {
+    const ibd_real fs = row[0], as = row[1], step_scale = row[2];
+    __global const ibd_real* patch = row + IBD_PARAM_HEAD;
+    last_plane_x_gradients(t, w, bpatch, patch, lid);
+    barrier(CLK_LOCAL_MEM_FENCE);
+    plane_gradients(0, t, w, bpatch, patch, lid);
+    int next = src_begin;
+    for (int p = 0; p < N; ++p) {
+        if (p + 1 < N) plane_gradients(p + 1, t, w, bpatch, patch, lid);
+        barrier(CLK_LOCAL_MEM_FENCE);
+        plane_fluxes(p, t, w, table, stride, yoff, zoff, lid);
+        barrier(CLK_LOCAL_MEM_FENCE);
+        plane_residual(p, t, w, kface, barea, bpatch, patch, fs, as, lid);
+        barrier(CLK_LOCAL_MEM_FENCE);
+        const int end = (p + 1) * NN;
+        if (next < src_end && src_cell[next] < end) {  /* point sources of the plane, in order */
+            if (lid == 0)
+                for (int q = next; q < src_end && src_cell[q] < end; ++q)
+                    w->rp[src_cell[q] - p * NN] += src_watts[q];
+            barrier(CLK_LOCAL_MEM_FENCE);
+            while (next < src_end && src_cell[next] < end) ++next;
+        }
+        for (int c = lid; c < NN; c += L)
+            consume(mode, p * NN + c, w->rp[c], t, inv_vol, step_scale, st, m0, d1, d2, out);
+        barrier(CLK_GLOBAL_MEM_FENCE | CLK_LOCAL_MEM_FENCE);
+    }
+}
+
+/* Zero faces of the flux arrays (never written by plane_fluxes). */
+static inline void clear_boundary_fluxes(const ibd_planes* w, int lid) {
+    for (int c = lid; c < NN + N; c += L)
+        if (c < N || c >= NN) w->fy[c] = (ibd_real)0;
+    for (int c = lid; c <= NN; c += L)
+        if (c % N == 0) w->fz[c] = (ibd_real)0;
+    barrier(CLK_LOCAL_MEM_FENCE);
+}
+
+#ifdef IBD_LOCAL
+__attribute__((reqd_work_group_size(IBD_LOCAL, 1, 1)))
+#endif
+__kernel void ibd_euler_fused(int done, int steps,
+                              int first_particle, /* row of work-group 0 in params/info */
+                              __global ibd_real* restrict fields,
+                              int field_first, /* work-group w owns particle field_first + w */
+                              __global const ibd_real* table, int stride, int yoff, int zoff,
+                              __global const ibd_real* kface, __global const ibd_real* barea,
+                              __global const uchar* bpatch, __global const ibd_real* inv_vol,
+                              __global const ibd_real* params, int pstride,
+                              __global const int* info, __global const int* src_cell,
+                              __global const ibd_real* src_watts, IBD_LOCAL_ARGS) {
+    IBD_PLANES(w);
+    const int g = (int)get_group_id(0), lid = (int)get_local_id(0);
+    const int p = first_particle + g;
+    __global ibd_real* t = fields + (size_t)(field_first + g) * (size_t)(N * NN);
+    __global const ibd_real* row = params + (size_t)p * (size_t)pstride;
+    __global const int* in = info + IBD_INFO_STRIDE * p;
+    int todo = in[0] - done;
+    if (todo > steps) todo = steps; /* uniform over the work-group */
+    if (in[5] != IBD_SCHEME_EULER) todo = 0;
+    ibd_stage st = {0, 0, 0, 0, 0};
+    clear_boundary_fluxes(&w, lid);
+    for (int s = 0; s < todo; ++s)
+        fused_pass(IBD_MODE_EULER, t, &w, table, stride, yoff, zoff, kface, barea, bpatch, inv_vol,
+                   row, in[1], in[2], src_cell, src_watts, st, 0, 0, 0, 0, lid);
+}
+
+/* RKL2 super-steps (rkl2.cpp Rkl2Step::run, stages kept as increments D_j = Y_j - Y_0; Y_0 is
+ * the field itself until the super-step ends). scratch holds five fields per work-group: m0 =
+ * M(Y_0), three increments, and the stage field Y_0 + D. scale = 1 / (rho c_p L^3) is params[3]. */
+#ifdef IBD_LOCAL
+__attribute__((reqd_work_group_size(IBD_LOCAL, 1, 1)))
+#endif
+__kernel void ibd_rkl2_fused(int done, int steps, int first_particle, __global ibd_real* fields,
+                             int field_first, __global ibd_real* scratch,
+                             __global const ibd_real* table, int stride, int yoff, int zoff,
+                             __global const ibd_real* kface, __global const ibd_real* barea,
+                             __global const uchar* bpatch, __global const ibd_real* inv_vol,
+                             __global const ibd_real* params, int pstride,
+                             __global const int* info, __global const int* src_cell,
+                             __global const ibd_real* src_watts, __global const ibd_real* coef,
+                             IBD_LOCAL_ARGS) {
+    IBD_PLANES(w);
+    const int g = (int)get_group_id(0), lid = (int)get_local_id(0);
+    const int p = first_particle + g;
+    const int cells = N * NN;
+    __global ibd_real* t = fields + (size_t)(field_first + g) * (size_t)cells;
+    __global ibd_real* m0 = scratch + (size_t)g * IBD_RKL2_SCRATCH_FIELDS * (size_t)cells;
+    __global ibd_real* buf0 = m0 + cells;
+    __global ibd_real* field = m0 + 4 * cells;
+    __global const ibd_real* row = params + (size_t)p * (size_t)pstride;
+    __global const int* in = info + IBD_INFO_STRIDE * p;
+    __global const ibd_real* k = coef + in[3];
+    const int stages = in[4];
+    int todo = in[0] - done;
+    if (todo > steps) todo = steps;
+    if (in[5] != IBD_SCHEME_RKL2) todo = 0;
+    clear_boundary_fluxes(&w, lid);
+    for (int s = 0; s < todo; ++s) {
+        ibd_stage st = {0, 0, k[0], 0, row[3]};
+        __global ibd_real* prev1 = buf0;
+        __global ibd_real* prev2 = buf0 + 2 * cells;
+        fused_pass(IBD_MODE_RATE0, t, &w, table, stride, yoff, zoff, kface, barea, bpatch, inv_vol,
+                   row, in[1], in[2], src_cell, src_watts, st, m0, prev1, prev2, 0, lid);
+        for (int j = 2; j <= stages; ++j) {
+            __global const ibd_real* kj = k + 1 + 4 * (j - 2);
+            for (int c = lid; c < cells; c += L) field[c] = t[c] + prev1[c];
+            barrier(CLK_GLOBAL_MEM_FENCE);
+            __global ibd_real* out = buf0 + ((j - 1) % 3) * cells;
+            ibd_stage sj = {kj[0], kj[1], kj[2], kj[3], row[3]};
+            fused_pass(IBD_MODE_STAGE, field, &w, table, stride, yoff, zoff, kface, barea, bpatch,
+                       inv_vol, row, in[1], in[2], src_cell, src_watts, sj, m0, prev1, prev2, out,
+                       lid);
+            prev2 = prev1;
+            prev1 = out;
+        }
+        for (int c = lid; c < cells; c += L) t[c] = t[c] + prev1[c];
+        barrier(CLK_GLOBAL_MEM_FENCE);
+    }
+}
