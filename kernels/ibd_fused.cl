@@ -298,14 +298,22 @@ __kernel void ibd_euler_fused(int done, int steps,
                    row, in[1], in[2], src_cell, src_watts, st, 0, 0, 0, 0, lid);
 }
 
-/* RKL2 super-steps (rkl2.cpp Rkl2Step::run, stages kept as increments D_j = Y_j - Y_0; Y_0 is
- * the field itself until the super-step ends). scratch holds five fields per work-group: m0 =
- * M(Y_0), three increments, and the stage field Y_0 + D. scale = 1 / (rho c_p L^3) is params[3]. */
+/* One RKL2 stage of one super-step (rkl2.cpp Rkl2Step::run, stages kept as increments D_j =
+ * Y_j - Y_0; Y_0 is the field itself until the super-step ends), for the particles whose
+ * super-step `superstep` (counted from `done`) has a stage j: the host enqueues j = 1 .. s + 1
+ * in order (one launch per stage: pocl compiles barriers inside nested loops slowly):
+ *   j = 1       m0 = M(Y_0), D_1 = mu~_1 tau m0, D_0 = 0
+ *   2 <= j <= s  Y = Y_0 + D_{j-1}; D_j = mu_j D_{j-1} + nu_j D_{j-2} + mu~_j tau M(Y) + gamma~_j tau m0
+ *   j = s + 1   T = Y_0 + D_s (the super-step's result)
+ * D_j is kept in increment buffer (j - 1) mod 3 (D_0 in buffer 2). scratch holds
+ * IBD_RKL2_SCRATCH_FIELDS fields per work-group: m0, the three increments, the stage field. The
+ * rate scale 1 / (rho c_p L^3) is params[3]. */
 #ifdef IBD_LOCAL
 __attribute__((reqd_work_group_size(IBD_LOCAL, 1, 1)))
 #endif
-__kernel void ibd_rkl2_fused(int done, int steps, int first_particle, __global ibd_real* fields,
-                             int field_first, __global ibd_real* scratch,
+__kernel void ibd_rkl2_stage(int done, int superstep, int j, int first_particle,
+                             __global ibd_real* restrict fields, int field_first,
+                             __global ibd_real* restrict scratch,
                              __global const ibd_real* table, int stride, int yoff, int zoff,
                              __global const ibd_real* kface, __global const ibd_real* barea,
                              __global const uchar* bpatch, __global const ibd_real* inv_vol,
@@ -317,37 +325,35 @@ __kernel void ibd_rkl2_fused(int done, int steps, int first_particle, __global i
     const int g = (int)get_group_id(0), lid = (int)get_local_id(0);
     const int p = first_particle + g;
     const int cells = N * NN;
+    __global const int* in = info + IBD_INFO_STRIDE * p;
+    const int stages = in[4];
+    /* uniform over the work-group */
+    if (in[5] != IBD_SCHEME_RKL2 || done + superstep >= in[0] || j > stages + 1) return;
     __global ibd_real* t = fields + (size_t)(field_first + g) * (size_t)cells;
     __global ibd_real* m0 = scratch + (size_t)g * IBD_RKL2_SCRATCH_FIELDS * (size_t)cells;
     __global ibd_real* buf0 = m0 + cells;
     __global ibd_real* field = m0 + 4 * cells;
     __global const ibd_real* row = params + (size_t)p * (size_t)pstride;
-    __global const int* in = info + IBD_INFO_STRIDE * p;
     __global const ibd_real* k = coef + in[3];
-    const int stages = in[4];
-    int todo = in[0] - done;
-    if (todo > steps) todo = steps;
-    if (in[5] != IBD_SCHEME_RKL2) todo = 0;
-    clear_boundary_fluxes(&w, lid);
-    for (int s = 0; s < todo; ++s) {
-        ibd_stage st = {0, 0, k[0], 0, row[3]};
-        __global ibd_real* prev1 = buf0;
-        __global ibd_real* prev2 = buf0 + 2 * cells;
-        fused_pass(IBD_MODE_RATE0, t, &w, table, stride, yoff, zoff, kface, barea, bpatch, inv_vol,
-                   row, in[1], in[2], src_cell, src_watts, st, m0, prev1, prev2, 0, lid);
-        for (int j = 2; j <= stages; ++j) {
-            __global const ibd_real* kj = k + 1 + 4 * (j - 2);
-            for (int c = lid; c < cells; c += L) field[c] = t[c] + prev1[c];
-            barrier(CLK_GLOBAL_MEM_FENCE);
-            __global ibd_real* out = buf0 + ((j - 1) % 3) * cells;
-            ibd_stage sj = {kj[0], kj[1], kj[2], kj[3], row[3]};
-            fused_pass(IBD_MODE_STAGE, field, &w, table, stride, yoff, zoff, kface, barea, bpatch,
-                       inv_vol, row, in[1], in[2], src_cell, src_watts, sj, m0, prev1, prev2, out,
-                       lid);
-            prev2 = prev1;
-            prev1 = out;
-        }
-        for (int c = lid; c < cells; c += L) t[c] = t[c] + prev1[c];
-        barrier(CLK_GLOBAL_MEM_FENCE);
+    if (j == stages + 1) {
+        __global const ibd_real* last = buf0 + ((stages - 1) % 3) * cells;
+        for (int c = lid; c < cells; c += L) t[c] = t[c] + last[c];
+        return;
     }
+    clear_boundary_fluxes(&w, lid);
+    if (j == 1) {
+        ibd_stage st = {0, 0, k[0], 0, row[3]};
+        fused_pass(IBD_MODE_RATE0, t, &w, table, stride, yoff, zoff, kface, barea, bpatch, inv_vol,
+                   row, in[1], in[2], src_cell, src_watts, st, m0, buf0, buf0 + 2 * cells, 0, lid);
+        return;
+    }
+    __global ibd_real* prev1 = buf0 + ((j - 2) % 3) * cells;
+    __global ibd_real* prev2 = buf0 + (j % 3) * cells;
+    __global ibd_real* out = buf0 + ((j - 1) % 3) * cells;
+    for (int c = lid; c < cells; c += L) field[c] = t[c] + prev1[c];
+    barrier(CLK_GLOBAL_MEM_FENCE);
+    __global const ibd_real* kj = k + 1 + 4 * (j - 2);
+    ibd_stage st = {kj[0], kj[1], kj[2], kj[3], row[3]};
+    fused_pass(IBD_MODE_STAGE, field, &w, table, stride, yoff, zoff, kface, barea, bpatch, inv_vol,
+               row, in[1], in[2], src_cell, src_watts, st, m0, prev1, prev2, out, lid);
 }

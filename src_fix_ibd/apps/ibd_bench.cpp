@@ -32,9 +32,10 @@ const char* kUsage =
     "                 [--precision float|double] [--shape a,b,c,m] [--threads T]\n"
     "                 [--mode resident|swapped] [--packet P] [--queues Q] [--swap-memory BYTES]\n"
     "                 [--residency K] [--chunk C] [--local L] [--device SPEC] [--poison]\n"
-    "                 [--copy-mib M]\n"
-    "  Advances N particles by S forward Euler sub-steps (one advance call, after a 1-step\n"
-    "  warm-up) and prints one JSON object. --packet/--swap-memory imply --mode swapped.\n"
+    "                 [--copy-mib M] [--scheme euler|rkl2|euler-fct|auto]\n"
+    "  Advances N particles by one thermal step of S forward Euler sub-steps (one advance\n"
+    "  call, after a 1-step warm-up; other schemes: the same dt) and prints one JSON object.\n"
+    "  --packet/--swap-memory imply --mode swapped; --scheme other than euler needs opencl.\n"
     "  --copy-mib: size of each buffer of the host copy-bandwidth probe (default 256).\n";
 
 using Clock = std::chrono::steady_clock;
@@ -84,7 +85,7 @@ long peak_rss_bytes() {
 
 struct Settings {
     long particles, grid, steps, threads;
-    std::string backend, precision, mode, device;
+    std::string backend, precision, mode, device, scheme = "euler";
     ibd::Shape shape;
     long packet, queues, residency, chunk, local;
     double swap_memory;
@@ -158,6 +159,7 @@ template <class Real> ibd::JsonObject run(const Settings& s) {
     std::cerr << "ibd-bench: building " << s.particles << " particles, grid " << s.grid << "\n";
     auto pool = build_pool<Real>(s);
     auto engine = build_engine<Real>(s, out);
+    engine->set_scheme(s.scheme);
     const double limit = pool->substep_limit(0);
     std::cerr << "ibd-bench: warm-up (1 sub-step)\n";
     engine->advance(*pool, limit * 0.999);
@@ -203,6 +205,11 @@ template <class Real> ibd::JsonObject run(const Settings& s) {
         .add("node_updates_per_s", ups)
         .add("ns_per_particle_step", secs * 1e9 / (static_cast<double>(s.particles) * rep.max_substeps))
         .add("bytes_moved_host_device", rep.bytes_host_device)
+        // The timed advance is one thermal step (the fix's advance per `every` interval).
+        .add("bytes_per_thermal_step", rep.bytes_host_device)
+        .add("bytes_per_node_update", updates > 0 ? rep.bytes_host_device / updates : 0.0)
+        .add("scheme", s.scheme)
+        .add("sweeps_per_particle", static_cast<double>(updates) / (static_cast<double>(s.particles) * pool->cells()))
         .add("copy_GBps", gbps)
         .add("traffic_model", "2*sizeof(real) B per node update (field read+write once per sub-step)")
         .add("achieved_GBps", ups * must_bytes / 1e9)
@@ -234,7 +241,7 @@ Settings parse(int argc, char** argv) {
                               {"--particles", "--grid", "--steps", "--backend", "--precision",
                                "--shape", "--threads", "--mode", "--packet", "--queues",
                                "--swap-memory", "--residency", "--chunk", "--local", "--device",
-                               "--copy-mib"},
+                               "--copy-mib", "--scheme"},
                               {"--poison"}, kUsage);
     Settings s;
     s.baseline_rss = ibd::resident_memory_bytes();
@@ -270,6 +277,11 @@ Settings parse(int argc, char** argv) {
     s.device = args.text("--device", "");
     s.poison = args.has("--poison");
     s.copy_mib = args.integer("--copy-mib", 256, 1, 1 << 20);
+    s.scheme = args.text("--scheme", "euler");
+    if (s.scheme != "euler" && s.scheme != "rkl2" && s.scheme != "euler-fct" && s.scheme != "auto")
+        args.fail("--scheme", "must be euler, rkl2, euler-fct or auto");
+    if (s.scheme != "euler" && s.backend == "cpu")
+        args.fail("--scheme", "'" + s.scheme + "' runs on --backend opencl only (the cpu pool engine runs euler)");
     const bool swap_hint = s.packet > 0 || s.swap_memory > 0;
     s.mode = args.text("--mode", swap_hint ? "swapped" : "resident");
     if (s.mode != "resident" && s.mode != "swapped") args.fail("--mode", "must be resident or swapped");

@@ -115,6 +115,10 @@ template <class Real> struct OpenClEngine<Real>::Impl {
     void upload_geometry(const ParticlePool<Real>& pool);
     void prepare_programs(int n);
     void upload_plan(const PoolPlan<Real>& plan, std::size_t cells);
+    void launch_one(cl::CommandQueue& q, const ParticlePool<Real>& pool, int sch, const cl::Buffer& fields,
+                    const cl::Buffer& scratch, std::size_t first, std::size_t count,
+                    std::size_t field_first, long done, long steps, int stage, int pstride);
+    int max_stages = 0;  // rkl2: most stages of any particle this advance
     std::size_t scratch_values() const { return std::max<std::size_t>(chunk * scratch_per, 1); }
     void size_packets(const ParticlePool<Real>& pool);
     void launch(cl::CommandQueue& q, const ParticlePool<Real>& pool, const cl::Buffer& fields,
@@ -232,7 +236,7 @@ template <class Real> void OpenClEngine<Real>::Impl::prepare_programs(int n) {
     if (fused) {
         cl::Program f = ProgramCache::global().get(dev, kFusedFile, grid_options);
         euler_fused = cl::Kernel(f, "ibd_euler_fused");
-        rkl2_fused = cl::Kernel(f, "ibd_rkl2_fused");
+        rkl2_fused = cl::Kernel(f, "ibd_rkl2_stage");
     }
     fct = cl::Kernel();  // built when a plan first asks for euler-fct (upload_plan)
     grid = n;
@@ -247,6 +251,8 @@ void OpenClEngine<Real>::Impl::upload_plan(const PoolPlan<Real>& plan, std::size
     upload(src_cell, src_cell_cap, plan.src_cell);
     upload(src_watts, src_watts_cap, plan.src_watts);
     schemes = plan.schemes;
+    max_stages = 0;
+    for (std::size_t i = 0; i < plan.info.size(); i += kPoolInfoStride) max_stages = std::max(max_stages, plan.info[i + 4]);
     const bool rkl2 = schemes & (1u << int(PoolScheme::Rkl2));
     const bool fct_used = schemes & (1u << int(PoolScheme::EulerFct));
     if (rkl2 && !fused)
@@ -313,44 +319,61 @@ void OpenClEngine<Real>::Impl::launch(cl::CommandQueue& q, const ParticlePool<Re
         // Each kernel skips the particles of the other schemes.
         for (int sch = 0; sch < 3; ++sch) {
             if (!(schemes & (1u << sch))) continue;
-            cl::Kernel& k = sch == int(PoolScheme::EulerFct) ? fct
-                          : sch == int(PoolScheme::Rkl2)   ? rkl2_fused
-                          : fused                          ? euler_fused
-                                                           : kernel;
-            const bool two_pass = sch == int(PoolScheme::Euler) && !fused;
-            int a = 0;
-            if (two_pass) k.setArg(a++, pool.n());
-            k.setArg(a++, static_cast<int>(done));
-            k.setArg(a++, static_cast<int>(steps));
-            k.setArg(a++, static_cast<int>(first + c0));
-            k.setArg(a++, fields);
-            k.setArg(a++, static_cast<int>(field_first + c0));
-            if (sch != int(PoolScheme::Euler) || two_pass) k.setArg(a++, scratch);
-            if (sch != int(PoolScheme::EulerFct) && !two_pass) {
-                k.setArg(a++, table);
-                k.setArg(a++, table_stride);
-                k.setArg(a++, table_yoff);
-                k.setArg(a++, table_zoff);
+            if (sch == int(PoolScheme::Rkl2)) {  // one launch per stage of each super-step
+                for (long s = 0; s < steps; ++s)
+                    for (int j = 1; j <= max_stages + 1; ++j)
+                        launch_one(q, pool, sch, fields, scratch, first + c0, c, field_first + c0, done, s, j, pstride);
+            } else {
+                launch_one(q, pool, sch, fields, scratch, first + c0, c, field_first + c0, done, steps, 0, pstride);
             }
-            k.setArg(a++, kface);
-            k.setArg(a++, barea);
-            k.setArg(a++, bpatch);
-            k.setArg(a++, inv_vol);
-            k.setArg(a++, params);
-            k.setArg(a++, pstride);
-            k.setArg(a++, info);
-            k.setArg(a++, src_cell);
-            k.setArg(a++, src_watts);
-            if (sch == int(PoolScheme::Rkl2)) k.setArg(a++, coef);
-            if (sch == int(PoolScheme::EulerFct)) k.setArg(a++, acc);
-            if (sch != int(PoolScheme::EulerFct) && !two_pass) {  // ibd_fused.cl IBD_LOCAL_ARGS
-                const std::size_t n = static_cast<std::size_t>(grid), nn = n * n;
-                for (const std::size_t reals : {6 * nn, nn, 2 * nn, nn + n, nn + 1, nn})
-                    k.setArg(a++, cl::Local(reals * sizeof(Real)));
-            }
-            q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(c * local), cl::NDRange(local));
         }
     }
+}
+
+// One kernel of scheme `sch` over particles [first, first + count); `steps` sub-steps (rkl2: the
+// super-step index and `stage` its stage, ibd_rkl2_stage).
+template <class Real>
+void OpenClEngine<Real>::Impl::launch_one(cl::CommandQueue& q, const ParticlePool<Real>& pool, int sch,
+                                          const cl::Buffer& fields, const cl::Buffer& scratch,
+                                          std::size_t first, std::size_t count, std::size_t field_first,
+                                          long done, long steps, int stage, int pstride) {
+    cl::Kernel& k = sch == int(PoolScheme::EulerFct) ? fct
+                  : sch == int(PoolScheme::Rkl2)   ? rkl2_fused
+                  : fused                          ? euler_fused
+                                                   : kernel;
+    const bool two_pass = sch == int(PoolScheme::Euler) && !fused;
+    int a = 0;
+    if (two_pass) k.setArg(a++, pool.n());
+    k.setArg(a++, static_cast<int>(done));
+    k.setArg(a++, static_cast<int>(steps));
+    if (sch == int(PoolScheme::Rkl2)) k.setArg(a++, stage);
+    k.setArg(a++, static_cast<int>(first));
+    k.setArg(a++, fields);
+    k.setArg(a++, static_cast<int>(field_first));
+    if (sch != int(PoolScheme::Euler) || two_pass) k.setArg(a++, scratch);
+    if (sch != int(PoolScheme::EulerFct) && !two_pass) {
+        k.setArg(a++, table);
+        k.setArg(a++, table_stride);
+        k.setArg(a++, table_yoff);
+        k.setArg(a++, table_zoff);
+    }
+    k.setArg(a++, kface);
+    k.setArg(a++, barea);
+    k.setArg(a++, bpatch);
+    k.setArg(a++, inv_vol);
+    k.setArg(a++, params);
+    k.setArg(a++, pstride);
+    k.setArg(a++, info);
+    k.setArg(a++, src_cell);
+    k.setArg(a++, src_watts);
+    if (sch == int(PoolScheme::Rkl2)) k.setArg(a++, coef);
+    if (sch == int(PoolScheme::EulerFct)) k.setArg(a++, acc);
+    if (sch != int(PoolScheme::EulerFct) && !two_pass) {  // ibd_fused.cl IBD_LOCAL_ARGS
+        const std::size_t n = static_cast<std::size_t>(grid), nn = n * n;
+        for (const std::size_t reals : {6 * nn, nn, 2 * nn, nn + n, nn + 1, nn})
+            k.setArg(a++, cl::Local(reals * sizeof(Real)));
+    }
+    q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(count * local), cl::NDRange(local));
 }
 
 template <class Real>

@@ -323,4 +323,145 @@ TEST(OpenClKernels, BuildFailureNamesFileOptionsAndLog) {
     EXPECT_GT(what.size(), log + 30) << "empty build log: " << what;  // the compiler's words
 }
 
+
+
+// ---- rkl2, euler-fct and auto on the engine against the CPU backend (ParticleSolver)
+
+namespace schemes_on_engine {
+
+constexpr int kSchemeGrid = 8;
+constexpr std::size_t kSchemeParticles = 12;
+constexpr int kThermalSteps = 100;
+
+// Contact heat of particle i at thermal step k: the fixture's sources, their watts varying
+// from step to step (as contact sources do).
+std::vector<ibd::PointSource> contact_sources(std::size_t i, int k, const ibd::Boundary& b) {
+    std::vector<ibd::PointSource> s = particle_case(i, kSchemeGrid, b).sources;
+    for (std::size_t q = 0; q < s.size(); ++q) s[q].watts *= 1.0 + 0.5 * std::sin(0.3 * k + q + i);
+    return s;
+}
+
+// 100 thermal steps of dt = `limits` x particle 0's euler sub-step on the engine (scheme) and
+// on ParticleSolvers with cpu_scheme (default: the same; "per-particle": the scheme the
+// engine's plan names for each particle); returns the largest relative cell difference.
+template <class Real>
+double engine_vs_cpu_backend(ibd::PoolEngine<Real>& engine, const std::string& scheme, double limits,
+                             ibd::Precision precision, std::string cpu_scheme = "") {
+    if (cpu_scheme.empty()) cpu_scheme = scheme;
+    const int n = kSchemeGrid;
+    auto pool = make_pool<Real>(n, kSchemeParticles);
+    const ibd::Boundary b = mixed_boundary(n);
+    std::vector<std::unique_ptr<ibd::ParticleSolver>> solvers;
+    for (std::size_t i = 0; i < kSchemeParticles; ++i) {
+        const ParticleCase c = particle_case(i, n, b);
+        auto s = ibd::ParticleSolver::create(precision, test_metric(n), c.scale, c.material,
+                                             ibd::Boundary{b.map, c.values});
+        s->set_field([&](const ibd::Vec3& x) { return initial_field(c, x); });
+        solvers.push_back(std::move(s));
+    }
+    engine.set_scheme(scheme);
+    const double dt = limits * pool->substep_limit(0);
+    for (int k = 0; k < kThermalSteps; ++k) {
+        for (std::size_t i = 0; i < kSchemeParticles; ++i) {
+            pool->set_sources(i, contact_sources(i, k, b));
+            solvers[i]->set_sources(contact_sources(i, k, b));
+        }
+        const ibd::PoolPlan<Real> plan = pool->plan(dt, scheme);
+        const ibd::PoolAdvanceReport rep = engine.advance(*pool, dt);
+        EXPECT_TRUE(rep.ok) << rep.message;
+        for (std::size_t i = 0; i < kSchemeParticles; ++i) {
+            const std::string how = cpu_scheme != "per-particle" ? cpu_scheme
+                : ibd::pool_scheme_name(static_cast<ibd::PoolScheme>(plan.info[i * ibd::kPoolInfoStride + 5]));
+            const ibd::AdvanceResult r = solvers[i]->advance(dt, how);
+            EXPECT_TRUE(r.ok) << r.message;
+        }
+    }
+    double worst = 0, moved = 0;
+    for (std::size_t i = 0; i < kSchemeParticles; ++i) {
+        for (std::size_t c = 0; c < pool->cells(); ++c) {
+            const double x = pool->field(i)[c], y = solvers[i]->value(c);
+            worst = std::max(worst, std::isfinite(x) ? std::fabs(x - y) / std::fabs(y) : INFINITY);
+        }
+        moved = std::max(moved, std::fabs(pool->stats(i).mean_T - particle_case(i, n, b).t_base));
+        // Ledger: the engine's source heat is exact, its boundary heat the energy balance.
+        const ibd::Ledger& a = pool->ledger(i);
+        const ibd::Ledger& e = solvers[i]->ledger();
+        EXPECT_NEAR(a.source_J, e.source_J, 1e-9 * std::fabs(e.source_J) + 1e-12);
+        EXPECT_NEAR(a.boundary_J, e.boundary_J, (sizeof(Real) == 8 ? 1e-8 : 1e-3) * std::fabs(e.boundary_J) + 1e-12);
+    }
+    EXPECT_GT(moved, 0.1);  // the fields really evolved
+    std::printf("%s %s: max rel diff engine vs cpu backend %.3g\n", scheme.c_str(),
+                sizeof(Real) == 8 ? "double" : "float", worst);
+    return worst;
+}
+
+// local: work-items per particle of the resident run (the swapped one takes the default).
+template <class Real>
+void expect_scheme_matches(const std::string& scheme, double limits, double tol, std::size_t local = 0,
+                           const std::string& cpu_scheme = "") {
+    const ibd::Precision precision = sizeof(Real) == 8 ? ibd::Precision::Double : ibd::Precision::Float;
+    ibd::ocl::EngineOptions ro;
+    ro.chunk = 5;  // chunks that do not divide the pool
+    ro.local_size = local;
+    ibd::ocl::OpenClEngine<Real> resident(ro);
+    EXPECT_LT(engine_vs_cpu_backend(resident, scheme, limits, precision, cpu_scheme), tol);
+    ibd::ocl::EngineOptions so;  // swapped, 2 particles per packet, 1 (super-)step per residency
+    so.mode = "swapped";
+    so.packet = 2;
+    so.residency_substeps = 1;
+    ibd::ocl::OpenClEngine<Real> swapped(so);
+    EXPECT_LT(engine_vs_cpu_backend(swapped, scheme, limits, precision, cpu_scheme), tol);
+}
+
+}  // namespace schemes_on_engine
+
+TEST(OpenClSchemes, Rkl2EqualsCpuBackendDouble) {
+    SKIP_WITHOUT_OPENCL();
+    schemes_on_engine::expect_scheme_matches<double>("rkl2", 20.0, 1e-12, 4);
+}
+
+TEST(OpenClSchemes, Rkl2EqualsCpuBackendFloat) {
+    SKIP_WITHOUT_OPENCL();
+    schemes_on_engine::expect_scheme_matches<float>("rkl2", 20.0, 1e-5);
+}
+
+TEST(OpenClSchemes, EulerFctEqualsCpuBackendDouble) {
+    SKIP_WITHOUT_OPENCL();
+    schemes_on_engine::expect_scheme_matches<double>("euler-fct", 3.7, 1e-12, 4);
+}
+
+TEST(OpenClSchemes, EulerFctEqualsCpuBackendFloat) {
+    SKIP_WITHOUT_OPENCL();
+    schemes_on_engine::expect_scheme_matches<float>("euler-fct", 3.7, 1e-5);
+}
+
+TEST(OpenClSchemes, AutoPicksEulerOrRkl2) {
+    SKIP_WITHOUT_OPENCL();
+    // dt = 3 euler sub-steps: auto picks euler on both backends.
+    schemes_on_engine::expect_scheme_matches<double>("auto", 3.0, 1e-12);
+    // dt = 20 euler sub-steps: the CPU's auto picks implicit-be for some particles at grid 8
+    // (its accuracy rule); the engine runs explicit schemes only and takes rkl2 there, euler
+    // where auto would (docs/opencl.md).
+    {
+        auto pool = make_pool<double>(schemes_on_engine::kSchemeGrid, schemes_on_engine::kSchemeParticles);
+        const ibd::PoolPlan<double> plan = pool->plan(20.0 * pool->substep_limit(0), "auto");
+        EXPECT_EQ(plan.schemes, 3u);  // both euler and rkl2 particles
+    }
+    schemes_on_engine::expect_scheme_matches<double>("auto", 20.0, 1e-12, 0, "per-particle");
+}
+
+TEST(OpenClSchemes, ImplicitSchemesAreRefusedWithTheSchemesItRuns) {
+    SKIP_WITHOUT_OPENCL();
+    ibd::ocl::OpenClEngine<double> engine({});
+    try {
+        engine.set_scheme("implicit");
+        FAIL() << "implicit accepted";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_NE(std::string(e.what()).find("does not run scheme 'implicit'"), std::string::npos) << e.what();
+        EXPECT_NE(std::string(e.what()).find("euler|rkl2|euler-fct|auto"), std::string::npos) << e.what();
+    }
+    ibd::CpuPoolEngine<double> cpu;
+    EXPECT_THROW(cpu.set_scheme("rkl2"), std::invalid_argument);
+}
+
 }  // namespace
