@@ -1,5 +1,5 @@
 /*
- * ibd_fct.cl -- limited forward Euler ("euler-fct", docs/method.md section 3) for a packet of
+ * ibd_fct.cl -- limited forward Euler ("euler-fct", docs/method.md section 5.2) for a packet of
  * particles: the CPU scheme of src_fix_ibd/core/ibd/fct.cpp (two-point low-order update, cross
  * fluxes limited per face by Zalesak's limiter), with the per-face arithmetic of
  * kernels/ibd_kernel.h. One work-group per particle; every cell and face sum is formed by the

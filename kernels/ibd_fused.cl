@@ -1,6 +1,6 @@
 /*
  * ibd_fused.cl -- the fused sub-step of the IBD diffusion operator for a packet of particles:
- * forward Euler in place and the RKL2 stages (docs/method.md section 3), the per-face
+ * forward Euler in place and the RKL2 stages (docs/method.md sections 5.2, 5.3), the per-face
  * arithmetic of kernels/ibd_kernel.h in the order of the CPU engine's fused sweep
  * (src_fix_ibd/core/ibd/sweep.cpp), so that both give the same bits without contraction.
  *

@@ -464,8 +464,11 @@ std::string parse_fix_args(const std::vector<std::string>& args, int ntypes, Fix
     if (cfg.scheme.empty()) cfg.scheme = cfg.backend == "cpu" ? "auto" : "euler";
     if (cfg.area_correction && cfg.contact_model == "none")
         return "keyword 'area_correction yes' needs a contact_model other than none";
-    if (cfg.backend != "cpu" && cfg.scheme != "euler")
-        return "keyword 'backend " + cfg.backend + "' runs scheme euler only (got scheme '" + cfg.scheme + "')";
+    // The engines run the explicit schemes (docs/opencl.md); implicit ones stay on the CPU.
+    if (cfg.backend != "cpu" && cfg.scheme != "euler" && cfg.scheme != "rkl2" &&
+        cfg.scheme != "euler-fct" && cfg.scheme != "auto")
+        return "keyword 'scheme': '" + cfg.scheme + "' is an implicit scheme and runs on the CPU only; backend " +
+               cfg.backend + " runs euler, rkl2, euler-fct or auto (or use backend cpu)";
     if (cfg.backend == "cpu" && !cfg.backend_options.empty())
         return "keyword '" + cfg.backend_options.front().first + "' needs backend opencl";
     return "";

@@ -437,10 +437,13 @@ void FixIbdSuperquadric::count_plan(const ibd::AdvanceResult& r, int i) {
 void FixIbdSuperquadric::create_engine() {
     if (cfg_.backend == "cpu" || engine_double_ || engine_float_) return;
     try {
-        if (cfg_.precision == ibd::Precision::Double)
+        if (cfg_.precision == ibd::Precision::Double) {
             engine_double_ = ibd::make_pool_engine<double>(cfg_.backend, cfg_.backend_options);
-        else
+            engine_double_->set_scheme(cfg_.scheme);
+        } else {
             engine_float_ = ibd::make_pool_engine<float>(cfg_.backend, cfg_.backend_options);
+            engine_float_->set_scheme(cfg_.scheme);
+        }
     } catch (const std::exception& e) {
         fail("keyword 'backend " + cfg_.backend + "': " + e.what());
     }
@@ -448,7 +451,7 @@ void FixIbdSuperquadric::create_engine() {
 
 // One thermal step on a pool engine: the particles of each (shape, patch map) are staged into a
 // ParticlePool (field and ledger in ParticleSolver::pack layout, sources), advanced by the engine
-// with forward Euler, and copied back. Staging each step costs one pass over the fields; a pool
+// with the fix's scheme (euler, rkl2, euler-fct or auto: set in create_engine), and copied back. Staging each step costs one pass over the fields; a pool
 // owned by the fix is the performance issue's work.
 template <class Real>
 void FixIbdSuperquadric::advance_on_engine(ibd::PoolEngine<Real>& engine, double dt,

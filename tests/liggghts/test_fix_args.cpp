@@ -45,8 +45,14 @@ TEST(FixArgs, SchemeDefaultFollowsTheBackend) {
     ASSERT_EQ(parse("grid 6 shape 1 1 1 1 2 initial_temperature 300 backend opencl", pool), "");
     ASSERT_EQ(parse("grid 6 shape 1 1 1 1 2 initial_temperature 300 scheme rkl2", given), "");
     EXPECT_EQ(cpu.scheme, "auto");
-    EXPECT_EQ(pool.scheme, "euler");  // the only scheme a pool engine runs
+    EXPECT_EQ(pool.scheme, "euler");  // the engine's default (it also runs rkl2, euler-fct, auto)
     EXPECT_EQ(given.scheme, "rkl2");
+    for (const char* scheme : {"rkl2", "euler-fct", "auto"}) {
+        FixConfig on_engine;
+        EXPECT_EQ(parse(std::string("grid 6 shape 1 1 1 1 2 initial_temperature 300 backend opencl scheme ") + scheme,
+                        on_engine), "");
+        EXPECT_EQ(on_engine.scheme, scheme);
+    }
 }
 
 TEST(FixArgs, WallTemperatureAndAreaCorrection) {
@@ -153,6 +159,8 @@ TEST(FixArgs, ErrorsNameTheKeywordAndValue) {
         {"grid 6 shape 5 1 1 1 2 initial_temperature 1", "atom type 5 > ntypes 2"},
         {"grid 6 shape 1 1 1 1 2 initial_temperature 1 every 0", "keyword 'every'"},
         {"grid 6 shape 1 1 1 1 2 initial_temperature 1 scheme nope", "'nope' is not"},
+        {"grid 6 shape 1 1 1 1 2 initial_temperature 1 scheme trbdf2 backend opencl",
+         "'trbdf2' is an implicit scheme and runs on the CPU only"},
         {"grid 6 shape 1 1 1 1 2 initial_temperature 1 surface_flux +q 3", "'+q' is neither a patch"},
         {"grid 6 shape 1 1 1 1 2 initial_temperature 1 wobble 3", "unknown keyword 'wobble'"},
         {"grid 6 shape 1 1 1 1 2", "keyword 'initial_temperature' is required"},

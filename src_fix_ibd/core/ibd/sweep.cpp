@@ -1,11 +1,11 @@
-// The fused sweep (sweep.hpp). Every number here is the one kernels/ibd_kernel.h computes, with
-// the same operands and the same order of operations per cell:
-//   gradients      ibd_cell_gradients / ibd_tangent_gradient,
-//   face fluxes    ibd_interior_flux (with Khat_de / 2, Khat_df / 2 from the table),
-//   inner cells    ((Xh - Xl) + (Yh - Yl)) + (Zh - Zl), times flux_scale (ibd_inner_cell_residual),
-//   other cells    (((((Xh - Xl) + Yh) - Yl) + Zh) - Zl) with boundary faces 0, times
-//                  flux_scale, plus the boundary heats in the order x, y, z (ibd_cell_residual),
-//   boundary heat  coef * (target - T_P) + q, the three cases of ibd_boundary_flux.
+// The fused sweep (sweep.hpp). Every number here is computed by the functions of
+// kernels/ibd_kernel.h, with the same operands and the same order of operations per cell as
+// ibd_cell_residual:
+//   gradients      centred (h dT/dxi = (T+ - T-) / 2), ibd_gradient_low / ibd_gradient_high,
+//   face fluxes    ibd_interior_flux_halved (Khat_de / 2, Khat_df / 2 from the table),
+//   inner cells    ibd_inner_sum, other cells ibd_edge_sum (boundary faces 0, plus the
+//                  boundary heats in the order x, y, z),
+//   boundary heat  ibd_boundary_heat of ibd_boundary_coefficients (prepared per particle).
 // The file is compiled with -ffp-contract=off (src_fix_ibd/CMakeLists.txt), so no clone fuses a
 // multiply and an add: the vectorised loops round exactly as the scalar kernel does, and the
 // default build gives the same bits as apply_residual (tests/core/test_sweep.cpp).
@@ -106,14 +106,9 @@ template <class Real> struct Workspace {
     AlignedVector<Real> bflux;   // heat through each boundary face this sweep, 6 n^2 (ledger)
     // Boundary face data of the particle, 6 n^2 each: heat = coef (target - T_P) + q; Dirichlet
     // faces (dir = 1) enter the tangential gradients at `target`, half a cell away.
-    AlignedVector<Real> bcoef, btarget, bq, bdist;
+    AlignedVector<Real> bcoef, btarget, bq;
     AlignedVector<unsigned char> bdir;
     std::vector<std::pair<std::size_t, Real>> src;  // point sources sorted by cell (stable)
-    struct PatchNumbers {
-        int type;
-        Real value, has, tinf, vas;  // has = h_conv area_scale, vas = value area_scale
-    };
-    std::vector<PatchNumbers> patches;
     // position of a sweep in progress
     const Real* fxl = nullptr;  // x fluxes of the low face of the current plane
     std::size_t next_src = 0;
@@ -135,25 +130,14 @@ template <class Real> struct Workspace {
         bcoef.assign(6 * nn, Real(0));
         btarget.assign(6 * nn, Real(0));
         bq.assign(6 * nn, Real(0));
-        bdist.assign(6 * nn, Real(1));
         bdir.assign(6 * nn, 0);
     }
 
-    // The boundary faces of the particle `op` (ibd_boundary_flux, ibd_tangent_gradient), with
-    // the same products in the same association: g = (2 flux_scale) kdd,
-    // ha = (h_conv area_scale) area, Neumann heat = (value area_scale) area.
+    // The boundary faces of the particle `op` as coef / target / q (ibd_boundary_coefficients)
+    // and whether each is a Dirichlet face (ibd_tangent_gradient).
     void prepare(const OperatorView<Real>& op) {
         resize(op.n);
         const std::size_t nn = static_cast<std::size_t>(n) * n, block = (n + 1) * nn;
-        int npatch = 0;
-        for (std::size_t f = 0; f < 6 * nn; ++f) npatch = std::max(npatch, int(op.bpatch[f]) + 1);
-        patches.resize(npatch);
-        for (int id = 0; id < npatch; ++id) {
-            const Real* q = op.patch + IBD_PATCH_STRIDE * id;
-            patches[id] = {static_cast<int>(q[0]), q[1], q[2] * op.area_scale, q[3],
-                           q[1] * op.area_scale};
-        }
-        const Real fs2 = Real(2) * op.flux_scale;
         for (int d = 0; d < 3; ++d)
             for (int side = 0; side < 2; ++side) {
                 // ibd_face(n, side n, pe, pf) = side n^3 + pe n + pf
@@ -162,22 +146,12 @@ template <class Real> struct Workspace {
                 for (int pe = 0; pe < n; ++pe)
                     for (int pf = 0; pf < n; ++pf) {
                         const int e = pe * n + pf, f = f0 + e, bf = bslot(n, d, side, pe, pf);
-                        const PatchNumbers& q = patches[op.bpatch[f]];
-                        const Real gcond = fs2 * kd[e];
-                        const bool dirichlet = q.type == IBD_BC_DIRICHLET;
-                        bdir[bf] = dirichlet;
-                        bdist[bf] = dirichlet ? Real(0.5) + Real(1) : Real(1);
-                        bcoef[bf] = btarget[bf] = bq[bf] = Real(0);
-                        if (dirichlet) {
-                            bcoef[bf] = gcond;
-                            btarget[bf] = q.value;
-                        } else if (q.type == IBD_BC_ROBIN) {
-                            const Real ha = q.has * op.barea[f];
-                            bcoef[bf] = ha > Real(0) ? gcond * ha / (gcond + ha) : Real(0);
-                            btarget[bf] = q.tinf;
-                        } else {
-                            bq[bf] = q.vas * op.barea[f];
-                        }
+                        const Real* q = op.patch + IBD_PATCH_STRIDE * op.bpatch[f];
+                        const int type = static_cast<int>(q[0]);
+                        bdir[bf] = type == IBD_BC_DIRICHLET;
+                        Kernel<Real>::boundary_coefficients(type, q[1], q[2], q[3], kd[e], op.barea[f],
+                                                            op.flux_scale, op.area_scale, &bcoef[bf],
+                                                            &btarget[bf], &bq[bf]);
                     }
             }
     }
@@ -209,19 +183,15 @@ template <class Real> struct SweepArgs {
     Workspace<Real>* ws;
 };
 
-// One boundary cell's per-index gradient (ibd_tangent_gradient), t0 the cell, t1 and t2 one and
-// two cells inward, Dirichlet faces at `tb`; first order (bd = distance) where
-// ibd_second_order_gradient says so (cube edges, grids below 3 cells).
+// One boundary cell's per-index gradient (ibd_tangent_gradient): t0 the cell, t1 and t2 one and
+// two cells inward, Dirichlet faces at `tb`; first order where ibd_second_order_gradient says so.
 template <class Real>
-IBD_ALWAYS_INLINE Real low_gradient(bool second, bool dirichlet, Real tb, Real bd, Real t0, Real t1, Real t2) {
-    if (!second) return (t1 - (dirichlet ? tb : t0)) / bd;
-    return dirichlet ? Kernel<Real>::gradient_low_dirichlet(tb, t0, t1) : Kernel<Real>::gradient_low_flux(t0, t1, t2);
+IBD_ALWAYS_INLINE Real low_gradient(bool second, bool dirichlet, Real tb, Real t0, Real t1, Real t2) {
+    return Kernel<Real>::gradient_low(second, dirichlet, tb, t0, t1, t2);
 }
 template <class Real>
-IBD_ALWAYS_INLINE Real high_gradient(bool second, bool dirichlet, Real tb, Real bd, Real t0, Real t1, Real t2) {
-    if (!second) return ((dirichlet ? tb : t0) - t1) / bd;
-    return dirichlet ? Kernel<Real>::gradient_high_dirichlet(tb, t0, t1)
-                     : Kernel<Real>::gradient_high_flux(t0, t1, t2);
+IBD_ALWAYS_INLINE Real high_gradient(bool second, bool dirichlet, Real tb, Real t0, Real t1, Real t2) {
+    return Kernel<Real>::gradient_high(second, dirichlet, tb, t0, t1, t2);
 }
 
 // x gradients of the last plane (n - 1). They read planes n-2 and n-3, which the in-place
@@ -235,7 +205,7 @@ template <class Real> IBD_ALWAYS_INLINE void last_plane_x_gradients(const SweepA
     const int b0 = kernel_double::ibd_bface(n, 0, 1, 0, 0);
     for (int c = 0; c < nn; ++c)
         ws.gxlast[c] = high_gradient(kernel_double::ibd_second_order_gradient(n, c / n, c % n), ws.bdir[b0 + c] != 0,
-                                     ws.btarget[b0 + c], ws.bdist[b0 + c], tq[c], tm[c], tmm[c]);
+                                     ws.btarget[b0 + c], tq[c], tm[c], tmm[c]);
 }
 
 // Gradients of plane q (ibd_cell_gradients): centred differences inside, the boundary faces'
@@ -248,7 +218,6 @@ template <class Real> IBD_ALWAYS_INLINE void plane_gradients(const SweepArgs<Rea
     Real* __restrict gy = gx + nn;
     Real* __restrict gz = gx + 2 * nn;
     const Real* __restrict bt = ws.btarget.data();
-    const Real* __restrict bd = ws.bdist.data();
     const unsigned char* __restrict dir = ws.bdir.data();
     const Real half = Real(0.5);
     // Neighbours two cells inward exist from 3 cells on; below, t2 is not read.
@@ -260,7 +229,7 @@ template <class Real> IBD_ALWAYS_INLINE void plane_gradients(const SweepArgs<Rea
         const int b0 = kernel_double::ibd_bface(n, 0, 0, 0, 0);
         for (int c = 0; c < nn; ++c)
             gx[c] = low_gradient(kernel_double::ibd_second_order_gradient(n, c / n, c % n), dir[b0 + c] != 0,
-                                 bt[b0 + c], bd[b0 + c], tq[c], tq[c + nn], tq[c + two * nn]);
+                                 bt[b0 + c], tq[c], tq[c + nn], tq[c + two * nn]);
     } else {
         for (int c = 0; c < nn; ++c) gx[c] = ws.gxlast[c];
     }
@@ -271,19 +240,19 @@ template <class Real> IBD_ALWAYS_INLINE void plane_gradients(const SweepArgs<Rea
         // y faces: tangential directions z (k) and x (q)
         for (int k = 0; k < n; ++k)
             gy[k] = low_gradient(kernel_double::ibd_second_order_gradient(n, k, q), dir[fl + k] != 0, bt[fl + k],
-                                 bd[fl + k], tq[k], tq[k + n], tq[k + two * n]);
+                                 tq[k], tq[k + n], tq[k + two * n]);
         for (int k = 0; k < n; ++k)
             gy[ch + k] = high_gradient(kernel_double::ibd_second_order_gradient(n, k, q), dir[fh + k] != 0,
-                                       bt[fh + k], bd[fh + k], tq[ch + k], tq[ch + k - n], tq[ch + k - two * n]);
+                                       bt[fh + k], tq[ch + k], tq[ch + k - n], tq[ch + k - two * n]);
     }
 #pragma omp simd
     for (int c = 1; c < nn - 1; ++c) gz[c] = (tq[c + 1] - tq[c - 1]) * half;
     for (int j = 0; j < n; ++j) {  // z faces: tangential directions x (q) and y (j)
         const bool second = kernel_double::ibd_second_order_gradient(n, q, j);
         const int c0 = j * n, lo_f = kernel_double::ibd_bface(n, 2, 0, q, j);
-        gz[c0] = low_gradient(second, dir[lo_f] != 0, bt[lo_f], bd[lo_f], tq[c0], tq[c0 + 1], tq[c0 + two]);
+        gz[c0] = low_gradient(second, dir[lo_f] != 0, bt[lo_f], tq[c0], tq[c0 + 1], tq[c0 + two]);
         const int c1 = j * n + n - 1, hi_f = kernel_double::ibd_bface(n, 2, 1, q, j);
-        gz[c1] = high_gradient(second, dir[hi_f] != 0, bt[hi_f], bd[hi_f], tq[c1], tq[c1 - 1], tq[c1 - two]);
+        gz[c1] = high_gradient(second, dir[hi_f] != 0, bt[hi_f], tq[c1], tq[c1 - 1], tq[c1 - two]);
     }
 }
 
@@ -318,16 +287,16 @@ IBD_ALWAYS_INLINE void plane_fluxes(const SweepArgs<Real>& a, int p, Real* __res
     // row 0: no y face below
     for (int c = 0; c < n; ++c)
         if (WithX)
-            fx[c] = x0[c] * (tb[c] - t[c]) + (x1[c] * (gy[c] + hy[c]) + x2[c] * (gz[c] + hz[c]));
+            fx[c] = Kernel<Real>::interior_flux_halved(x0[c], x1[c], x2[c], t[c], tb[c], gy[c], hy[c], gz[c], hz[c]);
 #pragma omp simd
     for (int c = 1; c < n; ++c)
-        fz[c] = z0[c] * (t[c] - t[c - 1]) + (z1[c] * (gx[c - 1] + gx[c]) + z2[c] * (gy[c - 1] + gy[c]));
+        fz[c] = Kernel<Real>::interior_flux_halved(z0[c], z1[c], z2[c], t[c - 1], t[c], gx[c - 1], gx[c], gy[c - 1], gy[c]);
 #pragma omp simd
     for (int c = n; c < nn; ++c) {
         if (WithX)
-            fx[c] = x0[c] * (tb[c] - t[c]) + (x1[c] * (gy[c] + hy[c]) + x2[c] * (gz[c] + hz[c]));
-        fy[c] = y0[c] * (t[c] - t[c - n]) + (y1[c] * (gz[c - n] + gz[c]) + y2[c] * (gx[c - n] + gx[c]));
-        fz[c] = z0[c] * (t[c] - t[c - 1]) + (z1[c] * (gx[c - 1] + gx[c]) + z2[c] * (gy[c - 1] + gy[c]));
+            fx[c] = Kernel<Real>::interior_flux_halved(x0[c], x1[c], x2[c], t[c], tb[c], gy[c], hy[c], gz[c], hz[c]);
+        fy[c] = Kernel<Real>::interior_flux_halved(y0[c], y1[c], y2[c], t[c - n], t[c], gz[c - n], gz[c], gx[c - n], gx[c]);
+        fz[c] = Kernel<Real>::interior_flux_halved(z0[c], z1[c], z2[c], t[c - 1], t[c], gx[c - 1], gx[c], gy[c - 1], gy[c]);
     }
     for (int j = 0; j < n; ++j) fz[j * n] = Real(0);
 }
@@ -335,7 +304,7 @@ IBD_ALWAYS_INLINE void plane_fluxes(const SweepArgs<Real>& a, int p, Real* __res
 // Heat of boundary face bf into a cell at temperature tp (ibd_boundary_flux), stored for the
 // ledger.
 template <class Real> IBD_ALWAYS_INLINE Real boundary_heat(Workspace<Real>& ws, int bf, Real tp) {
-    const Real v = ws.bcoef[bf] * (ws.btarget[bf] - tp) + ws.bq[bf];
+    const Real v = Kernel<Real>::boundary_heat(ws.bcoef[bf], ws.btarget[bf], ws.bq[bf], tp);
     ws.bflux[bf] = v;
     return v;
 }
@@ -350,7 +319,7 @@ IBD_ALWAYS_INLINE void add_row_heats(Workspace<Real>& ws, int f, int n, const Re
     Real* __restrict bfl = ws.bflux.data() + f;
 #pragma omp simd
     for (int k = 0; k < n; ++k) {
-        const Real v = co[k] * (ta[k] - tr[k]) + qq[k];
+        const Real v = Kernel<Real>::boundary_heat(co[k], ta[k], qq[k], tr[k]);
         bfl[k] = v;
         acc[k] = acc[k] + v;
     }
@@ -361,7 +330,7 @@ IBD_ALWAYS_INLINE void add_row_heats(Workspace<Real>& ws, int f, int n, const Re
 template <class Real>
 IBD_ALWAYS_INLINE Real edge_cell(Real fs, const Real* xl, const Real* xh, const Real* fy,
                                  const Real* fz, int n, int c, Real b) {
-    return fs * (((((xh[c] - xl[c]) + fy[c + n]) - fy[c]) + fz[c + 1]) - fz[c]) + b;
+    return Kernel<Real>::edge_sum(fs, xl[c], xh[c], fy[c], fy[c + n], fz[c], fz[c + 1], b);
 }
 
 // Plane p (its fluxes from plane_fluxes): residual, then either the residual is stored or the
@@ -381,7 +350,7 @@ IBD_ALWAYS_INLINE void plane(const SweepArgs<Real>& a, int p, const Real* __rest
     if (p > 0 && p < n - 1) {
 #pragma omp simd
         for (int c = 0; c < nn; ++c)
-            r[c] = fs * (((xh[c] - xl[c]) + (fy[c + n] - fy[c])) + (fz[c + 1] - fz[c]));
+            r[c] = Kernel<Real>::inner_sum(fs, xl[c], xh[c], fy[c], fy[c + n], fz[c], fz[c + 1]);
         // rows 0 and n-1: a y boundary face each, the end cells a z one as well
         Real* __restrict br = ws.brow.data();
         for (int side = 0; side < 2; ++side) {
@@ -410,7 +379,7 @@ IBD_ALWAYS_INLINE void plane(const SweepArgs<Real>& a, int p, const Real* __rest
         Real* __restrict bfl = ws.bflux.data() + b0;
 #pragma omp simd
         for (int c = 0; c < nn; ++c) {
-            const Real v = co[c] * (ta[c] - tq[c]) + qq[c];
+            const Real v = Kernel<Real>::boundary_heat(co[c], ta[c], qq[c], tq[c]);
             bfl[c] = v;
             bs[c] = Real(0) + v;
         }
