@@ -22,4 +22,15 @@ if(TARGET ibd_opencl AND TARGET liggghts-ibd)
     set_tests_properties(opencl.fix_backend_poured_np${np} PROPERTIES LABELS opencl TIMEOUT 120
                          SKIP_RETURN_CODE 77)
   endforeach()
+  # rkl2 and euler-fct run on the engine too: the same per-atom columns as backend cpu.
+  foreach(case "rkl2;1" "rkl2;2" "euler-fct;1")
+    list(GET case 0 scheme)
+    list(GET case 1 np)
+    add_test(NAME opencl.fix_backend_poured_${scheme}_np${np}
+             COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fix_backend.py
+                     --exe $<TARGET_FILE:liggghts-ibd> --deck ${PROJECT_SOURCE_DIR}/liggghts_inputs/in.poured_bed
+                     --work ${CMAKE_CURRENT_BINARY_DIR}/fix_backend_${scheme}_np${np} --np ${np} --scheme ${scheme})
+    set_tests_properties(opencl.fix_backend_poured_${scheme}_np${np} PROPERTIES LABELS opencl TIMEOUT 120
+                         SKIP_RETURN_CODE 77)
+  endforeach()
 endif()

@@ -2,8 +2,9 @@
 """fix ibd/superquadric with backend opencl against backend cpu on the poured-bed deck.
 
   fix_backend.py --exe LIGGGHTS_IBD --deck in.poured_bed --work DIR [--tol 1e-10] [--np N]
+                 [--scheme euler|rkl2|euler-fct]
 
-Runs the deck twice (-var backend cpu|opencl), compares the per-atom dumps with dumpcompare.py
+Runs the deck twice (-var backend cpu|opencl, -var scheme SCHEME on both), compares the per-atom dumps with dumpcompare.py
 (relative tolerance --tol) and exits 0 on a match, 1 on a mismatch, 77 (skipped) when no OpenCL
 platform is present.
 """
@@ -22,7 +23,7 @@ def run(a, backend):
     if a.np > 1:
         cmd = ["mpirun", "-np", str(a.np)] + (["--allow-run-as-root"] if os.geteuid() == 0 else [])
     cmd += [a.exe, "-in", a.deck, "-var", "out", work, "-var", "backend", backend,
-            "-log", os.path.join(work, "log")]
+            "-var", "scheme", a.scheme, "-log", os.path.join(work, "log")]
     env = dict(os.environ, OMP_NUM_THREADS="1")
     out = subprocess.run(cmd, cwd=os.path.dirname(a.deck), capture_output=True, text=True, env=env)
     with open(os.path.join(work, "log")) as f:
@@ -37,6 +38,7 @@ def main():
     p.add_argument("--work", required=True)
     p.add_argument("--tol", type=float, default=1e-10)
     p.add_argument("--np", type=int, default=1)
+    p.add_argument("--scheme", default="euler")
     a = p.parse_args()
     rc, log, cpu_dump = run(a, "cpu")
     if rc != 0:
@@ -51,7 +53,7 @@ def main():
         return 1
     cmp = subprocess.call([sys.executable, os.path.join(HERE, "..", "liggghts", "dumpcompare.py"),
                            ocl_dump, cpu_dump, "--default-tol", "%g" % a.tol])
-    print("backend opencl vs cpu (np %d, rel tol %g): %s" % (a.np, a.tol, "match" if cmp == 0 else "MISMATCH"))
+    print("backend opencl vs cpu (scheme %s, np %d, rel tol %g): %s" % (a.scheme, a.np, a.tol, "match" if cmp == 0 else "MISMATCH"))
     print("fix backend: %d passed, %d failed" % ((1, 0) if cmp == 0 else (0, 1)))
     return 0 if cmp == 0 else 1
 
