@@ -62,24 +62,57 @@ typedef struct {
     __local ibd_real* fy;     /* y-face fluxes below cell c, NN + n (faces 0 and n stay 0) */
     __local ibd_real* fz;     /* z-face fluxes below cell c, NN + 1 (k = 0 and the end stay 0) */
     __local ibd_real* rp;     /* residual of a plane: NN */
+    __local ibd_real* bc;     /* boundary faces (ibd_bface order), 4 x 6 NN: coef, target, q
+                                 (ibd_boundary_coefficients) and 1 for Dirichlet faces */
 } ibd_planes;
 
 /* Local reals per work-group the kernels take (IBD_LOCAL_ARGS arguments, in this order). */
 #define IBD_LOCAL_ARGS __local ibd_real* restrict lg, __local ibd_real* restrict lgx, \
                        __local ibd_real* restrict lfx, __local ibd_real* restrict lfy, \
-                       __local ibd_real* restrict lfz, __local ibd_real* restrict lrp
-#define IBD_PLANES(w) ibd_planes w; w.g = lg; w.gxlast = lgx; w.fx = lfx; w.fy = lfy; w.fz = lfz; w.rp = lrp
+                       __local ibd_real* restrict lfz, __local ibd_real* restrict lrp, \
+                       __local ibd_real* restrict lbc
+#define IBD_PLANES(w) ibd_planes w; w.g = lg; w.gxlast = lgx; w.fx = lfx; w.fy = lfy; w.fz = lfz; \
+                      w.rp = lrp; w.bc = lbc
+#define IBD_BFACES (6 * NN)
+
+/* The particle's boundary faces as coef / target / q and Dirichlet flags, once per launch. */
+static inline void prepare_boundary(const ibd_planes* w, __global const ibd_real* kface,
+                                    __global const ibd_real* barea, __global const uchar* bpatch,
+                                    __global const ibd_real* row, int lid) {
+    __global const ibd_real* patch = row + IBD_PARAM_HEAD;
+    const int block = (N + 1) * NN;
+    for (int bf = lid; bf < IBD_BFACES; bf += L) {
+        const int ds = bf / NN, d = ds / 2, side = ds % 2, e = bf % NN;
+        __global const ibd_real* q = patch + IBD_PATCH_STRIDE * bpatch[bf];
+        const int type = (int)q[0];
+        /* ibd_face(n, side n, pe, pf) = side n^3 + pe n + pf */
+        const ibd_real kdd = kface[(d * 3) * block + side * N * NN + e];
+        ibd_real coef, target, qq;
+        ibd_boundary_coefficients(type, q[1], q[2], q[3], kdd, barea[bf], row[0], row[1], &coef,
+                                  &target, &qq);
+        w->bc[bf] = coef;
+        w->bc[IBD_BFACES + bf] = target;
+        w->bc[2 * IBD_BFACES + bf] = qq;
+        w->bc[3 * IBD_BFACES + bf] = type == IBD_BC_DIRICHLET ? (ibd_real)1 : (ibd_real)0;
+    }
+    barrier(CLK_LOCAL_MEM_FENCE);
+}
+
+/* Heat into cell temperature tp through boundary face bf (ibd_cell_boundary_flux). */
+static inline ibd_real face_heat(const ibd_planes* w, int bf, ibd_real tp) {
+    return ibd_boundary_heat(w->bc[bf], w->bc[IBD_BFACES + bf], w->bc[2 * IBD_BFACES + bf], tp);
+}
 
 /* Per-index gradient next to boundary face (d, side) at tangential (pe, pf), t0 the cell, t1
  * and t2 one and two cells inward (ibd_tangent_gradient). */
-static inline ibd_real boundary_gradient(int d, int side, int pe, int pf, ibd_real t0, ibd_real t1,
-                                         ibd_real t2, __global const uchar* bpatch,
-                                         __global const ibd_real* patch) {
-    __global const ibd_real* q = patch + IBD_PATCH_STRIDE * bpatch[ibd_bface(N, d, side, pe, pf)];
-    const int dirichlet = (int)q[0] == IBD_BC_DIRICHLET;
+static inline ibd_real boundary_gradient_at(const ibd_planes* w, int d, int side, int pe, int pf,
+                                            ibd_real t0, ibd_real t1, ibd_real t2) {
+    const int bf = ibd_bface(N, d, side, pe, pf);
+    const int dirichlet = w->bc[3 * IBD_BFACES + bf] != (ibd_real)0;
+    const ibd_real tb = w->bc[IBD_BFACES + bf];  /* the Dirichlet value where dirichlet */
     const int second = ibd_second_order_gradient(N, pe, pf);
-    return side == 0 ? ibd_gradient_low(second, dirichlet, q[1], t0, t1, t2)
-                     : ibd_gradient_high(second, dirichlet, q[1], t0, t1, t2);
+    return side == 0 ? ibd_gradient_low(second, dirichlet, tb, t0, t1, t2)
+                     : ibd_gradient_high(second, dirichlet, tb, t0, t1, t2);
 }
 
 /* Gradients of plane q into g[(q & 1)]: centred differences over whole rows and planes first
@@ -96,7 +129,7 @@ static inline void plane_gradients(int q, __global const ibd_real* t, const ibd_
         for (int c = lid; c < NN; c += L) gx[c] = (tq[c + NN] - tq[c - NN]) * one_half;
     } else if (q == 0) {
         for (int c = lid; c < NN; c += L)
-            gx[c] = boundary_gradient(0, 0, c / N, c % N, tq[c], tq[c + NN], tq[c + 2 * NN], bpatch, patch);
+            gx[c] = boundary_gradient_at(w, 0, 0, c / N, c % N, tq[c], tq[c + NN], tq[c + 2 * NN]);
     } else {
         for (int c = lid; c < NN; c += L) gx[c] = w->gxlast[c];
     }
@@ -104,14 +137,14 @@ static inline void plane_gradients(int q, __global const ibd_real* t, const ibd_
     for (int c = 1 + lid; c < NN - 1; c += L) gz[c] = (tq[c + 1] - tq[c - 1]) * one_half;
     barrier(CLK_LOCAL_MEM_FENCE);
     for (int k = lid; k < N; k += L) {  /* rows 0 and n-1: the y boundary faces */
-        gy[k] = boundary_gradient(1, 0, k, q, tq[k], tq[k + N], tq[k + 2 * N], bpatch, patch);
+        gy[k] = boundary_gradient_at(w, 1, 0, k, q, tq[k], tq[k + N], tq[k + 2 * N]);
         const int c = NN - N + k;
-        gy[c] = boundary_gradient(1, 1, k, q, tq[c], tq[c - N], tq[c - 2 * N], bpatch, patch);
+        gy[c] = boundary_gradient_at(w, 1, 1, k, q, tq[c], tq[c - N], tq[c - 2 * N]);
     }
     for (int j = lid; j < N; j += L) {  /* row ends: the z boundary faces */
         const int c0 = j * N, c1 = c0 + N - 1;
-        gz[c0] = boundary_gradient(2, 0, q, j, tq[c0], tq[c0 + 1], tq[c0 + 2], bpatch, patch);
-        gz[c1] = boundary_gradient(2, 1, q, j, tq[c1], tq[c1 - 1], tq[c1 - 2], bpatch, patch);
+        gz[c0] = boundary_gradient_at(w, 2, 0, q, j, tq[c0], tq[c0 + 1], tq[c0 + 2]);
+        gz[c1] = boundary_gradient_at(w, 2, 1, q, j, tq[c1], tq[c1 - 1], tq[c1 - 2]);
     }
 }
 
@@ -121,7 +154,7 @@ static inline void last_plane_x_gradients(__global const ibd_real* t, const ibd_
                                           __global const ibd_real* patch, int lid) {
     __global const ibd_real* tq = t + (N - 1) * NN;
     for (int c = lid; c < NN; c += L)
-        w->gxlast[c] = boundary_gradient(0, 1, c / N, c % N, tq[c], tq[c - NN], tq[c - 2 * NN], bpatch, patch);
+        w->gxlast[c] = boundary_gradient_at(w, 0, 1, c / N, c % N, tq[c], tq[c - NN], tq[c - 2 * NN]);
 }
 
 /* Every face flux of plane p once (ibd_interior_flux_halved on the sweep table, sweep.hpp
@@ -167,10 +200,12 @@ static inline ibd_real cell_residual(int p, int j, int k, __global const ibd_rea
     const ibd_real yl = w->fy[c], yh = w->fy[c + N], zl = w->fz[c], zh = w->fz[c + 1];
     if (ibd_is_inner(N, p, j, k)) return ibd_inner_sum(fs, xl, xh, yl, yh, zl, zh);
     ibd_real b = zero;
+    const ibd_real tp = t[p * NN + c];
     for (int d = 0; d < 3; ++d) {
         const int pd = d == 0 ? p : (d == 1 ? j : k);
-        if (pd == 0) b = b + ibd_cell_boundary_flux(N, d, 0, p, j, k, t, kface, barea, bpatch, patch, fs, as);
-        if (pd == N - 1) b = b + ibd_cell_boundary_flux(N, d, 1, p, j, k, t, kface, barea, bpatch, patch, fs, as);
+        const int pe = d == 0 ? j : (d == 1 ? k : p), pf = d == 0 ? k : (d == 1 ? p : j);
+        if (pd == 0) b = b + face_heat(w, ibd_bface(N, d, 0, pe, pf), tp);
+        if (pd == N - 1) b = b + face_heat(w, ibd_bface(N, d, 1, pe, pf), tp);
     }
     return ibd_edge_sum(fs, xl, xh, yl, yh, zl, zh, b);
 }
@@ -293,6 +328,7 @@ __kernel void ibd_euler_fused(int done, int steps,
     if (in[5] != IBD_SCHEME_EULER) todo = 0;
     ibd_stage st = {0, 0, 0, 0, 0};
     clear_boundary_fluxes(&w, lid);
+    if (todo > 0) prepare_boundary(&w, kface, barea, bpatch, row, lid);
     for (int s = 0; s < todo; ++s)
         fused_pass(IBD_MODE_EULER, t, &w, table, stride, yoff, zoff, kface, barea, bpatch, inv_vol,
                    row, in[1], in[2], src_cell, src_watts, st, 0, 0, 0, 0, lid);
@@ -341,6 +377,7 @@ __kernel void ibd_rkl2_stage(int done, int superstep, int j, int first_particle,
         return;
     }
     clear_boundary_fluxes(&w, lid);
+    prepare_boundary(&w, kface, barea, bpatch, row, lid);
     if (j == 1) {
         ibd_stage st = {0, 0, k[0], 0, row[3]};
         fused_pass(IBD_MODE_RATE0, t, &w, table, stride, yoff, zoff, kface, barea, bpatch, inv_vol,

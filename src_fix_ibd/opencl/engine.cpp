@@ -227,7 +227,8 @@ template <class Real> void OpenClEngine<Real>::Impl::upload_geometry(const Parti
 // kernels (-D IBD_GRID, -D IBD_LOCAL), so each grid a run uses is built once (and cached).
 template <class Real> void OpenClEngine<Real>::Impl::prepare_programs(int n) {
     if (n == grid) return;
-    const std::size_t planes_bytes = (12 * static_cast<std::size_t>(n) * n + n + 1) * sizeof(Real);
+    // ibd_fused.cl's local arrays: planes (12 n^2 + n + 1) and boundary faces (24 n^2)
+    const std::size_t planes_bytes = (36 * static_cast<std::size_t>(n) * n + n + 1) * sizeof(Real);
     fused = n >= 3 && planes_bytes + 1024 <= local_mem;
     std::ostringstream o;
     o << options << " -D IBD_GRID=" << n << " -D IBD_LOCAL=" << local;
@@ -370,7 +371,7 @@ void OpenClEngine<Real>::Impl::launch_one(cl::CommandQueue& q, const ParticlePoo
     if (sch == int(PoolScheme::EulerFct)) k.setArg(a++, acc);
     if (sch != int(PoolScheme::EulerFct) && !two_pass) {  // ibd_fused.cl IBD_LOCAL_ARGS
         const std::size_t n = static_cast<std::size_t>(grid), nn = n * n;
-        for (const std::size_t reals : {6 * nn, nn, 2 * nn, nn + n, nn + 1, nn})
+        for (const std::size_t reals : {6 * nn, nn, 2 * nn, nn + n, nn + 1, nn, 24 * nn})
             k.setArg(a++, cl::Local(reals * sizeof(Real)));
     }
     q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(count * local), cl::NDRange(local));
