@@ -188,51 +188,51 @@ static inline void plane_fluxes(int p, __global const ibd_real* t, const ibd_pla
     }
 }
 
-/* Heat gained by cell (p, j, k) of plane p from its six faces, W (sources excluded). */
-static inline ibd_real cell_residual(int p, int j, int k, __global const ibd_real* t,
-                                     const ibd_planes* w, __global const ibd_real* kface,
-                                     __global const ibd_real* barea, __global const uchar* bpatch,
-                                     __global const ibd_real* patch, ibd_real fs, ibd_real as) {
-    const int c = j * N + k;
-    const ibd_real zero = (ibd_real)0;
-    const ibd_real xl = p > 0 ? w->fx[((p - 1) & 1) * NN + c] : zero;
-    const ibd_real xh = p < N - 1 ? w->fx[(p & 1) * NN + c] : zero;
-    const ibd_real yl = w->fy[c], yh = w->fy[c + N], zl = w->fz[c], zh = w->fz[c + 1];
-    if (ibd_is_inner(N, p, j, k)) return ibd_inner_sum(fs, xl, xh, yl, yh, zl, zh);
-    ibd_real b = zero;
-    const ibd_real tp = t[p * NN + c];
-    for (int d = 0; d < 3; ++d) {
-        const int pd = d == 0 ? p : (d == 1 ? j : k);
-        const int pe = d == 0 ? j : (d == 1 ? k : p), pf = d == 0 ? k : (d == 1 ? p : j);
-        if (pd == 0) b = b + face_heat(w, ibd_bface(N, d, 0, pe, pf), tp);
-        if (pd == N - 1) b = b + face_heat(w, ibd_bface(N, d, 1, pe, pf), tp);
-    }
-    return ibd_edge_sum(fs, xl, xh, yl, yh, zl, zh, b);
-}
-
-/* Residual of plane p into w->rp: inside the planes one branch-free loop with the inner-cell
- * sum, then the 4 (n - 1) cells next to a y or z boundary face redone; boundary planes cell by
- * cell. */
+/* Residual of plane p into w->rp, in the order of cell_residual: inside the planes one
+ * branch-free loop with the inner-cell sum, then the ring of cells next to a y or z boundary
+ * face (rows 0 and n-1, the row ends) redone; on the two boundary planes the boundary heats are
+ * summed first (x, then y, then z faces: b = ((0 + x) + y) + z) and every cell takes the edge sum. */
 static inline void plane_residual(int p, __global const ibd_real* t, const ibd_planes* w,
-                                  __global const ibd_real* kface, __global const ibd_real* barea,
-                                  __global const uchar* bpatch, __global const ibd_real* patch,
-                                  ibd_real fs, ibd_real as, int lid) {
-    if (p == 0 || p == N - 1) {
-        for (int c = lid; c < NN; c += L)
-            w->rp[c] = cell_residual(p, c / N, c % N, t, w, kface, barea, bpatch, patch, fs, as);
-        return;
-    }
+                                  ibd_real fs, int lid) {
+    __global const ibd_real* tq = t + p * NN;
+    const ibd_real zero = (ibd_real)0;
     __local const ibd_real* xl = w->fx + ((p - 1) & 1) * NN;
     __local const ibd_real* xh = w->fx + (p & 1) * NN;
-    for (int c = lid; c < NN; c += L)
-        w->rp[c] = ibd_inner_sum(fs, xl[c], xh[c], w->fy[c], w->fy[c + N], w->fz[c], w->fz[c + 1]);
+    __local const ibd_real* fy = w->fy;
+    __local const ibd_real* fz = w->fz;
+    __local ibd_real* r = w->rp;
+    if (p == 0 || p == N - 1) {
+        const int side = p == 0 ? 0 : 1;
+        for (int c = lid; c < NN; c += L) r[c] = zero + face_heat(w, ibd_bface(N, 0, side, c / N, c % N), tq[c]);
+        barrier(CLK_LOCAL_MEM_FENCE);
+        for (int e = lid; e < 2 * N; e += L) {  /* y faces of rows 0 and n-1 */
+            const int ys = e / N, k = e % N, c = (ys ? N - 1 : 0) * N + k;
+            r[c] = r[c] + face_heat(w, ibd_bface(N, 1, ys, k, p), tq[c]);
+        }
+        barrier(CLK_LOCAL_MEM_FENCE);
+        for (int e = lid; e < 2 * N; e += L) {  /* z faces of the row ends */
+            const int zs = e % 2, j = e / 2, c = j * N + (zs ? N - 1 : 0);
+            r[c] = r[c] + face_heat(w, ibd_bface(N, 2, zs, p, j), tq[c]);
+        }
+        barrier(CLK_LOCAL_MEM_FENCE);
+        for (int c = lid; c < NN; c += L)
+            r[c] = ibd_edge_sum(fs, p > 0 ? xl[c] : zero, p < N - 1 ? xh[c] : zero, fy[c], fy[c + N],
+                                fz[c], fz[c + 1], r[c]);
+        return;
+    }
+    for (int c = lid; c < NN; c += L) r[c] = ibd_inner_sum(fs, xl[c], xh[c], fy[c], fy[c + N], fz[c], fz[c + 1]);
     barrier(CLK_LOCAL_MEM_FENCE);
-    for (int e = lid; e < 4 * (N - 1); e += L) {
-        /* the ring of the plane: rows 0 and n-1 (k = 0 .. n-1), then the row ends 1 .. n-2 */
-        int j, k;
-        if (e < 2 * N) { j = e < N ? 0 : N - 1; k = e % N; }
-        else { j = 1 + (e - 2 * N) / 2; k = (e - 2 * N) % 2 ? N - 1 : 0; }
-        w->rp[j * N + k] = cell_residual(p, j, k, t, w, kface, barea, bpatch, patch, fs, as);
+    for (int e = lid; e < 2 * N; e += L) {  /* rows 0 and n-1: a y face, the ends a z face too */
+        const int ys = e / N, k = e % N, j = ys ? N - 1 : 0, c = j * N + k;
+        ibd_real b = zero + face_heat(w, ibd_bface(N, 1, ys, k, p), tq[c]);
+        if (k == 0) b = b + face_heat(w, ibd_bface(N, 2, 0, p, j), tq[c]);
+        if (k == N - 1) b = b + face_heat(w, ibd_bface(N, 2, 1, p, j), tq[c]);
+        r[c] = ibd_edge_sum(fs, xl[c], xh[c], fy[c], fy[c + N], fz[c], fz[c + 1], b);
+    }
+    for (int e = lid; e < 2 * (N - 2); e += L) {  /* the ends of rows 1 .. n-2 */
+        const int zs = e % 2, j = 1 + e / 2, c = j * N + (zs ? N - 1 : 0);
+        const ibd_real b = zero + face_heat(w, ibd_bface(N, 2, zs, p, j), tq[c]);
+        r[c] = ibd_edge_sum(fs, xl[c], xh[c], fy[c], fy[c + N], fz[c], fz[c + 1], b);
     }
 }
 
@@ -268,7 +268,7 @@ static inline void fused_pass(int mode, __global ibd_real* t, const ibd_planes* 
                               __global const int* src_cell, __global const ibd_real* src_watts,
                               ibd_stage st, __global ibd_real* m0, __global ibd_real* d1,
                               __global ibd_real* d2, __global ibd_real* out, int lid) {
-    const ibd_real fs = row[0], as = row[1], step_scale = row[2];
+    const ibd_real fs = row[0], step_scale = row[2];
     __global const ibd_real* patch = row + IBD_PARAM_HEAD;
     last_plane_x_gradients(t, w, bpatch, patch, lid);
     barrier(CLK_LOCAL_MEM_FENCE);
@@ -279,7 +279,7 @@ static inline void fused_pass(int mode, __global ibd_real* t, const ibd_planes* 
         barrier(CLK_LOCAL_MEM_FENCE);
         plane_fluxes(p, t, w, table, stride, yoff, zoff, lid);
         barrier(CLK_LOCAL_MEM_FENCE);
-        plane_residual(p, t, w, kface, barea, bpatch, patch, fs, as, lid);
+        plane_residual(p, t, w, fs, lid);
         barrier(CLK_LOCAL_MEM_FENCE);
         const int end = (p + 1) * NN;
         if (next < src_end && src_cell[next] < end) {  /* point sources of the plane, in order */
