@@ -20,17 +20,7 @@
  * = sub-steps, first source, end of sources, (RKL2), (RKL2), scheme (ibd_kernel.h). The fused
  * kernel of ibd_fused.cl replaces this one where the grid's planes fit the local memory.
  */
-#ifdef IBD_DOUBLE
-#pragma OPENCL EXTENSION cl_khr_fp64 : enable
-#endif
-#ifdef IBD_NO_CONTRACT
-#pragma OPENCL FP_CONTRACT OFF
-#endif
-#ifndef ibd_real
-#define ibd_real float
-#endif
-#define IBD_FN static inline
-#include "ibd_kernel.h"
+#include "ibd_cl_prelude.h"
 
 /* Cell coordinates of linear index c (x slowest), see ibd_cell. */
 static inline void ibd_cell_coords(int n, int c, int* p0, int* p1, int* p2) {

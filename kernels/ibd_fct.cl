@@ -14,23 +14,7 @@
  * residual, low-order field, R+ and R-, cross fluxes (3 blocks of (n+1) n^2). acc holds per
  * particle the sub-step h (s) and 1 / (rho c_p L^3).
  */
-#if defined(IBD_DOUBLE) || defined(IBD_FP64)
-#pragma OPENCL EXTENSION cl_khr_fp64 : enable
-#endif
-#ifdef IBD_NO_CONTRACT
-#pragma OPENCL FP_CONTRACT OFF
-#endif
-#ifndef ibd_real
-#define ibd_real float
-#endif
-#ifndef IBD_GRID
-#define IBD_GRID 8
-#endif
-#ifndef IBD_LOCAL
-#define IBD_LOCAL 1
-#endif
-#define IBD_FN static inline
-#include "ibd_kernel.h"
+#include "ibd_cl_prelude.h"
 
 #if defined(IBD_DOUBLE) || defined(IBD_FP64)
 typedef double ibd_acc;

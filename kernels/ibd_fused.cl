@@ -26,23 +26,7 @@
  * The coefficient table (RKL2): for particle p at info[3]: the stage-1 factor, then per stage
  * j = 2 .. s the four numbers mu, nu, mu~ tau, gamma~ tau (src_fix_ibd/core/ibd/rkl2.cpp).
  */
-#ifdef IBD_DOUBLE
-#pragma OPENCL EXTENSION cl_khr_fp64 : enable
-#endif
-#ifdef IBD_NO_CONTRACT
-#pragma OPENCL FP_CONTRACT OFF
-#endif
-#ifndef ibd_real
-#define ibd_real float
-#endif
-#ifndef IBD_GRID
-#define IBD_GRID 8
-#endif
-#ifndef IBD_LOCAL
-#define IBD_LOCAL 1
-#endif
-#define IBD_FN static inline
-#include "ibd_kernel.h"
+#include "ibd_cl_prelude.h"
 
 #define N IBD_GRID
 #define NN (IBD_GRID * IBD_GRID)

@@ -43,7 +43,8 @@ std::string build_options(bool double_precision, bool contract) {
       << (double_precision ? "double -D IBD_DOUBLE=1" : "float");
     if (!contract) o << " -D IBD_NO_CONTRACT=1";
     o << " -D IBD_KERNEL_HASH=0x" << std::hex
-      << (std::hash<std::string>{}(read_kernel_file("ibd_kernel.h")) & 0xffffffffffffULL);
+      << (std::hash<std::string>{}(read_kernel_file("ibd_kernel.h") + read_kernel_file("ibd_cl_prelude.h")) &
+          0xffffffffffffULL);
     return o.str();
 }
 

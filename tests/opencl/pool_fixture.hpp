@@ -68,6 +68,21 @@ std::unique_ptr<ibd::ParticlePool<Real>> make_pool(int n, std::size_t count) {
     return pool;
 }
 
+// ParticleSolvers with the same particles as make_pool (fields set, no sources).
+inline std::vector<std::unique_ptr<ibd::ParticleSolver>> make_solvers(ibd::Precision precision, int n,
+                                                                      std::size_t count) {
+    const ibd::Boundary b = mixed_boundary(n);
+    std::vector<std::unique_ptr<ibd::ParticleSolver>> solvers;
+    for (std::size_t i = 0; i < count; ++i) {
+        const ParticleCase c = particle_case(i, n, b);
+        auto s = ibd::ParticleSolver::create(precision, test_metric(n), c.scale, c.material,
+                                             ibd::Boundary{b.map, c.values});
+        s->set_field([&](const ibd::Vec3& x) { return initial_field(c, x); });
+        solvers.push_back(std::move(s));
+    }
+    return solvers;
+}
+
 // Largest per-cell |a - b| / |b| over two pools of the same size.
 template <class Real>
 double max_rel_diff(const ibd::ParticlePool<Real>& a, const ibd::ParticlePool<Real>& b) {

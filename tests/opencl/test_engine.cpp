@@ -295,10 +295,13 @@ TEST(OpenClKernels, BuildFailureNamesFileOptionsAndLog) {
     char tmpl[] = "/tmp/ibd_cl_XXXXXX";
     ASSERT_NE(mkdtemp(tmpl), nullptr);
     const std::string dir = tmpl;
+    const char* headers[] = {"ibd_kernel.h", "ibd_cl_prelude.h"};  // a kernel directory has both
     {
-        std::ifstream header(ibd::ocl::kernel_dir() + "/ibd_kernel.h");
-        std::ofstream copy(dir + "/ibd_kernel.h");
-        copy << header.rdbuf();
+        for (const char* h : headers) {
+            std::ifstream header(ibd::ocl::kernel_dir() + "/" + h);
+            std::ofstream copy(dir + "/" + h);
+            copy << header.rdbuf();
+        }
         std::ofstream bad(dir + "/broken.cl");
         bad << "#include \"ibd_kernel.h\"\n__kernel void k(__global float* x) { x[0] = y; }\n";
     }
@@ -313,7 +316,7 @@ TEST(OpenClKernels, BuildFailureNamesFileOptionsAndLog) {
     }
     if (old) setenv("IBD_KERNEL_DIR", saved.c_str(), 1);
     else unsetenv("IBD_KERNEL_DIR");
-    std::remove((dir + "/ibd_kernel.h").c_str());
+    for (const char* h : headers) std::remove((dir + "/" + h).c_str());
     std::remove((dir + "/broken.cl").c_str());
     rmdir(dir.c_str());
     EXPECT_NE(what.find(dir + "/broken.cl"), std::string::npos) << what;
@@ -351,14 +354,7 @@ double engine_vs_cpu_backend(ibd::PoolEngine<Real>& engine, const std::string& s
     const int n = kSchemeGrid;
     auto pool = make_pool<Real>(n, kSchemeParticles);
     const ibd::Boundary b = mixed_boundary(n);
-    std::vector<std::unique_ptr<ibd::ParticleSolver>> solvers;
-    for (std::size_t i = 0; i < kSchemeParticles; ++i) {
-        const ParticleCase c = particle_case(i, n, b);
-        auto s = ibd::ParticleSolver::create(precision, test_metric(n), c.scale, c.material,
-                                             ibd::Boundary{b.map, c.values});
-        s->set_field([&](const ibd::Vec3& x) { return initial_field(c, x); });
-        solvers.push_back(std::move(s));
-    }
+    std::vector<std::unique_ptr<ibd::ParticleSolver>> solvers = make_solvers(precision, n, kSchemeParticles);
     engine.set_scheme(scheme);
     const double dt = limits * pool->substep_limit(0);
     for (int k = 0; k < kThermalSteps; ++k) {

@@ -15,15 +15,8 @@ template <class Real> void expect_bit_identical_to_solver(ibd::Precision precisi
     const std::size_t count = 12;
     auto pool = make_pool<Real>(n, count);
     const ibd::Boundary b = mixed_boundary(n);
-    std::vector<std::unique_ptr<ibd::ParticleSolver>> solvers;
-    for (std::size_t i = 0; i < count; ++i) {
-        const ParticleCase c = particle_case(i, n, b);
-        auto s = ibd::ParticleSolver::create(precision, test_metric(n), c.scale, c.material,
-                                             ibd::Boundary{b.map, c.values});
-        s->set_field([&](const ibd::Vec3& x) { return initial_field(c, x); });
-        s->set_sources(c.sources);
-        solvers.push_back(std::move(s));
-    }
+    std::vector<std::unique_ptr<ibd::ParticleSolver>> solvers = make_solvers(precision, n, count);
+    for (std::size_t i = 0; i < count; ++i) solvers[i]->set_sources(particle_case(i, n, b).sources);
     // dt needs several (and, across particles, different numbers of) sub-steps.
     const double dt = 3.7 * pool->substep_limit(0);
     ibd::CpuPoolEngine<Real> engine(2);
