@@ -451,8 +451,9 @@ void FixIbdSuperquadric::create_engine() {
 
 // One thermal step on a pool engine: the particles of each (shape, patch map) are staged into a
 // ParticlePool (field and ledger in ParticleSolver::pack layout, sources), advanced by the engine
-// with the fix's scheme (euler, rkl2, euler-fct or auto: set in create_engine), and copied back. Staging each step costs one pass over the fields; a pool
-// owned by the fix is the performance issue's work.
+// with the fix's scheme (euler, rkl2, euler-fct or auto: set in create_engine), and copied back.
+// Staging each step costs one pass over the fields; a pool owned by the fix is the performance
+// issue's work.
 template <class Real>
 void FixIbdSuperquadric::advance_on_engine(ibd::PoolEngine<Real>& engine, double dt,
                                            std::vector<long>& bad_cell) {
