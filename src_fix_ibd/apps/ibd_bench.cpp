@@ -279,7 +279,7 @@ Settings parse(int argc, char** argv) {
     s.copy_mib = args.integer("--copy-mib", 256, 1, 1 << 20);
     s.scheme = args.text("--scheme", "euler");
     if (s.scheme != "euler" && s.scheme != "rkl2" && s.scheme != "euler-fct" && s.scheme != "auto")
-        args.fail("--scheme", "must be euler, rkl2, euler-fct or auto");
+        args.fail("--scheme", "'" + s.scheme + "' must be euler, rkl2, euler-fct or auto");
     if (s.scheme != "euler" && s.backend == "cpu")
         args.fail("--scheme", "'" + s.scheme + "' runs on --backend opencl only (the cpu pool engine runs euler)");
     const bool swap_hint = s.packet > 0 || s.swap_memory > 0;
