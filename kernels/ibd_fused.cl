@@ -108,17 +108,16 @@ static inline void plane_gradients(int q, __global const ibd_real* t, const ibd_
     __local ibd_real* gy = gx + NN;
     __local ibd_real* gz = gx + 2 * NN;
     __global const ibd_real* tq = t + q * NN;
-    const ibd_real one_half = (ibd_real)0.5;
     if (q > 0 && q < N - 1) {
-        for (int c = lid; c < NN; c += L) gx[c] = (tq[c + NN] - tq[c - NN]) * one_half;
+        for (int c = lid; c < NN; c += L) gx[c] = ibd_centred_gradient(tq[c - NN], tq[c + NN]);
     } else if (q == 0) {
         for (int c = lid; c < NN; c += L)
             gx[c] = boundary_gradient_at(w, 0, 0, c / N, c % N, tq[c], tq[c + NN], tq[c + 2 * NN]);
     } else {
         for (int c = lid; c < NN; c += L) gx[c] = w->gxlast[c];
     }
-    for (int c = N + lid; c < NN - N; c += L) gy[c] = (tq[c + N] - tq[c - N]) * one_half;
-    for (int c = 1 + lid; c < NN - 1; c += L) gz[c] = (tq[c + 1] - tq[c - 1]) * one_half;
+    for (int c = N + lid; c < NN - N; c += L) gy[c] = ibd_centred_gradient(tq[c - N], tq[c + N]);
+    for (int c = 1 + lid; c < NN - 1; c += L) gz[c] = ibd_centred_gradient(tq[c - 1], tq[c + 1]);
     barrier(CLK_LOCAL_MEM_FENCE);
     for (int k = lid; k < N; k += L) {  /* rows 0 and n-1: the y boundary faces */
         gy[k] = boundary_gradient_at(w, 1, 0, k, q, tq[k], tq[k + N], tq[k + 2 * N]);

@@ -160,6 +160,12 @@ IBD_FN ibd_real ibd_boundary_flux(int type, ibd_real value, ibd_real h_conv, ibd
     return ibd_boundary_heat(coef, target, q, tp);
 }
 
+/* Per-index gradient h dT/dxi at a cell whose two neighbours along xi are cells: the centred
+ * difference (halving is exact: the same bits as dividing by 2). */
+IBD_FN ibd_real ibd_centred_gradient(ibd_real t_low, ibd_real t_high) {
+    return (t_high - t_low) * (ibd_real)0.5;
+}
+
 /* Per-index gradients next to a boundary face, second order in h (docs/method.md section 2.3):
  * the derivative at the cell centre of the quadratic through the cell and its two inner
  * neighbours (a flux face: Neumann or Robin), or through the face value half a cell away, the
@@ -229,7 +235,7 @@ IBD_FN ibd_real ibd_tangent_gradient(int n, int p0, int p1, int p2, int e,
     int c = ibd_cell(n, p0, p1, p2);
     int s = ibd_stride(n, e);
     int pe = p[(e + 1) % 3], pf = p[(e + 2) % 3];
-    if (p[e] > 0 && p[e] < n - 1) return (t[c + s] - t[c - s]) / (ibd_real)2;
+    if (p[e] > 0 && p[e] < n - 1) return ibd_centred_gradient(t[c - s], t[c + s]);
     if (n >= 2) {
         int side = p[e] == 0 ? 0 : 1;
         int second = ibd_second_order_gradient(n, pe, pf);
@@ -271,10 +277,9 @@ IBD_FN void ibd_cell_gradients(int n, int p0, int p1, int p2,
     int cells = n * n * n;
     int c = ibd_cell(n, p0, p1, p2);
     if (ibd_is_inner(n, p0, p1, p2)) {
-        /* (hi - lo) / 2, as ibd_tangent_gradient computes it (halving is exact) */
-        g[c] = (t[c + n * n] - t[c - n * n]) * (ibd_real)0.5;
-        g[cells + c] = (t[c + n] - t[c - n]) * (ibd_real)0.5;
-        g[2 * cells + c] = (t[c + 1] - t[c - 1]) * (ibd_real)0.5;
+        g[c] = ibd_centred_gradient(t[c - n * n], t[c + n * n]);
+        g[cells + c] = ibd_centred_gradient(t[c - n], t[c + n]);
+        g[2 * cells + c] = ibd_centred_gradient(t[c - 1], t[c + 1]);
         return;
     }
     for (int d = 0; d < 3; ++d)

@@ -43,6 +43,7 @@ template <class Real> struct Kernel;
     static constexpr auto gradient_high_dirichlet = &NS::ibd_gradient_high_dirichlet; \
     static constexpr auto generation_rate = &NS::ibd_generation_rate;          \
     static constexpr auto generation_slope = &NS::ibd_generation_slope;        \
+    IBD_KERNEL_FORWARD(NS, centred_gradient, ibd_centred_gradient)             \
     IBD_KERNEL_FORWARD(NS, interior_flux_halved, ibd_interior_flux_halved)     \
     IBD_KERNEL_FORWARD(NS, boundary_coefficients, ibd_boundary_coefficients)   \
     IBD_KERNEL_FORWARD(NS, boundary_heat, ibd_boundary_heat)                   \

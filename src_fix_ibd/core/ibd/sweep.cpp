@@ -219,12 +219,11 @@ template <class Real> IBD_ALWAYS_INLINE void plane_gradients(const SweepArgs<Rea
     Real* __restrict gz = gx + 2 * nn;
     const Real* __restrict bt = ws.btarget.data();
     const unsigned char* __restrict dir = ws.bdir.data();
-    const Real half = Real(0.5);
     // Neighbours two cells inward exist from 3 cells on; below, t2 is not read.
     const int two = n >= 3 ? 2 : 0;
     if (q > 0 && q < n - 1) {
 #pragma omp simd
-        for (int c = 0; c < nn; ++c) gx[c] = (tq[c + nn] - tq[c - nn]) * half;
+        for (int c = 0; c < nn; ++c) gx[c] = Kernel<Real>::centred_gradient(tq[c - nn], tq[c + nn]);
     } else if (q == 0) {
         const int b0 = kernel_double::ibd_bface(n, 0, 0, 0, 0);
         for (int c = 0; c < nn; ++c)
@@ -234,7 +233,7 @@ template <class Real> IBD_ALWAYS_INLINE void plane_gradients(const SweepArgs<Rea
         for (int c = 0; c < nn; ++c) gx[c] = ws.gxlast[c];
     }
 #pragma omp simd
-    for (int c = n; c < nn - n; ++c) gy[c] = (tq[c + n] - tq[c - n]) * half;
+    for (int c = n; c < nn - n; ++c) gy[c] = Kernel<Real>::centred_gradient(tq[c - n], tq[c + n]);
     {  // rows 0 and n-1: the y boundary faces
         const int fl = bslot(n, 1, 0, 0, q), fh = bslot(n, 1, 1, 0, q), ch = nn - n;
         // y faces: tangential directions z (k) and x (q)
@@ -246,7 +245,7 @@ template <class Real> IBD_ALWAYS_INLINE void plane_gradients(const SweepArgs<Rea
                                        bt[fh + k], tq[ch + k], tq[ch + k - n], tq[ch + k - two * n]);
     }
 #pragma omp simd
-    for (int c = 1; c < nn - 1; ++c) gz[c] = (tq[c + 1] - tq[c - 1]) * half;
+    for (int c = 1; c < nn - 1; ++c) gz[c] = Kernel<Real>::centred_gradient(tq[c - 1], tq[c + 1]);
     for (int j = 0; j < n; ++j) {  // z faces: tangential directions x (q) and y (j)
         const bool second = kernel_double::ibd_second_order_gradient(n, q, j);
         const int c0 = j * n, lo_f = kernel_double::ibd_bface(n, 2, 0, q, j);
