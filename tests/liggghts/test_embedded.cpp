@@ -5,45 +5,43 @@
 
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "atom.h"
 #include "fix.h"
 #include "input.h"
 #include "lammps.h"
 #include "modify.h"
+#include "embedded_liggghts.hpp"
 #include "liggghts/ibd_liggghts.hpp"
 
 namespace {
 
-const char* kDeck[] = {
-    "units si", "atom_style granular", "atom_modify map array", "boundary p p p", "newton off",
-    "communicate single vel yes", "region box block 0 0.01 0 0.01 0 0.01 units box",
-    "create_box 1 box", "neighbor 0.001 bin",
-    "fix m1 all property/global youngsModulus peratomtype 5.e6",
-    "fix m2 all property/global poissonsRatio peratomtype 0.45",
-    "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.3",
-    "fix m4 all property/global coefficientFriction peratomtypepair 1 0.5",
-    "fix m5 all property/global thermalConductivity peratomtype 2.",
-    "fix m6 all property/global thermalCapacity peratomtype 1000.",
-    "pair_style gran model hertz tangential history", "pair_coeff * *", "timestep 1e-4",
-    // Two particles near the periodic faces: each has periodic ghost images.
-    "create_atoms 1 single 0.0015 0.005 0.005 units box",
-    "create_atoms 1 single 0.0085 0.005 0.005 units box",
-    "set atom 1 diameter 0.002 density 2500", "set atom 2 diameter 0.002 density 2500",
-    "variable T0 atom 300+50*id",
-    "fix heat all ibd/superquadric grid 6 shape 1 1e-3 1e-3 1e-3 2 initial_temperature v_T0 "
-    "every 2 convection 100 280",
-    "run 20",
-};
+std::vector<std::string> deck() {
+    std::vector<std::string> lines = {
+        "units si", "atom_style granular", "atom_modify map array", "boundary p p p", "newton off",
+        "communicate single vel yes", "region box block 0 0.01 0 0.01 0 0.01 units box",
+        "create_box 1 box", "neighbor 0.001 bin"};
+    const auto& materials = ibd::test::one_type_granular_materials();
+    lines.insert(lines.end(), materials.begin(), materials.end());
+    lines.insert(lines.end(), {
+        "timestep 1e-4",
+        // Two particles near the periodic faces: each has periodic ghost images.
+        "create_atoms 1 single 0.0015 0.005 0.005 units box",
+        "create_atoms 1 single 0.0085 0.005 0.005 units box",
+        "set atom 1 diameter 0.002 density 2500", "set atom 2 diameter 0.002 density 2500",
+        "variable T0 atom 300+50*id",
+        "fix heat all ibd/superquadric grid 6 shape 1 1e-3 1e-3 1e-3 2 initial_temperature v_T0 "
+        "every 2 convection 100 280",
+        "run 20"});
+    return lines;
+}
 
 }  // namespace
 
 TEST(Embedded, GhostsCarryOwnerColumns) {
-    char arg0[] = "test", a1[] = "-log", a2[] = "none", a3[] = "-echo", a4[] = "none";
-    char* argv[] = {arg0, a1, a2, a3, a4};
-    auto* lmp = new LAMMPS_NS::LAMMPS(5, argv, MPI_COMM_WORLD);
-    ibd::lig::ibd_register_styles(lmp);
-    for (const char* line : kDeck) lmp->input->one(line);
+    auto* lmp = ibd::test::quiet_liggghts();
+    ibd::test::run_lines(lmp, deck());
 
     LAMMPS_NS::Fix* fix = lmp->modify->fix[lmp->modify->find_fix("heat")];
     LAMMPS_NS::Atom* atom = lmp->atom;

@@ -15,6 +15,7 @@
 #include "lammps.h"
 #include "modify.h"
 #include "ibd/error_estimate.hpp"
+#include "embedded_liggghts.hpp"
 #include "liggghts/ibd_liggghts.hpp"
 
 namespace {
@@ -22,21 +23,19 @@ namespace {
 std::vector<std::string> deck(int grid, double timestep) {
     char dt[64];
     std::snprintf(dt, sizeof dt, "timestep %.17g", timestep);
-    return {"units si", "atom_style granular", "atom_modify map array", "boundary f f f", "newton off",
-            "communicate single vel yes", "region box block -0.01 0.01 -0.01 0.01 -0.01 0.01 units box",
-            "create_box 1 box", "neighbor 0.001 bin",
-            "fix m1 all property/global youngsModulus peratomtype 5.e6",
-            "fix m2 all property/global poissonsRatio peratomtype 0.45",
-            "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.3",
-            "fix m4 all property/global coefficientFriction peratomtypepair 1 0.5",
-            "fix m5 all property/global thermalConductivity peratomtype 2.",
-            "fix m6 all property/global thermalCapacity peratomtype 1000.",
-            "pair_style gran model hertz tangential history", "pair_coeff * *", dt,
-            "create_atoms 1 single 0 0 0 units box", "set atom 1 diameter 0.002 density 2500",
-            "fix heat all ibd/superquadric grid " + std::to_string(grid) +
-                " shape 1 1e-3 1e-3 1e-3 2 initial_temperature 400 every 1 density atom "
-                "surface_temperature all 300 error_estimate every 20 sample 1",
-            "run 20"};
+    std::vector<std::string> lines = {
+        "units si", "atom_style granular", "atom_modify map array", "boundary f f f", "newton off",
+        "communicate single vel yes", "region box block -0.01 0.01 -0.01 0.01 -0.01 0.01 units box",
+        "create_box 1 box", "neighbor 0.001 bin"};
+    const auto& materials = ibd::test::one_type_granular_materials();
+    lines.insert(lines.end(), materials.begin(), materials.end());
+    lines.insert(lines.end(),
+                 {dt, "create_atoms 1 single 0 0 0 units box", "set atom 1 diameter 0.002 density 2500",
+                  "fix heat all ibd/superquadric grid " + std::to_string(grid) +
+                      " shape 1 1e-3 1e-3 1e-3 2 initial_temperature 400 every 1 density atom "
+                      "surface_temperature all 300 error_estimate every 20 sample 1",
+                  "run 20"});
+    return lines;
 }
 
 // The same particle in the core: sphere of radius 1 mm, k 2, rho 2500, cp 1000, surface 300 K.
@@ -69,11 +68,8 @@ TEST(EmbeddedEstimate, DeckEqualsCoreAndTimeWithinFactorTwo) {
         for (double factor : {1.0, 10.0}) {
             auto s = core_particle(grid);
             const double dt = factor * s->stable_dt();
-            char arg0[] = "test", a1[] = "-log", a2[] = "none", a3[] = "-echo", a4[] = "none", a5[] = "-screen";
-            char* argv[] = {arg0, a1, a2, a3, a4, a5, a2};
-            auto* lmp = new LAMMPS_NS::LAMMPS(7, argv, MPI_COMM_WORLD);
-            ibd::lig::ibd_register_styles(lmp);
-            for (const std::string& line : deck(grid, dt)) lmp->input->one(line.c_str());
+            auto* lmp = ibd::test::quiet_liggghts();
+            ibd::test::run_lines(lmp, deck(grid, dt));
             LAMMPS_NS::Fix* fix = lmp->modify->fix[lmp->modify->find_fix("heat")];
             // The estimate of thermal step 20 is taken before it advances: from the state after 19.
             for (int k = 0; k < 19; ++k) ASSERT_TRUE(s->advance(dt, "auto").ok);

@@ -3,7 +3,9 @@
 if(TARGET ibd_opencl)
   add_executable(test_opencl_engine test_engine.cpp)
   target_link_libraries(test_opencl_engine PRIVATE ibd_opencl ibd_test_support GTest::gtest_main)
-  gtest_discover_tests(test_opencl_engine PROPERTIES LABELS opencl TIMEOUT 60
+  # pocl compiles each program (precision, grid, work-group size, scheme) on its first use and
+  # keeps it in its cache: 10-40 s per program on a fresh machine, hence the generous limits.
+  gtest_discover_tests(test_opencl_engine PROPERTIES LABELS opencl TIMEOUT 300
                        DISCOVERY_TIMEOUT 30)
 endif()
 
@@ -14,7 +16,7 @@ if(TARGET ibd_opencl AND TARGET liggghts-ibd)
              COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fix_backend.py
                      --exe $<TARGET_FILE:liggghts-ibd> --deck ${PROJECT_SOURCE_DIR}/liggghts_inputs/in.poured_bed
                      --work ${CMAKE_CURRENT_BINARY_DIR}/fix_backend_np${np} --np ${np})
-    set_tests_properties(opencl.fix_backend_poured_np${np} PROPERTIES LABELS opencl TIMEOUT 120
+    set_tests_properties(opencl.fix_backend_poured_np${np} PROPERTIES LABELS opencl TIMEOUT 300
                          SKIP_RETURN_CODE 77)
   endforeach()
   # rkl2 and euler-fct run on the engine too: the same per-atom columns as backend cpu.
@@ -25,7 +27,7 @@ if(TARGET ibd_opencl AND TARGET liggghts-ibd)
              COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fix_backend.py
                      --exe $<TARGET_FILE:liggghts-ibd> --deck ${PROJECT_SOURCE_DIR}/liggghts_inputs/in.poured_bed
                      --work ${CMAKE_CURRENT_BINARY_DIR}/fix_backend_${scheme}_np${np} --np ${np} --scheme ${scheme})
-    set_tests_properties(opencl.fix_backend_poured_${scheme}_np${np} PROPERTIES LABELS opencl TIMEOUT 120
+    set_tests_properties(opencl.fix_backend_poured_${scheme}_np${np} PROPERTIES LABELS opencl TIMEOUT 300
                          SKIP_RETURN_CODE 77)
   endforeach()
 endif()
