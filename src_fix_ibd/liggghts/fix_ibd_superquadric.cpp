@@ -94,7 +94,7 @@ ibd::MemoryRun memory_run(const ibd::lig::FixConfig& cfg, bool sq_atoms, int cou
     m.threads = first ? 1 : 0;
 #endif
     m.implicit_sizes = sizes;  // new sizes may need new systems even after the first
-    m.pool = cfg.backend != "cpu";
+    m.staged_pool = cfg.backend != "cpu";  // solvers plus the pool advance_on_engine fills
     return m;
 }
 
@@ -502,6 +502,7 @@ void FixIbdSuperquadric::advance_on_engine(ibd::PoolEngine<Real>& engine, double
     for (const auto& [key, members] : groups) {
         const ibd::ParticleSolver& first = *solvers_[members.front()];
         ibd::ParticlePool<Real> pool(first.metric_ptr(), first.boundary().map);
+        pool.reserve(members.size());  // no growth: never the old and the new array at once
         buf.resize(pool.state_size());
         for (const int i : members) {
             const ibd::ParticleSolver& s = *solvers_[i];

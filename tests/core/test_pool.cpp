@@ -93,6 +93,24 @@ TEST(Pool, RemoveMovesLastParticleAndPackRoundTrips) {
     EXPECT_EQ(got, last);
 }
 
+// A pool reserved up front fills its one array in place: adding never reallocates (a
+// reallocation holds the old and the grown array at once: 1.65x the fields at 20000 particles).
+TEST(Pool, ReserveThenAddNeverMovesTheFields) {
+    const int n = 8;
+    const ibd::Boundary b = mixed_boundary(n);
+    ibd::ParticlePool<float> pool(test_metric(n), b.map);
+    const std::size_t count = 37;
+    pool.reserve(count);
+    const float* fields = pool.data();
+    for (std::size_t i = 0; i < count; ++i) {
+        const std::size_t k = pool.add(1e-3, ibd::Material{2.0, 2500.0, 800.0}, b.values);
+        pool.fill(k, 300.0 + static_cast<double>(i));
+        ASSERT_EQ(pool.data(), fields) << "after particle " << i;
+    }
+    EXPECT_EQ(pool.field(count - 1)[pool.cells() - 1], 300.0f + (count - 1));
+    EXPECT_EQ(pool.field_bytes(), count * pool.cells() * sizeof(float));
+}
+
 TEST(Pool, RejectsMismatchedPatchValues) {
     auto pool = make_pool<double>(8, 1);
     EXPECT_THROW(pool->set_patch_values(0, {ibd::PatchBc{}}), std::invalid_argument);

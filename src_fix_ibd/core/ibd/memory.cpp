@@ -103,8 +103,11 @@ MemoryEstimate estimate_memory(const MemoryRun& run) {
     e.sweep = run.shapes * sweep_bytes(g, real);
     // A solver per particle: field (64-byte aligned), patch values, the object itself; a pool
     // keeps the fields in one array.
+    // Counted at capacity: a pool reserved before its particles are added never holds the old
+    // and the grown array at once (docs/opencl.md "Peak memory of a pool").
     const double per_particle = g.c * real + (run.pool ? 256 : 1024);
-    e.fields = run.particles * per_particle;
+    const double staged = run.staged_pool ? g.c * real + 256 : 0;
+    e.fields = run.particles * (per_particle + staged);
     e.assembly = run.shapes > 0 ? assembly_bytes(g) : 0;
     e.scratch = run.threads * scratch_fields(run.scheme) * g.c * real;
     if (implicit_scheme(run.scheme)) {
