@@ -8,7 +8,7 @@
 
 namespace {
 
-using namespace ibd_test;
+using namespace ibd::test;
 
 template <class Real> void expect_bit_identical_to_solver(ibd::Precision precision) {
     const int n = 8;

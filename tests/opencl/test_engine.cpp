@@ -15,7 +15,7 @@
 
 namespace {
 
-using namespace ibd_test;
+using namespace ibd::test;
 
 #define SKIP_WITHOUT_OPENCL()                                                      \
     do {                                                                           \

@@ -10,7 +10,7 @@
 #include "ibd/pool.hpp"
 #include "ibd/solver.hpp"
 
-namespace ibd_test {
+namespace ibd::test {
 
 inline ibd::Boundary mixed_boundary(int n) {
     using ibd::PatchBc;
@@ -96,4 +96,4 @@ double max_rel_diff(const ibd::ParticlePool<Real>& a, const ibd::ParticlePool<Re
     return worst;
 }
 
-}  // namespace ibd_test
+}  // namespace ibd::test
