@@ -253,11 +253,13 @@ void FixIbdSuperquadric::setup(int) {
     if (fix_temp_) fix_temp_->do_forward_comm();
     write_vtk();
     timing_.reset();  // the breakdown covers the run's loop, as LIGGGHTS' own sections
+    engine_traffic_ = {};
 }
 
 void FixIbdSuperquadric::post_run() {
     fold_tallies();
     report_estimates();
+    report_engine_traffic();
     timing_.report(world, id, screen, logfile);
 }
 
@@ -499,6 +501,7 @@ void FixIbdSuperquadric::advance_on_engine(ibd::PoolEngine<Real>& engine, double
         restat_[i] = 1;
     }
     std::vector<double> buf;
+    ++engine_traffic_.thermal_steps;
     for (const auto& [key, members] : groups) {
         const ibd::ParticleSolver& first = *solvers_[members.front()];
         ibd::ParticlePool<Real> pool(first.metric_ptr(), first.boundary().map);
@@ -512,6 +515,8 @@ void FixIbdSuperquadric::advance_on_engine(ibd::PoolEngine<Real>& engine, double
             pool.set_sources(k, s.sources());
         }
         const ibd::PoolAdvanceReport report = engine.advance(pool, dt);
+        engine_traffic_.bytes += report.bytes_host_device;
+        engine_traffic_.field_bytes += double(members.size()) * double(first.cells()) * sizeof(Real);
         for (std::size_t k = 0; k < members.size(); ++k) {
             pool.pack(k, buf.data());
             solvers_[members[k]]->unpack(buf.data());
@@ -521,6 +526,25 @@ void FixIbdSuperquadric::advance_on_engine(ibd::PoolEngine<Real>& engine, double
             bad_cell[members[bad >= 0 ? bad : 0]] = 0;
         }
     }
+}
+
+// End of a run on a pool engine: bytes moved between host and device per thermal step, summed
+// over ranks, against the bytes of the fields the engine advanced (2 = every field up and down).
+void FixIbdSuperquadric::report_engine_traffic() const {
+    if (!engine_double_ && !engine_float_) return;
+    const double local[2] = {engine_traffic_.bytes, engine_traffic_.field_bytes};
+    double sum[2] = {0, 0};
+    MPI_Reduce(local, sum, 2, MPI_DOUBLE, MPI_SUM, 0, world);
+    if (comm->me != 0 || engine_traffic_.thermal_steps == 0) return;
+    const double steps = static_cast<double>(engine_traffic_.thermal_steps);
+    char line[256];
+    std::snprintf(line, sizeof line,
+                  "fix %s backend %s: %.4g bytes host<->device per thermal step over %ld thermal steps, "
+                  "%.3g x the fields advanced on the device (%.4g bytes per thermal step)\n",
+                  id, cfg_.backend.c_str(), sum[0] / steps, engine_traffic_.thermal_steps,
+                  sum[1] > 0 ? sum[0] / sum[1] : 0.0, sum[1] / steps);
+    if (screen) std::fputs(line, screen);
+    if (logfile) std::fputs(line, logfile);
 }
 
 // ---------------------------------------------------------------- boundaries

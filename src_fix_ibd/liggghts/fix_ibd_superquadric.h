@@ -244,6 +244,12 @@ private:
     std::vector<char> restat_;  // per local atom: stats must be refreshed after this thermal step
     void count_plan(const ibd::AdvanceResult& r, int i);
     ibd::lig::FixTiming timing_;  // the run's timing breakdown, printed by post_run
+    // This run's traffic of a pool engine (backend opencl), reported by post_run.
+    struct EngineTraffic {
+        double bytes = 0, field_bytes = 0;
+        long thermal_steps = 0;
+    } engine_traffic_;
+    void report_engine_traffic() const;
     double resident_bytes_per_particle() const;
     // error_estimate (fix_ibd_error_estimate.cpp; docs/accuracy.md): f_ID[14 + walls ...] are
     // the last estimate's time max / mean and grid max / mean (K), after the wall entries.

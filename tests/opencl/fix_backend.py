@@ -10,6 +10,7 @@ platform is present.
 """
 import argparse
 import os
+import re
 import subprocess
 import sys
 
@@ -50,6 +51,13 @@ def main():
     cmp = subprocess.call([sys.executable, os.path.join(HERE, "..", "liggghts", "dumpcompare.py"),
                            ocl_dump, cpu_dump, "--default-tol", "%g" % a.tol])
     print("backend opencl vs cpu (scheme %s, np %d, rel tol %g): %s" % (a.scheme, a.np, a.tol, "match" if cmp == 0 else "MISMATCH"))
+    # The end-of-run traffic line of a pool engine: bytes per thermal step and their ratio to the
+    # fields advanced on the device (2 while every field goes up and down each thermal step).
+    traffic = re.findall(r"host<->device per thermal step over \d+ thermal steps, (\S+) x the fields", log)
+    print("host<->device traffic per run, x the fields advanced: %s" % ", ".join(traffic))
+    if not traffic or not all(0 < float(x) < 10 for x in traffic):
+        print("FAIL: no end-of-run traffic line of backend opencl in the log")
+        cmp = 1
     print("fix backend: %d passed, %d failed" % ((1, 0) if cmp == 0 else (0, 1)))
     return 0 if cmp == 0 else 1
 
