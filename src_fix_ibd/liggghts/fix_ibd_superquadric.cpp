@@ -516,7 +516,7 @@ void FixIbdSuperquadric::advance_on_engine(ibd::PoolEngine<Real>& engine, double
         }
         const ibd::PoolAdvanceReport report = engine.advance(pool, dt);
         engine_traffic_.bytes += report.bytes_host_device;
-        engine_traffic_.field_bytes += double(members.size()) * double(first.cells()) * sizeof(Real);
+        engine_traffic_.field_bytes += static_cast<double>(pool.field_bytes());
         for (std::size_t k = 0; k < members.size(); ++k) {
             pool.pack(k, buf.data());
             solvers_[members[k]]->unpack(buf.data());
