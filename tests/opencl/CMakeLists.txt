@@ -30,4 +30,22 @@ if(TARGET ibd_opencl AND TARGET liggghts-ibd)
     set_tests_properties(opencl.fix_backend_poured_${scheme}_np${np} PROPERTIES LABELS opencl TIMEOUT 300
                          SKIP_RETURN_CODE 77)
   endforeach()
+  # Contacts, insertions and lost atoms (in.discharge): rkl2, np 1 and 2.
+  foreach(case "rkl2;1" "rkl2;2")
+    list(GET case 0 scheme)
+    list(GET case 1 np)
+    add_test(NAME opencl.fix_backend_discharge_${scheme}_np${np}
+             COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fix_backend.py
+                     --exe $<TARGET_FILE:liggghts-ibd> --deck ${PROJECT_SOURCE_DIR}/liggghts_inputs/in.discharge
+                     --work ${CMAKE_CURRENT_BINARY_DIR}/fix_backend_discharge_${scheme}_np${np} --np ${np}
+                     --scheme ${scheme} --dump discharge.dump)
+    set_tests_properties(opencl.fix_backend_discharge_${scheme}_np${np} PROPERTIES LABELS opencl TIMEOUT 300
+                         SKIP_RETURN_CODE 77)
+  endforeach()
+  # A restart written with one backend and read with the other continues to the same values.
+  add_test(NAME opencl.fix_backend_restart
+           COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fix_backend.py
+                   --exe $<TARGET_FILE:liggghts-ibd> --deck ${PROJECT_SOURCE_DIR}/liggghts_inputs/in.contact_restart
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/fix_backend_restart --restart --tol 1e-12)
+  set_tests_properties(opencl.fix_backend_restart PROPERTIES LABELS opencl TIMEOUT 300 SKIP_RETURN_CODE 77)
 endif()
