@@ -71,6 +71,13 @@ add_test(NAME contacts.pour_energy_np2
 add_test(NAME contacts.liggghts_vs_heatgran
          COMMAND ${run} heatgran ${exe} --deck ${decks}/in.contact_lattice --ref-deck ${decks}/in.heatgran_lattice
                  --work ${work}/heatgran --var dR=2e-8 --var dt=0.5 --var every=1)
+# The same bed lumped (lumped_biot 1): each particle takes contact heat as a whole (no patch,
+# its own heat capacity in the exchange bound), as fix heat/gran does: equal to 3e-8 of the
+# initial spread (measured; resolved at grid 6: 2e-4).
+add_test(NAME contacts.lumped_vs_heatgran
+         COMMAND ${run} heatgran ${exe} --deck ${decks}/in.contact_lattice --ref-deck ${decks}/in.heatgran_lattice
+                 --work ${work}/heatgran_lumped --var dR=2e-8 --var dt=0.5 --var every=1
+                 "--var=econ=lumped_biot 1" --tol 1e-6)
 # contact_model none (explicit) = the default = no contact code: in.poured_bed (particles in
 # contact; its reference dump is checked by liggghts.poured_ledger_np1) unchanged bit for bit.
 add_test(NAME contacts.none_is_default
@@ -89,7 +96,7 @@ add_test(NAME contacts.wall_chain_np12
          COMMAND ${run} ranks ${exe} --deck ${decks}/in.wall_chain --work ${work}/wall_chain_np --np 1 2
                  --dump wall_chain.dump --open --var nsteps=5000)
 set_tests_properties(contacts.wall_chain_np12 contacts.floor_bed contacts.wall_chain contacts.restart_bitwise contacts.static_two_spheres contacts.lattice_np124 contacts.lattice_liggghts_np124
-                     contacts.pour_energy_np1 contacts.pour_energy_np2 contacts.liggghts_vs_heatgran
+                     contacts.pour_energy_np1 contacts.pour_energy_np2 contacts.liggghts_vs_heatgran contacts.lumped_vs_heatgran
                      contacts.none_is_default contacts.impact_sun_chen contacts.energy_1e4_thermal_steps contacts.discharge_np1 contacts.discharge_np2
                      PROPERTIES LABELS contacts TIMEOUT 120)
 

@@ -345,6 +345,39 @@ TEST(ContactPatchCache, KeptWithinTheToleranceRebuiltBeyond) {
     EXPECT_TRUE(cache.rebuilt());
 }
 
+// A lumped particle takes contact heat as a whole: no point located, no faces gathered; its
+// energy-equivalent temperature and its whole heat capacity; a grid patch again once resolved.
+TEST(ContactPatchCache, LumpedBodyGetsTheWholeBodyPatch) {
+    const double scale = 2e-3, a = 0.02 * scale;
+    auto body = make_solver({scale, scale, scale, 2}, 12, Material{2, 1000, 500}, Boundary::adiabatic(12));
+    body->fill(350.0);
+    StepEconomy lumped;
+    lumped.lumped_biot = 0.1;
+    body->set_economy(lumped);
+    ASSERT_TRUE(body->lumps());
+    const Vec3 point{scale, 0, 0};
+    const PatchRule rule{2, true};
+    ContactPatchCache cache;
+    const ContactPatch whole = cache.patch(*body, point, a, rule, 0.05);
+    EXPECT_TRUE(cache.rebuilt());
+    EXPECT_TRUE(whole.whole_body);
+    EXPECT_DOUBLE_EQ(cache.heat_capacity(), body->heat_capacity());
+    EXPECT_NEAR(patch_temperature(*body, whole), 350.0, 1e-12 * 350.0);
+    EXPECT_DOUBLE_EQ(whole.equivalent_radius, a);
+    EXPECT_EQ(whole.inverse_area, 0.0);  // no grid behind the contact
+    std::vector<PointSource> sources;
+    add_patch_sources(whole, 2.5, sources);
+    ASSERT_EQ(sources.size(), 1u);
+    EXPECT_EQ(sources[0].watts, 2.5);
+    cache.patch(*body, point, 1.5 * a, rule, 0.05);
+    EXPECT_FALSE(cache.rebuilt());  // still lumped: nothing to rebuild
+    body->set_economy(StepEconomy{});
+    const ContactPatch grid = cache.patch(*body, point, a, rule, 0.05);
+    EXPECT_TRUE(cache.rebuilt());
+    EXPECT_FALSE(grid.whole_body);
+    EXPECT_EQ(grid.cells, make_contact_patch(*body, point, a, rule).cells);
+}
+
 TEST(ContactFormulas, LimitsOfTheHalfSpaceSolutions) {
     // Isothermal disc: f -> pi/4 (1 + 1/sqrt(pi tau)) early, 1 + 2/(pi^1.5 sqrt tau) late; and
     // post/contact_reference.py --far (a/R = 0.001, level 24) at tau = 0.1 and 1: 2.2460, 1.3646.

@@ -342,10 +342,18 @@ ContactPatch make_contact_patch(const ParticleSolver& body, const Vec3& body_poi
 
 const ContactPatch& ContactPatchCache::patch(const ParticleSolver& body, const Vec3& body_point, double radius,
                                              const PatchRule& rule, double tolerance) {
+    if (body.lumps()) {
+        rebuilt_ = !(valid_ && patch_.whole_body);
+        patch_ = make_lumped_contact_patch(radius);
+        capacity_ = body.heat_capacity();
+        valid_ = true;
+        return patch_;
+    }
     const double reach = tolerance * body.scale() * body.metric().h();
     const Vec3 moved = sub(body_point, point_);
-    rebuilt_ = !(valid_ && tolerance > 0 && metric_ == &body.metric() && scale_ == body.scale() &&
-                 dot(moved, moved) <= reach * reach && std::fabs(radius - radius_) <= reach);
+    rebuilt_ = !(valid_ && !patch_.whole_body && tolerance > 0 && metric_ == &body.metric() &&
+                 scale_ == body.scale() && dot(moved, moved) <= reach * reach &&
+                 std::fabs(radius - radius_) <= reach);
     if (rebuilt_) {
         patch_ = make_contact_patch(body, body_point, radius, rule);
         capacity_ = patch_heat_capacity(body, patch_);
@@ -358,13 +366,25 @@ const ContactPatch& ContactPatchCache::patch(const ParticleSolver& body, const V
     return patch_;
 }
 
+ContactPatch make_lumped_contact_patch(double radius) {
+    ContactPatch p;
+    p.cells = {0};
+    p.weights = {1.0};
+    p.area = kPi * radius * radius;
+    p.equivalent_radius = radius;
+    p.whole_body = true;
+    return p;
+}
+
 double patch_temperature(const ParticleSolver& body, const ContactPatch& p) {
+    if (p.whole_body) return body.energy() / body.heat_capacity();
     double t = 0;
     for (std::size_t i = 0; i < p.probe_cells.size(); ++i) t += p.probe[i] * body.value(p.probe_cells[i]);
     return t;
 }
 
 double patch_heat_capacity(const ParticleSolver& body, const ContactPatch& p) {
+    if (p.whole_body) return body.heat_capacity();
     const Material& mat = body.material();
     const double l3 = std::pow(body.scale(), 3);
     double v = 0;

@@ -46,16 +46,24 @@ struct ContactPatch {
     // face, m), averaged with those same weights.
     double inverse_area = 0;
     double cell_depth = 0;
+    // A lumped particle (ParticleSolver::lumps) takes contact heat as a whole: one source (cell
+    // 0; a lumped step sums its sources), its energy-equivalent temperature on the contact, its
+    // whole heat capacity in the exchange bound, and no grid behind the contact (inverse_area 0:
+    // the model supplies the whole constriction). No point is located and no face gathered.
+    bool whole_body = false;
 };
 ContactPatch make_contact_patch(const ParticleSolver& body, const Vec3& body_point, double radius,
                                 const PatchRule& rule = {});
+// The whole-body patch of a lumped particle for a contact of radius `radius`, m.
+ContactPatch make_lumped_contact_patch(double radius);
 
 // A contact's patch kept from one thermal step to the next while the contact point (body frame,
 // so a rotation of the particle moves it too) has moved less than `tolerance` cell widths and the
 // disc radius has changed by less than that, and rebuilt otherwise or on another body; a cell
 // width is L h (scale times the grid spacing in xi). Locating the point (the Newton inverse map)
 // and gathering the faces are the expensive part of a contact (docs/contacts.md, "Patch reuse").
-// tolerance 0: rebuilt at every call, make_contact_patch's result bit for bit.
+// tolerance 0: rebuilt at every call, make_contact_patch's result bit for bit. A lumped body gets
+// its whole-body patch instead (make_lumped_contact_patch), rebuilt when it stops being lumped.
 class ContactPatchCache {
 public:
     const ContactPatch& patch(const ParticleSolver& body, const Vec3& body_point, double radius,
@@ -73,7 +81,8 @@ private:
     bool valid_ = false, rebuilt_ = false;
 };
 
-// The patch temperature (ContactPatch::probe), and its heat capacity rho c_p V (J/K).
+// The patch temperature (ContactPatch::probe), and its heat capacity rho c_p V (J/K); for a
+// whole-body patch the energy-equivalent temperature and the particle's heat capacity.
 double patch_temperature(const ParticleSolver& body, const ContactPatch& p);
 double patch_heat_capacity(const ParticleSolver& body, const ContactPatch& p);
 

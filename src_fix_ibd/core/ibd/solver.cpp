@@ -249,11 +249,14 @@ public:
     }
 
     // The cell sum, kept until the field or the material changes (a lumped particle asks for it
-    // at the start and the end of every step, and the fix's ledger at every output).
+    // at the start and the end of every step, and the fix's ledger at every output). A lumped
+    // particle's uniform field holds T C (heat_capacity): no pass over the cells, which the step
+    // would otherwise make for it every time (the cell sum differs from T C by round-off only).
     double energy() const override {
         const double scale = mass_scale();
         if (!(energy_valid_ && energy_scale_ == scale)) {
-            energy_ = field_energy(*metric_, field_.data(), scale);
+            energy_ = uniform_ == kUniform && lumps() ? static_cast<double>(field_.front()) * heat_capacity()
+                                                      : field_energy(*metric_, field_.data(), scale);
             energy_scale_ = scale;
             energy_valid_ = true;
         }
@@ -316,12 +319,6 @@ private:
 
     // Lumped capacitance (ibd/lumped.hpp): the field is made uniform at its energy-equivalent
     // temperature and advanced exactly; the ledger books what the field gained.
-    // The lumped mode holds for this boundary (StepEconomy::lumped_biot).
-    bool lumps() const { return economy_.lumped_biot > 0 && biot() < economy_.lumped_biot; }
-
-    // rho c_p V of the grid: the capacity energy() sums cell by cell.
-    double heat_capacity() const { return mass_scale() * metric_->total_volume(); }
-
     AdvanceResult advance_lumped(double dt) {
         const LumpedCoefficients& c = lumped();
         const double capacity = heat_capacity();
@@ -428,10 +425,6 @@ private:
         st.heat_rate_W = c.drive + source_watts - c.conductance * t;
         st.energy_J = heat_capacity() * t;  // informative; energy() sums cells
         return st;
-    }
-
-    double mass_scale() const {
-        return material_.rho * material_.cp * scale_ * scale_ * scale_;
     }
 
     void restart_ledger() {

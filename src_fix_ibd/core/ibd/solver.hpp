@@ -116,6 +116,13 @@ public:
     const StepEconomy& economy() const { return economy_; }
     // Biot number of the particle's current boundary (infinite with a Dirichlet face).
     double biot() const;
+    // The lumped mode holds for this boundary (StepEconomy::lumped_biot): advance() treats the
+    // particle as one temperature unless it is quiescent.
+    bool lumps() const { return economy_.lumped_biot > 0 && biot() < economy_.lumped_biot; }
+    // rho c_p L^3 (the unit shape's cell volumes times this are the cells' heat capacities) and
+    // rho c_p V of the whole grid, J/K.
+    double mass_scale() const { return material_.rho * material_.cp * scale_ * scale_ * scale_; }
+    double heat_capacity() const { return mass_scale() * metric_->total_volume(); }
     void set_sources(std::vector<PointSource> s) { sources_ = std::move(s); }
     const std::vector<PointSource>& sources() const { return sources_; }
     // Heat generated inside (generation.hpp); booked in Ledger::generated_J. Throws
