@@ -406,3 +406,34 @@ IBD_FN ibd_real ibd_generation_rate(ibd_real q0, ibd_real rho_qa, ibd_real e_ove
 IBD_FN ibd_real ibd_generation_slope(ibd_real rho_qa, ibd_real e_over_r, ibd_real t) {
     return t > (ibd_real)0 ? ibd_arrhenius_rate(rho_qa, e_over_r, t) * e_over_r / (t * t) : (ibd_real)0;
 }
+
+/*
+ * Temperature-dependent properties (docs/method.md section 2.9). The metric arrays stay those of
+ * unit conductivity (K / k for an anisotropic material); each face multiplies its whole flux,
+ * cross terms included, by its own conductivity k_face (W/(m K)), taken from the temperatures on
+ * its two sides. With flux_scale = L h (k = 1) the result is in watts.
+ */
+IBD_FN ibd_real ibd_face_flux_conducting(ibd_real k_face, ibd_real flux_scale,
+                                         IBD_GLOBAL const ibd_real* kd, int block, int face,
+                                         int cl, int ch, IBD_GLOBAL const ibd_real* t,
+                                         IBD_GLOBAL const ibd_real* ge,
+                                         IBD_GLOBAL const ibd_real* gf) {
+    return flux_scale * k_face * ibd_face_flux_at(kd, block, face, cl, ch, t, ge, gf);
+}
+
+/* Boundary face flux (ibd_boundary_flux) of a face whose conductivity is k_face. */
+IBD_FN ibd_real ibd_boundary_flux_conducting(ibd_real k_face, int type, ibd_real value,
+                                             ibd_real h_conv, ibd_real t_inf, ibd_real kdd,
+                                             ibd_real area, ibd_real tp, ibd_real flux_scale,
+                                             ibd_real area_scale) {
+    return ibd_boundary_flux(type, value, h_conv, t_inf, kdd, area, tp, flux_scale * k_face,
+                             area_scale);
+}
+
+/* Explicit update of a cell's stored-heat variable y (T, or the specific enthalpy H with a c_p
+ * table) by `heat` W over a step: step_per_capacity = h / (rho c L^3), c = c_p for y = T and 1
+ * for y = H; inv_vol the unit-shape 1 / cell volume. */
+IBD_FN ibd_real ibd_stored_heat_update(ibd_real y, ibd_real heat, ibd_real inv_vol,
+                                       ibd_real step_per_capacity) {
+    return y + step_per_capacity * heat * inv_vol;
+}

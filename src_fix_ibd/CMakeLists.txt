@@ -15,6 +15,7 @@ add_library(ibd_core STATIC
   core/ibd/memory.cpp
   core/ibd/generation.cpp
   core/ibd/anisotropy.cpp
+  core/ibd/properties.cpp
   core/ibd/phase_timer.cpp
 )
 target_include_directories(ibd_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/core ${IBD_KERNEL_DIR})

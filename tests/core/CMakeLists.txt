@@ -1,5 +1,5 @@
 foreach(t test_geometry test_operator test_verification test_contact test_economy test_sweep test_two_exponents
-        test_generation test_phase_timer test_error_estimate)
+        test_generation test_phase_timer test_error_estimate test_properties)
   add_executable(${t} ${t}.cpp)
   target_link_libraries(${t} PRIVATE ibd_core GTest::gtest_main)
   gtest_discover_tests(${t} PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)

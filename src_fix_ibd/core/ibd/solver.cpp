@@ -10,6 +10,7 @@
 #include "ibd/kernel.hpp"
 #include "ibd/lumped.hpp"
 #include "ibd/operator.hpp"
+#include "ibd/properties.hpp"  // [properties hook]
 #include "ibd/sweep.hpp"
 
 namespace ibd {
@@ -66,6 +67,8 @@ Vec3 ParticleSolver::cell_position(std::size_t cell) const {
 }
 
 double ParticleSolver::stable_dt() const {
+    if (properties_)  // [properties hook] the largest k over the smallest rho c_p
+        return property_step_limits(*metric_, boundary_, material_, *properties_, scale_).stable;
     return step_limits(*metric_, boundary_, material_.k, material_.diffusivity(), scale_).stable;
 }
 
@@ -176,6 +179,10 @@ public:
             skipped.message = "quiescent";
             return skipped;
         }
+        if (properties_) {  // [properties hook] k(T), c_p(T): the explicit stepper of properties.cpp
+            Stepper<Real> s = stepper();
+            return advance_with_properties(s, *properties_, material_, *metric_, boundary_, scale_, dt, scheme);
+        }
         if (how == StepPlan::Lumped) return advance_lumped(dt);
         if (generation_.arrhenius() && std::isfinite(dt) && dt > 0) return advance_with_source(dt, *entry);
         Stepper<Real> s = stepper();
@@ -245,7 +252,13 @@ public:
         double src = 0;
         for (const PointSource& p : sources_) src += p.watts;
         if (lumped_and_uniform()) return lumped_stats(src);
-        return field_stats(*metric_, view(), field_.data(), src, mass_scale());
+        Stats st = field_stats(*metric_, view(), field_.data(), src, mass_scale());
+        if (properties_) {  // [properties hook] rho V H(T) with a c_p table; faces at k(T)
+            st.energy_J = energy();
+            st.heat_rate_W = src + property_boundary_heat_rate(view(), *metric_, boundary_, scale_, material_.k,
+                                                               *properties_, field_.data());
+        }
+        return st;
     }
 
     // The cell sum, kept until the field or the material changes (a lumped particle asks for it
@@ -253,11 +266,19 @@ public:
     double energy() const override {
         const double scale = mass_scale();
         if (!(energy_valid_ && energy_scale_ == scale)) {
-            energy_ = field_energy(*metric_, field_.data(), scale);
+            energy_ = properties_  // [properties hook] rho V H(T) with a c_p table
+                          ? property_energy(*metric_, field_.data(), scale, material_.rho * scale_ * scale_ * scale_, *properties_)
+                          : field_energy(*metric_, field_.data(), scale);
             energy_scale_ = scale;
             energy_valid_ = true;
         }
         return energy_;
+    }
+
+    // [properties hook] the tables change what energy() sums: its cache is dropped.
+    void set_properties(std::shared_ptr<const PropertyTables> p) override {
+        properties_ = p && p->any() ? std::move(p) : nullptr;
+        changed(uniform_);
     }
 
     double generated_rate() const override {
@@ -317,7 +338,9 @@ private:
     // Lumped capacitance (ibd/lumped.hpp): the field is made uniform at its energy-equivalent
     // temperature and advanced exactly; the ledger books what the field gained.
     // The lumped mode holds for this boundary (StepEconomy::lumped_biot).
-    bool lumps() const { return economy_.lumped_biot > 0 && biot() < economy_.lumped_biot; }
+    bool lumps() const {  // [properties hook] never with property tables
+        return economy_.lumped_biot > 0 && !properties_ && biot() < economy_.lumped_biot;
+    }
 
     // rho c_p V of the grid: the capacity energy() sums cell by cell.
     double heat_capacity() const { return mass_scale() * metric_->total_volume(); }

@@ -86,6 +86,9 @@ struct StepEconomy {
     std::string validate() const;  // empty when valid
 };
 
+// [properties hook] Temperature-dependent k(T), c_p(T) tables (ibd/properties.hpp).
+struct PropertyTables;
+
 enum class Precision { Double, Float };
 bool parse_precision(const std::string& word, Precision& out);
 
@@ -126,6 +129,12 @@ public:
     GenerationCoefficients generation_coefficients() const;
     // Heat generated per second at the current field, W.
     virtual double generated_rate() const = 0;
+    // [properties hook] k(T), c_p(T) tables (ibd/properties.hpp; null: the Material's
+    // constants). Set before fill()/set_field()/unpack(): with a c_p table the stored heat is
+    // rho V H(T). Such a particle runs the schemes of property_scheme_error (others throw
+    // std::invalid_argument) and is never lumped.
+    virtual void set_properties(std::shared_ptr<const PropertyTables> p) = 0;
+    const std::shared_ptr<const PropertyTables>& properties() const { return properties_; }
 
     // Set the field (and restart the ledger).
     virtual void fill(double t0) = 0;
@@ -176,6 +185,7 @@ protected:
     Boundary boundary_;
     std::vector<PointSource> sources_;
     HeatGeneration generation_;
+    std::shared_ptr<const PropertyTables> properties_;  // [properties hook]
     Ledger ledger_;
     StepEconomy economy_;
     mutable LumpedCoefficients lumped_cache_;

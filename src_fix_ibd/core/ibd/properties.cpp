@@ -1,0 +1,463 @@
+#include "ibd/properties.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <sstream>
+#include <stdexcept>
+
+#include "ibd/generation.hpp"
+#include "ibd/kernel.hpp"
+#include "ibd/operator.hpp"
+#include "ibd/schemes.hpp"
+
+namespace ibd {
+
+// ------------------------------------------------------------------ the table
+
+std::string PropertyTable::build(const std::string& name, const std::vector<double>& t,
+                                 const std::vector<double>& v, PropertyTable& out) {
+    std::ostringstream msg;
+    msg << name << " table: ";
+    if (t.empty() || t.size() != v.size()) {
+        msg << "needs at least one temperature:value pair (got " << t.size() << " temperatures, "
+            << v.size() << " values)";
+        return msg.str();
+    }
+    for (std::size_t i = 0; i < t.size(); ++i) {
+        msg << "entry " << i + 1 << ": ";
+        if (!std::isfinite(t[i]) || !(t[i] >= 0)) {
+            msg << "temperature " << t[i] << " is not a finite absolute temperature (K, >= 0)";
+            return msg.str();
+        }
+        if (i > 0 && !(t[i] > t[i - 1])) {
+            msg << "temperature " << t[i] << " K does not increase (entry " << i << " is " << t[i - 1] << " K)";
+            return msg.str();
+        }
+        if (!std::isfinite(v[i]) || !(v[i] > 0)) {
+            msg << name << " = " << v[i] << " at " << t[i] << " K must be finite and > 0";
+            return msg.str();
+        }
+        msg.str("");
+        msg << name << " table: ";
+    }
+    out.t_ = t;
+    out.v_ = v;
+    out.h_.assign(t.size(), 0.0);
+    out.h_[0] = v[0] * t[0];  // constant below the first temperature, from 0 K
+    for (std::size_t i = 1; i < t.size(); ++i) out.h_[i] = out.h_[i - 1] + out.piece_integral(i, t[i - 1], t[i]);
+    return "";
+}
+
+double PropertyTable::largest() const { return *std::max_element(v_.begin(), v_.end()); }
+double PropertyTable::smallest() const { return *std::min_element(v_.begin(), v_.end()); }
+
+std::size_t PropertyTable::piece(double T) const {
+    return static_cast<std::size_t>(std::upper_bound(t_.begin(), t_.end(), T) - t_.begin());
+}
+
+// integral_a^b on piece p (a, b inside it): the length times the value at the midpoint, exact
+// for a linear (or constant) piece.
+double PropertyTable::piece_integral(std::size_t p, double a, double b) const {
+    if (p == 0) return v_.front() * (b - a);
+    if (p >= t_.size()) return v_.back() * (b - a);
+    const double mid = 0.5 * (a + b);
+    const double w = (mid - t_[p - 1]) / (t_[p] - t_[p - 1]);
+    return (v_[p - 1] + w * (v_[p] - v_[p - 1])) * (b - a);
+}
+
+double PropertyTable::value(double T) const {
+    const std::size_t p = piece(T);
+    if (p == 0) return v_.front();
+    if (p >= t_.size()) return v_.back();
+    const double w = (T - t_[p - 1]) / (t_[p] - t_[p - 1]);
+    return v_[p - 1] + w * (v_[p] - v_[p - 1]);
+}
+
+double PropertyTable::mean(double a, double b) const {
+    if (a > b) std::swap(a, b);
+    std::size_t p = piece(a);
+    const std::size_t last = piece(b);
+    if (p == last || !(b > a)) return value(0.5 * (a + b));  // one linear piece: exact
+    // Piece by piece, every term positive: no cancellation however close a and b are.
+    double sum = 0, from = a;
+    for (; p < last; ++p) {
+        sum += piece_integral(p, from, t_[p]);
+        from = t_[p];
+    }
+    sum += piece_integral(last, from, b);
+    return sum / (b - a);
+}
+
+double PropertyTable::integral(double T) const {
+    const std::size_t p = piece(T);
+    if (p == 0) return v_.front() * T;
+    return h_[p - 1] + piece_integral(p, t_[p - 1], T);
+}
+
+double PropertyTable::inverse_integral(double h) const {
+    const std::size_t p = static_cast<std::size_t>(std::upper_bound(h_.begin(), h_.end(), h) - h_.begin());
+    if (p == 0) return h / v_.front();
+    const double t0 = t_[p - 1], dh = h - h_[p - 1];
+    if (p >= t_.size()) return t0 + dh / v_.back();
+    // v0 x + (s / 2) x^2 = dh, s the slope: the root without cancellation (v0 > 0, dh >= 0).
+    const double v0 = v_[p - 1], s = (v_[p] - v_[p - 1]) / (t_[p] - t0);
+    return t0 + 2.0 * dh / (v0 + std::sqrt(std::max(0.0, v0 * v0 + 2.0 * s * dh)));
+}
+
+std::string parse_table(const std::string& name, const std::string& text, PropertyTable& out) {
+    std::vector<double> t, v;
+    std::stringstream in(text);
+    std::string pair;
+    while (std::getline(in, pair, ',')) {
+        const std::size_t colon = pair.find(':');
+        const std::string a = pair.substr(0, colon), b = colon == std::string::npos ? "" : pair.substr(colon + 1);
+        char* end_a = nullptr;
+        char* end_b = nullptr;
+        const double ta = std::strtod(a.c_str(), &end_a);
+        const double vb = std::strtod(b.c_str(), &end_b);
+        if (colon == std::string::npos || a.empty() || b.empty() || *end_a != '\0' || *end_b != '\0')
+            return "'" + pair + "' is not T:" + name + " (two numbers, e.g. 300:1.5)";
+        t.push_back(ta);
+        v.push_back(vb);
+    }
+    return PropertyTable::build(name, t, v, out);
+}
+
+std::string property_scheme_error(const std::string& scheme) {
+    if (scheme == "euler" || scheme == "rkl2" || scheme == "auto") return "";
+    return "scheme '" + scheme + "' does not run with temperature-dependent properties (k or c_p " +
+           "tables); the schemes that do are " + kPropertySchemes;
+}
+
+template <class Real>
+double property_energy(const Metric& metric, const Real* t, double mass_scale, double rho_l3,
+                       const PropertyTables& tables) {
+    if (tables.cp.empty()) return field_energy(metric, t, mass_scale);
+    const std::vector<double>& vol = metric.volume();
+    double sum = 0;
+    for (std::size_t c = 0; c < metric.cells(); ++c) sum += vol[c] * tables.cp.integral(t[c]);
+    return sum * rho_l3;
+}
+
+StepLimits property_step_limits(const Metric& metric, const Boundary& boundary,
+                                const Material& material, const PropertyTables& tables, double scale) {
+    const double k_max = tables.k.empty() ? material.k : tables.k.largest();
+    const double cp_min = tables.cp.empty() ? material.cp : tables.cp.smallest();
+    return step_limits(metric, boundary, k_max, k_max / (material.rho * cp_min), scale);
+}
+
+// ------------------------------------------------------------------ the residual
+
+namespace {
+// Conductivity of a face between temperatures a and b (method.md 2.9): the mean of k(T) over
+// [a, b], which is k at the mean temperature on one linear piece of the table.
+inline double face_conductivity(const PropertyTables& tables, double k_const, double a, double b) {
+    return tables.k.empty() ? k_const : tables.k.mean(a, b);
+}
+}  // namespace
+
+template <class Real>
+double property_residual(const Stepper<Real>& s, const PropertyTables& tables, double k_const,
+                         const Real* t, Real* g, Real* r) {
+    const OperatorView<Real>& op = s.op;
+    const int n = op.n;
+    const std::size_t cells = s.cells;
+    const int block = (n + 1) * n * n;
+    for (int i = 0; i < n; ++i)
+        for (int j = 0; j < n; ++j)
+            for (int k = 0; k < n; ++k) Kernel<Real>::cell_gradients(n, i, j, k, t, op.bpatch, op.patch, g);
+    std::fill(r, r + cells, Real(0));
+    // Interior faces: one flux per face, into the low cell and out of the high one (the same
+    // bits both ways: heat is conserved exactly).
+    for (int d = 0; d < 3; ++d) {
+        const int e = (d + 1) % 3, f = (d + 2) % 3;
+        const Real* kd = op.kface + static_cast<std::size_t>(d) * 3 * block;
+        const Real* ge = g + e * cells;
+        const Real* gf = g + f * cells;
+        const int sd = kernel_double::ibd_stride(n, d);
+        int p[3];
+        for (p[d] = 0; p[d] < n - 1; ++p[d])
+            for (p[e] = 0; p[e] < n; ++p[e])
+                for (p[f] = 0; p[f] < n; ++p[f]) {
+                    const int cl = cell_index(n, p[0], p[1], p[2]), ch = cl + sd;
+                    const int face = kernel_double::ibd_face(n, p[d] + 1, p[e], p[f]);
+                    const Real kf = static_cast<Real>(face_conductivity(tables, k_const, t[cl], t[ch]));
+                    const Real w = Kernel<Real>::face_flux_conducting(kf, op.flux_scale, kd, block, face,
+                                                                      cl, ch, t, ge, gf);
+                    r[cl] += w;
+                    r[ch] -= w;
+                }
+    }
+    const double boundary = property_boundary_heat(op, tables, k_const, t, r);
+    for (const PointSource& p : *s.sources) r[p.cell] += static_cast<Real>(p.watts);
+    if (s.generates()) add_generation(s.generation, t, s.inv_vol, cells, s.volume_scale, r);
+    return boundary;
+}
+
+template <class Real>
+double property_boundary_heat(const OperatorView<Real>& op, const PropertyTables& tables, double k_const,
+                              const Real* t, Real* r) {
+    const int n = op.n;
+    const int block = (n + 1) * n * n;
+    // Boundary faces: k over [T_P, T_b] on a Dirichlet face (both temperatures known), k(T_P) on
+    // the others (a Neumann flux does not depend on k).
+    double boundary = 0;
+    for (int d = 0; d < 3; ++d)
+        for (int side = 0; side < 2; ++side) {
+            const int e = (d + 1) % 3, f = (d + 2) % 3;
+            int p[3];
+            p[d] = side ? n - 1 : 0;
+            for (p[e] = 0; p[e] < n; ++p[e])
+                for (p[f] = 0; p[f] < n; ++p[f]) {
+                    const int bf = bface_index(n, d, side, p[e], p[f]);
+                    const int cell = cell_index(n, p[0], p[1], p[2]);
+                    const Real* q = op.patch + IBD_PATCH_STRIDE * op.bpatch[bf];
+                    const int type = static_cast<int>(q[0]);
+                    const double tp = t[cell];
+                    const Real kb = static_cast<Real>(
+                        face_conductivity(tables, k_const, tp, type == IBD_BC_DIRICHLET ? double(q[1]) : tp));
+                    const Real kdd = op.kface[(d * 3) * block + kernel_double::ibd_face(n, side * n, p[e], p[f])];
+                    const Real w = Kernel<Real>::boundary_flux_conducting(
+                        kb, type, q[1], q[2], q[3], kdd, op.barea[bf], t[cell], op.flux_scale, op.area_scale);
+                    if (r) r[cell] += w;
+                    boundary += w;
+                }
+        }
+    return boundary;
+}
+
+template <class Real>
+double property_boundary_heat_rate(const OperatorView<Real>& op, const Metric& metric, const Boundary& boundary,
+                                   double scale, double k_const, const PropertyTables& tables, const Real* t) {
+    const OperatorView<Real> unit = make_view<Real>(metric, *boundary.map, op.patch, 1.0, scale);
+    return property_boundary_heat<Real>(unit, tables, k_const, t, nullptr);
+}
+
+// ------------------------------------------------------------------ the schemes
+
+namespace {
+
+constexpr long kNanCheckInterval = 64;  // sub-steps between non-finite scans (as integrators.cpp)
+
+// The stored-heat variable y of a cell: T without a c_p table, H(T) with one; `capacity` turns
+// watts into dy/dt per unit volume: rho c_p, or rho.
+template <class Real> struct PropertyAdvance {
+    Stepper<Real>& s;
+    const PropertyTables& tables;
+    double k_const = 1, rho = 1, cp_const = 1, rho_l3 = 1;
+    bool enthalpy() const { return !tables.cp.empty(); }
+    double state(double T) const { return enthalpy() ? tables.cp.integral(T) : T; }
+    double temperature(double y) const { return enthalpy() ? tables.cp.inverse_integral(y) : y; }
+    // h / (rho c L^3), c = c_p for y = T and 1 for y = H.
+    Real step_per_capacity(double h) const { return static_cast<Real>(h / (rho_l3 * (enthalpy() ? 1.0 : cp_const))); }
+    double cp_min() const { return enthalpy() ? tables.cp.smallest() : cp_const; }
+    // The source's step limit at field t (generation.hpp), with the smallest rho c_p.
+    double source_limit(const Real* t) const {
+        return source_step_limit(max_generation_slope(s.generation, t, s.cells), rho * cp_min());
+    }
+    double residual(const Real* t, Real* r) const {
+        return property_residual(s, tables, k_const, t, s.gradient_scratch(), r);
+    }
+    // y += h r / (rho c V), then T from y.
+    void update(Real* y_or_t, const Real* r, double h) const {
+        const Real step = step_per_capacity(h);
+        if (!enthalpy()) {
+            for (std::size_t c = 0; c < s.cells; ++c)
+                y_or_t[c] = Kernel<Real>::stored_heat_update(y_or_t[c], r[c], s.inv_vol[c], step);
+            return;
+        }
+        for (std::size_t c = 0; c < s.cells; ++c) {
+            const double y = Kernel<double>::stored_heat_update(state(y_or_t[c]), double(r[c]),
+                                                                double(s.inv_vol[c]), double(step));
+            y_or_t[c] = static_cast<Real>(temperature(y));
+        }
+    }
+};
+
+template <class Real> AdvanceResult runaway(const Stepper<Real>& s, AdvanceResult res, double limit) {
+    std::size_t hot = 0;
+    for (std::size_t c = 1; c < s.cells; ++c)
+        if (s.t[c] > s.t[hot]) hot = c;
+    res.ok = false;
+    res.bad_cell = static_cast<long>(hot);
+    res.bad_substep = res.substeps;
+    std::ostringstream msg;
+    msg << "thermal runaway: the heat source's step limit fell to " << limit << " s with "
+        << double(s.t[hot]) << " K in cell " << hot << " after " << res.substeps
+        << " sub-steps (the limit is " << s.max_sweeps << " per step)";
+    res.message = msg.str();
+    return res;
+}
+
+// Forward Euler in sub-steps below min(dt_stable, dt_positive) at the largest k over the
+// smallest rho c_p, and below the source's limit at the field each sub-step starts from.
+template <class Real> AdvanceResult euler(PropertyAdvance<Real>& a, double dt) {
+    Stepper<Real>& s = a.s;
+    AdvanceResult res;
+    const double base = std::min(s.dt_stable, s.dt_positive);
+    const bool varies = s.generation.varies();
+    const double first = std::min(base, varies ? a.source_limit(s.t) : base);
+    std::ostringstream what;
+    what << "euler sub-steps of at most " << first << " s";
+    if (!schemes::check_sweeps(s, dt, std::ceil(dt / first * (1.0 - 1e-12)), what.str(), res)) return res;
+    Real* r = s.scratch(0);
+    double done = 0, limit = first;
+    long step = 0;
+    while (done < dt) {
+        if (varies && step > 0) limit = std::min(base, a.source_limit(s.t));
+        if (step >= s.max_sweeps) return runaway(s, res, limit);
+        const double left = dt - done;
+        const double pieces = std::max(1.0, std::ceil(left / limit * (1.0 - 1e-12)));
+        const double h = left / pieces;
+        const double boundary = a.residual(s.t, r);
+        s.ledger->boundary_J += h * boundary;
+        s.ledger->source_J += h * s.source_rate();
+        s.ledger->generated_J += h * s.generated_rate(s.t);  // at the field the residual saw
+        a.update(s.t, r, h);
+        done = pieces == 1.0 ? dt : done + h;
+        res.substeps = ++step;
+        res.dt_sub = h;
+        if (step % kNanCheckInterval == 0 && !schemes::check_finite(s, step - 1, res)) break;
+    }
+    res.sweeps = res.substeps;
+    if (res.ok) schemes::check_finite(s, res.substeps - 1, res);
+    return res;
+}
+
+// Heat a stage let in, carried through the stage recurrence (as rkl2.cpp books it).
+struct StageHeat {
+    double boundary = 0, source = 0, generated = 0;
+};
+
+// RKL2 (method.md 5.3) on the stored-heat variable y: stages kept as increments from Y0, each
+// stage's rate from the temperatures T(Y0 + D_j).
+template <class Real> struct PropertyRkl2 {
+    PropertyAdvance<Real>& a;
+    Real *y0, *m0, *rate, *field, *buf[3];
+
+    // rate = dy/dt at temperatures `t`; returns the boundary heat rate (generated in `gen`).
+    double stage_rate(const Real* t, double& gen) const {
+        const double b = a.residual(t, rate);
+        const Real per = a.step_per_capacity(1.0);
+        for (std::size_t c = 0; c < a.s.cells; ++c) rate[c] = per * rate[c] * a.s.inv_vol[c];
+        gen = a.s.generated_rate(t);
+        return b;
+    }
+    void temperatures(const Real* d, Real* t) const {
+        for (std::size_t c = 0; c < a.s.cells; ++c) t[c] = static_cast<Real>(a.temperature(double(y0[c]) + double(d[c])));
+    }
+
+    StageHeat run(int stages, double tau, const std::vector<double>& k) {
+        Stepper<Real>& s = a.s;
+        const double src = s.source_rate();
+        for (std::size_t c = 0; c < s.cells; ++c) y0[c] = static_cast<Real>(a.state(s.t[c]));
+        double g_y0 = 0;
+        const double b_y0 = stage_rate(s.t, g_y0);
+        std::memcpy(m0, rate, s.cells * sizeof(Real));
+        const double mut1 = k[0];
+        Real* prev2 = buf[2];
+        Real* prev1 = buf[0];
+        std::fill(prev2, prev2 + s.cells, Real(0));
+        for (std::size_t c = 0; c < s.cells; ++c) prev1[c] = Real(mut1 * tau) * m0[c];
+        StageHeat h2{}, h1{mut1 * tau * b_y0, mut1 * tau * src, mut1 * tau * g_y0};
+        for (int j = 2; j <= stages; ++j) {
+            const double* kj = k.data() + 1 + 4 * (j - 2);
+            const double mu = kj[0], nu = kj[1], mut = kj[2], gat = kj[3];
+            temperatures(prev1, field);
+            double g_prev = 0;
+            const double b_prev = stage_rate(field, g_prev);
+            Real* out = buf[(j - 1) % 3];
+            const Real c1 = Real(mu), c2 = Real(nu), e1 = Real(mut * tau), e0 = Real(gat * tau);
+            for (std::size_t c = 0; c < s.cells; ++c) out[c] = c1 * prev1[c] + c2 * prev2[c] + e1 * rate[c] + e0 * m0[c];
+            const StageHeat hj{mu * h1.boundary + nu * h2.boundary + mut * tau * b_prev + gat * tau * b_y0,
+                               mu * h1.source + nu * h2.source + (mut + gat) * tau * src,
+                               mu * h1.generated + nu * h2.generated + mut * tau * g_prev + gat * tau * g_y0};
+            h2 = h1;
+            h1 = hj;
+            prev2 = prev1;
+            prev1 = out;
+        }
+        temperatures(prev1, s.t);
+        return h1;
+    }
+};
+
+template <class Real> AdvanceResult rkl2(PropertyAdvance<Real>& a, double dt) {
+    Stepper<Real>& s = a.s;
+    AdvanceResult res;
+    const bool varies = s.generation.varies();
+    schemes::Rkl2Plan plan = schemes::rkl2_plan(dt, s.dt_stable, varies ? a.source_limit(s.t) : s.dt_source);
+    if (!schemes::check_sweeps(s, dt, double(plan.super_steps) * plan.stages,
+                               "rkl2 super-steps of at most 32 stages", res))
+        return res;
+    PropertyRkl2<Real> step{a, s.scratch(1), s.scratch(2), s.scratch(3), s.scratch(4),
+                            {s.scratch(5), s.scratch(6), s.scratch(7)}};
+    double done = 0;
+    while (done < dt) {
+        if (varies && res.substeps > 0) plan = schemes::rkl2_plan(dt - done, s.dt_stable, a.source_limit(s.t));
+        if (res.sweeps > s.max_sweeps) return runaway(s, res, plan.tau);
+        const StageHeat heat = step.run(plan.stages, plan.tau, schemes::rkl2_coefficients(plan.stages));
+        s.ledger->boundary_J += heat.boundary;
+        s.ledger->source_J += heat.source;
+        s.ledger->generated_J += heat.generated;
+        res.substeps += 1;
+        res.sweeps += plan.stages;
+        res.dt_sub = plan.tau;
+        done = (!varies && res.substeps == plan.super_steps) || plan.super_steps == 1 ? dt : done + plan.tau;
+        if (!schemes::check_finite(s, res.substeps - 1, res)) break;
+    }
+    return res;
+}
+
+}  // namespace
+
+template <class Real>
+AdvanceResult advance_with_properties(Stepper<Real>& s, const PropertyTables& tables,
+                                      const Material& material, const Metric& metric,
+                                      const Boundary& boundary, double scale, double dt,
+                                      const std::string& scheme) {
+    if (const std::string bad = property_scheme_error(scheme); !bad.empty()) throw std::invalid_argument(bad);
+    AdvanceResult res;
+    if (!schemes::check_step(dt, res)) return res;
+    if (first_non_finite(s.t, s.cells) >= 0) {
+        schemes::check_finite(s, 0, res);
+        res.message += " before the step (the initial, restart or boundary data is not finite)";
+        return res;
+    }
+    s.op = make_view<Real>(metric, *boundary.map, s.op.patch, 1.0, scale);  // k per face
+    const StepLimits lim = property_step_limits(metric, boundary, material, tables, scale);
+    s.dt_stable = lim.stable;
+    s.dt_positive = lim.positive;
+    PropertyAdvance<Real> a{s, tables, material.k, material.rho, material.cp, material.rho * scale * scale * scale};
+    s.dt_source = a.source_limit(s.t);
+    std::string name = scheme;
+    if (scheme == "auto") {  // integrators.cpp's first rule, else rkl2 (the only other choice)
+        const double dt_explicit = std::min({lim.stable, lim.positive, s.dt_source});
+        name = std::ceil(dt / dt_explicit) <= 2.0 * schemes::rkl2_stages(dt / lim.stable) ? "euler" : "rkl2";
+    }
+    res = name == "euler" ? euler(a, dt) : rkl2(a, dt);
+    if (scheme == "auto") res.message = res.message.empty() ? "auto: " + name : "auto: " + name + ": " + res.message;
+    return res;
+}
+
+#define IBD_INSTANTIATE(Real)                                                                     \
+    template double property_energy<Real>(const Metric&, const Real*, double, double,             \
+                                          const PropertyTables&);                                 \
+    template double property_residual<Real>(const Stepper<Real>&, const PropertyTables&, double,  \
+                                            const Real*, Real*, Real*);                           \
+    template double property_boundary_heat<Real>(const OperatorView<Real>&, const PropertyTables&, \
+                                                 double, const Real*, Real*);                     \
+    template double property_boundary_heat_rate<Real>(const OperatorView<Real>&, const Metric&,   \
+                                                      const Boundary&, double, double,            \
+                                                      const PropertyTables&, const Real*);        \
+    template AdvanceResult advance_with_properties<Real>(Stepper<Real>&, const PropertyTables&,   \
+                                                         const Material&, const Metric&,          \
+                                                         const Boundary&, double, double,         \
+                                                         const std::string&);
+IBD_INSTANTIATE(double)
+IBD_INSTANTIATE(float)
+#undef IBD_INSTANTIATE
+
+}  // namespace ibd
