@@ -430,10 +430,9 @@ IBD_FN ibd_real ibd_boundary_flux_conducting(ibd_real k_face, int type, ibd_real
                              area_scale);
 }
 
-/* Explicit update of a cell's stored-heat variable y (T, or the specific enthalpy H with a c_p
- * table) by `heat` W over a step: step_per_capacity = h / (rho c L^3), c = c_p for y = T and 1
- * for y = H; inv_vol the unit-shape 1 / cell volume. */
-IBD_FN ibd_real ibd_stored_heat_update(ibd_real y, ibd_real heat, ibd_real inv_vol,
-                                       ibd_real step_per_capacity) {
-    return y + step_per_capacity * heat * inv_vol;
+/* Explicit increment of a cell's stored-heat variable (T, or the specific enthalpy H with a c_p
+ * table) by `heat` W over a step: step_per_capacity = h / (rho c L^3), c = c_p for T and 1 for
+ * H; inv_vol the unit-shape 1 / cell volume. */
+IBD_FN ibd_real ibd_stored_heat_increment(ibd_real heat, ibd_real inv_vol, ibd_real step_per_capacity) {
+    return step_per_capacity * heat * inv_vol;
 }

@@ -14,6 +14,7 @@
 #include "ibd/integrator.hpp"
 #include "ibd/json.hpp"
 #include "ibd/memory.hpp"
+#include "ibd/properties.hpp"
 #include "ibd/reference.hpp"
 #include "ibd/solver.hpp"
 #include "io/slice.hpp"
@@ -34,6 +35,7 @@ const char* kUsage =
     "                [--max-sweeps N]\n"
     "                [--source Q] [--source-total W] [--arrhenius Q,A,E] [--stop-above T]\n"
     "                [--k-tensor K11,K22,K33,K12,K13,K23 | 9 entries row by row]\n"
+    "                [--k-table T1:k1,T2:k2,...] [--cp-table T1:c1,T2:c2,...]\n"
     "  --shape: (|x/a|^n2 + |y/b|^n2)^(m/n2) + |z/c|^m = 1 (LIGGGHTS blockiness n1 = m, n2; default n2 = m).\n"
     "  PATCH: all +x -x +y -y +z -z corners rest; later --bc rules override earlier ones,\n"
     "  'rest' takes only faces no earlier rule took; unassigned faces are adiabatic.\n"
@@ -50,7 +52,9 @@ const char* kUsage =
     "  E J/mol (rho from --rho). --stop-above T: stop (exit 0, \"stopped\": true) once the\n"
     "  hottest cell exceeds T K after an output interval (runaway detection).\n"
     "  --k-tensor: anisotropic conductivity W/(m K) in the body frame (symmetric positive\n"
-    "  definite), replaces --k.\n";
+    "  definite), replaces --k.\n"
+    "  --k-table, --cp-table: k(T) W/(m K), c_p(T) J/(kg K), piecewise linear, constant outside\n"
+    "  the table (docs/sources.md); they replace --k, --cp; schemes euler, rkl2, auto.\n";
 
 constexpr long kMaxGrid = 1024;          // n^3 < 2^31: the kernels index cells with int
 constexpr long kMaxThreads = 4096;
@@ -103,6 +107,26 @@ ibd::HeatGeneration generation_from(const ibd::cli::Args& args) {
         g.arrhenius_E = qae[2];
     }
     return g;
+}
+
+// --k-table, --cp-table (docs/sources.md, "Temperature-dependent properties"): "T1:v1,T2:v2,...";
+// a bad table names its flag. Null without either flag.
+std::shared_ptr<ibd::PropertyTables> tables_from(const ibd::cli::Args& args, const std::string& scheme) {
+    if (!args.has("--k-table") && !args.has("--cp-table")) return nullptr;
+    auto tables = std::make_shared<ibd::PropertyTables>();
+    const std::pair<const char*, const char*> flags[] = {{"--k-table", "k"}, {"--cp-table", "c_p"}};
+    for (const auto& [flag, name] : flags) {
+        if (!args.has(flag)) continue;
+        ibd::PropertyTable& table = std::string(name) == "k" ? tables->k : tables->cp;
+        if (const std::string bad = ibd::parse_table(name, args.text(flag, ""), table); !bad.empty())
+            args.fail(flag, bad);
+    }
+    if (args.has("--k-table") && (args.has("--k") || args.has("--k-tensor")))
+        args.fail("--k-table", "replaces --k and --k-tensor: give one of them");
+    if (args.has("--cp-table") && args.has("--cp")) args.fail("--cp-table", "replaces --cp: give one of them");
+    if (ibd::find_scheme(scheme))  // an unknown name is --scheme's own error
+        if (const std::string bad = ibd::property_scheme_error(scheme); !bad.empty()) args.fail("--scheme", bad);
+    return tables;
 }
 
 struct Reference {
@@ -167,7 +191,8 @@ int run_solo(int argc, char** argv) {
                          {"--shape", "--grid", "--k", "--rho", "--cp", "--init", "--t-end", "--dt",
                           "--scheme", "--bc", "--precision", "--reference", "--vtk", "--slice",
                           "--corner-width", "--threads", "--slice-times", "--max-sweeps",
-                          "--source", "--source-total", "--arrhenius", "--stop-above", "--k-tensor"},
+                          "--source", "--source-total", "--arrhenius", "--stop-above", "--k-tensor",
+                          "--k-table", "--cp-table"},
                          {"--json"}, kUsage);
     for (const char* req : {"--shape", "--grid", "--init", "--t-end"})
         if (!args.has(req)) args.fail(req, "is required");
@@ -182,8 +207,12 @@ int run_solo(int argc, char** argv) {
     if (const std::string bad = shape.validate(); !bad.empty()) args.fail("--shape", bad);
     const int n = static_cast<int>(args.integer("--grid", 16, 4, kMaxGrid));
     const ConductivityTensor conductivity = conductivity_from(args);
-    const Material mat{conductivity.k, args.positive("--rho", 1), args.positive("--cp", 1)};
+    Material mat{conductivity.k, args.positive("--rho", 1), args.positive("--cp", 1)};
     const double t0 = args.temperature("--init", 0);
+    const std::string scheme_name = args.text("--scheme", "euler");
+    const std::shared_ptr<PropertyTables> tables = tables_from(args, scheme_name);
+    if (tables && !tables->k.empty()) mat.k = tables->k.value(t0);  // the scales' k (Biot number)
+    if (tables && !tables->cp.empty()) mat.cp = tables->cp.value(t0);
     const double t_end = args.number("--t-end", 0);
     if (t_end < 0) args.fail("--t-end", "must be >= 0");
     const double dt_out = args.has("--dt") ? args.positive("--dt", 1) : t_end;
@@ -233,6 +262,7 @@ int run_solo(int argc, char** argv) {
     solver->set_parallel_inside(n >= 24);  // below that, thread start-up costs more than it saves
     solver->set_max_sweeps(args.integer("--max-sweeps", kDefaultMaxSweeps, 1, kDefaultMaxSweeps));
     solver->set_generation(generation_from(args));
+    solver->set_properties(tables);  // before fill: the stored heat is rho V H(T) with --cp-table
     const double stop_above = args.has("--stop-above") ? args.temperature("--stop-above", 0)
                                                        : std::numeric_limits<double>::infinity();
     bool stopped = false;
@@ -323,6 +353,9 @@ int run_solo(int argc, char** argv) {
             .add("volume_m3", solver->metric().total_volume() * l * l * l).add("surface_m2", area * l * l)
             .add("t_reached", t).add("stopped", stopped);
     }
+    if (tables)  // the tables' sizes (docs/sources.md): 0 = the constant of --k / --cp
+        out.add("k_table_entries", static_cast<long>(tables->k.size()))
+            .add("cp_table_entries", static_cast<long>(tables->cp.size()));
 
     out.add("memory_estimate_bytes", memory.peak())
         .add("baseline_rss_bytes", static_cast<double>(baseline_rss))

@@ -23,6 +23,7 @@ const std::set<std::string> kKeywords = {
     "vtk_prefix", "density", "corner_width", "contact_model", "contact_area", "wall_temperature",
     "backend", "device", "swap_memory", "backend_option", "skip", "skip_tolerance", "lumped_biot",
     "area_correction", "heat_generation", "conductivity_tensor", "stop_above", "contact_reuse",
+    "k_table", "cp_table",
     "error_estimate"};
 
 constexpr long kMaxGrid = 1024;  // n^3 < 2^31: the kernels index cells with int
@@ -363,6 +364,40 @@ bool parse_conductivity_tensor(Cursor& c, int ntypes, FixConfig& cfg) {
     return true;
 }
 
+// k_table TYPE N T1 k1 ... TN kN | cp_table TYPE N T1 c1 ... (docs/sources.md,
+// "Temperature-dependent properties"): piecewise linear, constant outside the table.
+constexpr long kMaxTableEntries = 10000;
+
+bool parse_property_table(Cursor& c, const std::string& key, int ntypes, FixConfig& cfg) {
+    const bool is_k = key == "k_table";
+    std::string type_word;
+    if (!c.word(key, "atom type or *", type_word)) return false;
+    long type = 0;
+    if (type_word != "*" && (!to_integer(type_word, type) || type < 1 || type > ntypes))
+        return c.fail("keyword '" + key + "': '" + type_word + "' is not an atom type in 1.." +
+                      std::to_string(ntypes) + " or *");
+    long entries = 0;
+    if (!c.integer(key, "N, the number of temperature:value pairs", 1, entries)) return false;
+    if (entries > kMaxTableEntries)
+        return c.fail("keyword '" + key + "': N = " + std::to_string(entries) + " is more than " +
+                      std::to_string(kMaxTableEntries) + " entries");
+    std::vector<double> t(static_cast<std::size_t>(entries)), v(t.size());
+    const std::string unit = is_k ? "k W/(m K)" : "c_p J/(kg K)";
+    for (std::size_t i = 0; i < t.size(); ++i)
+        if (!c.number(key, "T" + std::to_string(i + 1) + " K", t[i]) ||
+            !c.number(key, unit + " at T" + std::to_string(i + 1), v[i]))
+            return false;
+    PropertyTable table;
+    if (const std::string bad = PropertyTable::build(is_k ? "k" : "c_p", t, v, table); !bad.empty())
+        return c.fail("keyword '" + key + "' (type " + type_word + "): " + bad);
+    for (long ty = type_word == "*" ? 1 : type; ty <= (type_word == "*" ? ntypes : type); ++ty) {
+        std::shared_ptr<PropertyTables>& p = cfg.property_tables[static_cast<int>(ty)];
+        if (!p) p = std::make_shared<PropertyTables>();
+        (is_k ? p->k : p->cp) = table;
+    }
+    return true;
+}
+
 // error_estimate every N [sample S] ('every' is also a keyword of its own, so it is read here).
 constexpr long kMaxEstimateSample = 1000000;
 
@@ -444,6 +479,8 @@ bool parse_keyword(Cursor& c, const std::string& key, int ntypes, FixConfig& cfg
         return parse_heat_generation(c, ntypes, cfg);
     } else if (key == "conductivity_tensor") {
         return parse_conductivity_tensor(c, ntypes, cfg);
+    } else if (key == "k_table" || key == "cp_table") {
+        return parse_property_table(c, key, ntypes, cfg);
     } else if (key == "error_estimate") {
         return parse_error_estimate(c, cfg);
     } else if (key == "backend") {
@@ -518,6 +555,10 @@ std::string parse_fix_args(const std::vector<std::string>& args, int ntypes, Fix
         cfg.scheme != "euler-fct" && cfg.scheme != "auto")
         return "keyword 'scheme': '" + cfg.scheme + "' is an implicit scheme and runs on the CPU only; backend " +
                cfg.backend + " runs euler, rkl2, euler-fct or auto (or use backend cpu)";
+    if (!cfg.property_tables.empty())  // particles with tables run the explicit schemes
+        if (const std::string bad = property_scheme_error(cfg.scheme); !bad.empty())
+            return "keyword '" + std::string(cfg.property_tables.begin()->second->k.empty() ? "cp_table" : "k_table") +
+                   "': " + bad;
     if (cfg.backend == "cpu" && !cfg.backend_options.empty())
         return "keyword '" + cfg.backend_options.front().first + "' needs backend opencl";
     return "";

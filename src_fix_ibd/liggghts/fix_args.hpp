@@ -4,12 +4,14 @@
 #include <array>
 #include <limits>
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "ibd/boundary.hpp"
 #include "ibd/geometry.hpp"
+#include "ibd/properties.hpp"
 #include "ibd/solver.hpp"
 
 namespace ibd::lig {
@@ -83,6 +85,10 @@ struct FixConfig {
     // tensor (W/(m K), body frame, symmetric positive definite; docs/sources.md). Contacts keep
     // the type's scalar thermalConductivity.
     std::map<int, Mat3> conductivity_tensors;
+    // k_table TYPE N T1 k1 ... TN kN, cp_table TYPE N T1 c1 ...: temperature-dependent k(T),
+    // c_p(T) of the particles' interior (ibd::PropertyTables, docs/sources.md); one object per
+    // type, shared by its particles. Contacts keep the type's scalar thermalConductivity.
+    std::map<int, std::shared_ptr<PropertyTables>> property_tables;
     // error_estimate every N [sample S]: every N thermal steps, the time and grid error of that
     // step for S resolved particles (ibd/error_estimate.hpp, docs/accuracy.md); 0 = off.
     int estimate_every = 0;

@@ -304,6 +304,8 @@ std::unique_ptr<ibd::ParticleSolver> FixIbdSuperquadric::build_solver(int i) {
         solver->set_economy(cfg_.economy);
         if (const auto g = cfg_.generation.find(atom->type[i]); g != cfg_.generation.end())
             solver->set_generation(g->second);  // heat_generation (docs/sources.md)
+        if (const auto p = cfg_.property_tables.find(atom->type[i]); p != cfg_.property_tables.end())
+            solver->set_properties(p->second);  // [properties hook] k_table, cp_table (docs/sources.md)
         return solver;
     } catch (const std::exception& e) {
         error_text_ = "fix ibd/superquadric: atom " + std::to_string(atom->tag[i]) + ": " + e.what();
@@ -489,7 +491,8 @@ void FixIbdSuperquadric::advance_on_engine(ibd::PoolEngine<Real>& engine, double
         if (!solvers_[i]) continue;
         // Particles generating heat inside (heat_generation) stay on the host: the engines run
         // the diffusion kernel without it.
-        const bool generates = solvers_[i]->generation().active();
+        const bool generates = solvers_[i]->generation().active() ||
+                               solvers_[i]->properties();  // [properties hook] tables: host schemes
         if (generates || solvers_[i]->plan() != ibd::ParticleSolver::StepPlan::Resolved) {
             const ibd::AdvanceResult r = solvers_[i]->advance(dt, generates ? cfg_.scheme : "euler");
             if (!r.ok) bad_cell[i] = 0;

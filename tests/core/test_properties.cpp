@@ -58,6 +58,15 @@ TEST(Properties, EnthalpyInverseRoundTrips) {
     std::printf("enthalpy round trip: T(H(T)) %.2e, H(T(H)) %.2e relative\n", worst_t, worst_h);
     EXPECT_LE(worst_t, 1e-13);
     EXPECT_LE(worst_h, 1e-13);
+    // advance_integral moves by an enthalpy difference, across pieces, either way.
+    for (double t : {100.0, 250.0, 299.0, 310.0, 790.0, 1250.0})
+        for (double dh : {-3e5, -4e4, -1.0, 1e-3, 2.0, 5e4, 6e5}) {
+            if (cp.integral(t) + dh < 0) continue;
+            const double moved = cp.advance_integral(t, dh);
+            EXPECT_NEAR(cp.integral(moved) - cp.integral(t), dh, 1e-12 * std::max(std::fabs(dh), cp.integral(t)))
+                << t << " " << dh;
+            EXPECT_NEAR(moved, cp.inverse_integral(cp.integral(t) + dh), 1e-10) << t << " " << dh;
+        }
     // H is the integral of c_p: its difference quotient is c_p.
     for (double t : {150.0, 250.0, 333.0, 600.0, 1300.0})
         EXPECT_NEAR((cp.integral(t + 1e-3) - cp.integral(t - 1e-3)) / 2e-3, cp.value(t), 1e-4 * cp.value(t)) << t;

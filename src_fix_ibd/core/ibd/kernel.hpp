@@ -54,7 +54,7 @@ template <class Real> struct Kernel;
     IBD_KERNEL_FORWARD(NS, edge_sum, ibd_edge_sum)                             \
     IBD_KERNEL_FORWARD(NS, face_flux_conducting, ibd_face_flux_conducting)     \
     IBD_KERNEL_FORWARD(NS, boundary_flux_conducting, ibd_boundary_flux_conducting) \
-    IBD_KERNEL_FORWARD(NS, stored_heat_update, ibd_stored_heat_update)
+    IBD_KERNEL_FORWARD(NS, stored_heat_increment, ibd_stored_heat_increment)
 
 template <> struct Kernel<double> { IBD_KERNEL_TABLE(kernel_double) };
 template <> struct Kernel<float> { IBD_KERNEL_TABLE(kernel_float) };

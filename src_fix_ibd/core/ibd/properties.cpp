@@ -106,6 +106,27 @@ double PropertyTable::inverse_integral(double h) const {
     return t0 + 2.0 * dh / (v0 + std::sqrt(std::max(0.0, v0 * v0 + 2.0 * s * dh)));
 }
 
+double PropertyTable::advance_integral(double T, double dh) const {
+    std::size_t p = piece(T);
+    for (std::size_t guard = 0; guard <= t_.size() + 1; ++guard) {
+        const bool up = dh >= 0;
+        const bool outer = up ? p >= t_.size() : p == 0;  // constant to infinity (or 0 K) that way
+        const double end = outer ? 0.0 : (up ? t_[p] : t_[p - 1]);
+        const double to_end = outer ? 0.0 : piece_integral(p, T, end);
+        if (outer || (up ? dh <= to_end : dh >= to_end)) {
+            const double v = value(T);
+            const bool inner = p > 0 && p < t_.size();
+            const double s = inner ? (v_[p] - v_[p - 1]) / (t_[p] - t_[p - 1]) : 0.0;
+            // v x + (s / 2) x^2 = dh: the root without cancellation (v > 0 along the piece).
+            return T + 2.0 * dh / (v + std::sqrt(std::max(0.0, v * v + 2.0 * s * dh)));
+        }
+        dh -= to_end;
+        T = end;
+        p = up ? p + 1 : p - 1;
+    }
+    return T;  // not reached: every piece is visited at most once
+}
+
 std::string parse_table(const std::string& name, const std::string& text, PropertyTable& out) {
     std::vector<double> t, v;
     std::stringstream in(text);
@@ -248,8 +269,6 @@ template <class Real> struct PropertyAdvance {
     const PropertyTables& tables;
     double k_const = 1, rho = 1, cp_const = 1, rho_l3 = 1;
     bool enthalpy() const { return !tables.cp.empty(); }
-    double state(double T) const { return enthalpy() ? tables.cp.integral(T) : T; }
-    double temperature(double y) const { return enthalpy() ? tables.cp.inverse_integral(y) : y; }
     // h / (rho c L^3), c = c_p for y = T and 1 for y = H.
     Real step_per_capacity(double h) const { return static_cast<Real>(h / (rho_l3 * (enthalpy() ? 1.0 : cp_const))); }
     double cp_min() const { return enthalpy() ? tables.cp.smallest() : cp_const; }
@@ -260,19 +279,19 @@ template <class Real> struct PropertyAdvance {
     double residual(const Real* t, Real* r) const {
         return property_residual(s, tables, k_const, t, s.gradient_scratch(), r);
     }
-    // y += h r / (rho c V), then T from y.
-    void update(Real* y_or_t, const Real* r, double h) const {
+    // The temperature of a cell at t0 whose stored-heat variable changed by dy (T + dy, or the T'
+    // with H(T') - H(t0) = dy, without forming H(t0): no drift from repeated round trips).
+    double moved(double t0, double dy) const { return enthalpy() ? tables.cp.advance_integral(t0, dy) : t0 + dy; }
+    // y += h r / (rho c V).
+    void update(Real* t, const Real* r, double h) const {
         const Real step = step_per_capacity(h);
         if (!enthalpy()) {
-            for (std::size_t c = 0; c < s.cells; ++c)
-                y_or_t[c] = Kernel<Real>::stored_heat_update(y_or_t[c], r[c], s.inv_vol[c], step);
+            for (std::size_t c = 0; c < s.cells; ++c) t[c] += Kernel<Real>::stored_heat_increment(r[c], s.inv_vol[c], step);
             return;
         }
-        for (std::size_t c = 0; c < s.cells; ++c) {
-            const double y = Kernel<double>::stored_heat_update(state(y_or_t[c]), double(r[c]),
-                                                                double(s.inv_vol[c]), double(step));
-            y_or_t[c] = static_cast<Real>(temperature(y));
-        }
+        for (std::size_t c = 0; c < s.cells; ++c)
+            t[c] = static_cast<Real>(moved(t[c], Kernel<double>::stored_heat_increment(double(r[c]), double(s.inv_vol[c]),
+                                                                                       double(step))));
     }
 };
 
@@ -331,8 +350,8 @@ struct StageHeat {
     double boundary = 0, source = 0, generated = 0;
 };
 
-// RKL2 (method.md 5.3) on the stored-heat variable y: stages kept as increments from Y0, each
-// stage's rate from the temperatures T(Y0 + D_j).
+// RKL2 (method.md 5.3) on the stored-heat variable y: stages kept as increments D_j from the
+// start, each stage's rate from the temperatures that the start's plus D_j give.
 template <class Real> struct PropertyRkl2 {
     PropertyAdvance<Real>& a;
     Real *y0, *m0, *rate, *field, *buf[3];
@@ -345,14 +364,15 @@ template <class Real> struct PropertyRkl2 {
         gen = a.s.generated_rate(t);
         return b;
     }
+    // Temperatures of the stage whose increments from the start (y0: its temperatures) are d.
     void temperatures(const Real* d, Real* t) const {
-        for (std::size_t c = 0; c < a.s.cells; ++c) t[c] = static_cast<Real>(a.temperature(double(y0[c]) + double(d[c])));
+        for (std::size_t c = 0; c < a.s.cells; ++c) t[c] = static_cast<Real>(a.moved(y0[c], d[c]));
     }
 
     StageHeat run(int stages, double tau, const std::vector<double>& k) {
         Stepper<Real>& s = a.s;
         const double src = s.source_rate();
-        for (std::size_t c = 0; c < s.cells; ++c) y0[c] = static_cast<Real>(a.state(s.t[c]));
+        std::memcpy(y0, s.t, s.cells * sizeof(Real));
         double g_y0 = 0;
         const double b_y0 = stage_rate(s.t, g_y0);
         std::memcpy(m0, rate, s.cells * sizeof(Real));

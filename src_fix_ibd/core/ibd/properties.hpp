@@ -42,6 +42,10 @@ public:
     double integral(double T) const;
     // The T with integral(T) = h (integral is strictly increasing: values are > 0).
     double inverse_integral(double h) const;
+    // The T' with integral_T^T' value = dh (either sign), piece by piece from T: rounded
+    // relative to dh, not to integral(T), so repeated small steps do not drift (the explicit
+    // enthalpy update, method.md 2.9).
+    double advance_integral(double T, double dh) const;
 
 private:
     std::size_t piece(double T) const;  // 0 below t_0, i + 1 on [t_i, t_i+1), size() above
