@@ -48,6 +48,12 @@ expect_bad "not symmetric" "${base[@]}" --k-tensor 1,0.5,0,0,1,0,0,0,1
 expect_bad "not positive definite" "${base[@]}" --k-tensor 1,1,1,2,0,0
 expect_bad "--k-tensor" "${base[@]}" --k-tensor 1,1
 expect_bad "replaces --k" "${base[@]}" --k 2 --k-tensor 1,1,1,0,0,0
+expect_bad "--k-table k table: entry 2: temperature 1 K does not increase" "${base[@]}" --k-table 2:1,1:2
+expect_bad "--k-table k table: entry 1: k = 0" "${base[@]}" --k-table 1:0
+expect_bad "--k-table '1' is not T:k" "${base[@]}" --k-table 1
+expect_bad "--cp-table c_p table: entry 2: c_p = nan" "${base[@]}" --cp-table 1:2,3:nan
+expect_bad "--cp-table replaces --cp" "${base[@]}" --cp 2 --cp-table 1:2
+expect_bad "--scheme scheme 'trbdf2' does not run with temperature-dependent properties" "${base[@]}" --k-table 1:2 --scheme trbdf2
 out=$("$solo" "${base[@]}" --source 6 --json 2>&1)
 for key in generated_J generated_W volume_m3 surface_m2 stopped t_reached; do
     [[ "$out" == *"\"$key\""* ]] || { echo "FAIL: --json lacks $key: $out"; fail=1; }

@@ -288,6 +288,34 @@ TEST(FixArgs, ConductivityTensor) {
                   .find("keyword 'conductivity_tensor' is missing its value (K12 W/(m K))"), std::string::npos);
 }
 
+// k_table / cp_table TYPE N T1 v1 ... (docs/sources.md, "Temperature-dependent properties").
+TEST(FixArgs, PropertyTables) {
+    FixConfig c;
+    ASSERT_EQ(parse("grid 6 shape 1 1 1 1 2 initial_temperature 300 k_table * 2 300 1.5 500 3 cp_table 2 1 300 900", c), "");
+    ASSERT_EQ(c.property_tables.size(), 2u);
+    EXPECT_DOUBLE_EQ(c.property_tables.at(1)->k.value(400), 2.25);
+    EXPECT_TRUE(c.property_tables.at(1)->cp.empty());
+    EXPECT_DOUBLE_EQ(c.property_tables.at(2)->cp.value(1000), 900);
+    EXPECT_NE(c.property_tables.at(1), c.property_tables.at(2));  // one object per type
+    const std::pair<const char*, const char*> bad[] = {
+        {"k_table 3 1 300 1", "keyword 'k_table': '3' is not an atom type in 1..2 or *"},
+        {"k_table 1 0 300 1", "keyword 'k_table': '0' is not an integer >= 1"},
+        {"k_table 1 2 300 1 400", "keyword 'k_table' is missing its value (k W/(m K) at T2)"},
+        {"k_table 1 1 abc 1", "keyword 'k_table': 'abc' is not a number (T1 K)"},
+        {"k_table 1 2 300 1 300 2", "keyword 'k_table' (type 1): k table: entry 2: temperature 300 K does not increase"},
+        {"k_table 1 1 300 0", "keyword 'k_table' (type 1): k table: entry 1: k = 0 at 300 K must be finite and > 0"},
+        {"cp_table 1 1 300 nan", "keyword 'cp_table': 'nan' is not a number (c_p J/(kg K) at T1)"},
+        {"cp_table 1 1 300 1e400", "keyword 'cp_table'"},
+        {"k_table 1 1 300 1 scheme implicit", "keyword 'k_table': scheme 'implicit' does not run with"},
+        {"cp_table 1 1 300 900 scheme euler-fct", "keyword 'cp_table': scheme 'euler-fct' does not run with"},
+    };
+    for (const auto& [words, expect] : bad) {
+        FixConfig d;
+        const std::string why = parse(std::string("grid 6 shape 1 1 1 1 2 initial_temperature 300 ") + words, d);
+        EXPECT_NE(why.find(expect), std::string::npos) << words << ": " << why;
+    }
+}
+
 // error_estimate every N [sample S] (docs/accuracy.md): off by default, 'every' read as its word.
 TEST(FixArgs, ErrorEstimate) {
     FixConfig off;
