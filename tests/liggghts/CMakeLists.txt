@@ -188,6 +188,13 @@ add_test(NAME liggghts.conductivity_tensor_vs_ibd_solo
                  --work ${work}/single_tensor)
 set_tests_properties(liggghts.conductivity_tensor_vs_ibd_solo PROPERTIES LABELS liggghts TIMEOUT 120)
 
+# k_table, cp_table: one particle with k(T), c_p(T) in LIGGGHTS = ibd-solo --k-table --cp-table
+# (per-atom columns and the stored heat rho V H(T)).
+add_test(NAME liggghts.property_tables_vs_ibd_solo
+         COMMAND ${run} solo ${exe} --solo $<TARGET_FILE:ibd-solo> --deck ${decks}/in.single_tables
+                 --work ${work}/single_tables)
+set_tests_properties(liggghts.property_tables_vs_ibd_solo PROPERTIES LABELS liggghts TIMEOUT 120)
+
 # The fix's timing breakdown (post_run): one table per run, every section, the parts add up to
 # the fix total within 5 %, np 1 and np 2 (small poured bed with contacts, convection and VTK).
 add_test(NAME liggghts.timing_breakdown
