@@ -10,6 +10,7 @@
 #include "ibd/generation.hpp"
 #include "ibd/kernel.hpp"
 #include "ibd/operator.hpp"
+#include "ibd/rkl2_stages.hpp"
 #include "ibd/schemes.hpp"
 
 namespace ibd {
@@ -345,13 +346,9 @@ template <class Real> AdvanceResult euler(PropertyAdvance<Real>& a, double dt) {
     return res;
 }
 
-// Heat a stage let in, carried through the stage recurrence (as rkl2.cpp books it).
-struct StageHeat {
-    double boundary = 0, source = 0, generated = 0;
-};
-
-// RKL2 (method.md 5.3) on the stored-heat variable y: stages kept as increments D_j from the
-// start, each stage's rate from the temperatures that the start's plus D_j give.
+// RKL2 (method.md 5.3, the recurrence of rkl2_stages.hpp) on the stored-heat variable y: stages
+// kept as increments D_j from the start, each stage's rate from the temperatures that the start's
+// plus D_j give.
 template <class Real> struct PropertyRkl2 {
     PropertyAdvance<Real>& a;
     Real *y0, *m0, *rate, *field, *buf[3];
@@ -369,38 +366,21 @@ template <class Real> struct PropertyRkl2 {
         for (std::size_t c = 0; c < a.s.cells; ++c) t[c] = static_cast<Real>(a.moved(y0[c], d[c]));
     }
 
-    StageHeat run(int stages, double tau, const std::vector<double>& k) {
+    schemes::StageHeat run(int stages, double tau, const std::vector<double>& k) {
         Stepper<Real>& s = a.s;
-        const double src = s.source_rate();
         std::memcpy(y0, s.t, s.cells * sizeof(Real));
         double g_y0 = 0;
         const double b_y0 = stage_rate(s.t, g_y0);
         std::memcpy(m0, rate, s.cells * sizeof(Real));
-        const double mut1 = k[0];
-        Real* prev2 = buf[2];
-        Real* prev1 = buf[0];
-        std::fill(prev2, prev2 + s.cells, Real(0));
-        for (std::size_t c = 0; c < s.cells; ++c) prev1[c] = Real(mut1 * tau) * m0[c];
-        StageHeat h2{}, h1{mut1 * tau * b_y0, mut1 * tau * src, mut1 * tau * g_y0};
-        for (int j = 2; j <= stages; ++j) {
-            const double* kj = k.data() + 1 + 4 * (j - 2);
-            const double mu = kj[0], nu = kj[1], mut = kj[2], gat = kj[3];
-            temperatures(prev1, field);
-            double g_prev = 0;
-            const double b_prev = stage_rate(field, g_prev);
-            Real* out = buf[(j - 1) % 3];
-            const Real c1 = Real(mu), c2 = Real(nu), e1 = Real(mut * tau), e0 = Real(gat * tau);
-            for (std::size_t c = 0; c < s.cells; ++c) out[c] = c1 * prev1[c] + c2 * prev2[c] + e1 * rate[c] + e0 * m0[c];
-            const StageHeat hj{mu * h1.boundary + nu * h2.boundary + mut * tau * b_prev + gat * tau * b_y0,
-                               mu * h1.source + nu * h2.source + (mut + gat) * tau * src,
-                               mu * h1.generated + nu * h2.generated + mut * tau * g_prev + gat * tau * g_y0};
-            h2 = h1;
-            h1 = hj;
-            prev2 = prev1;
-            prev1 = out;
-        }
-        temperatures(prev1, s.t);
-        return h1;
+        schemes::StageHeat heat;
+        const Real* d = schemes::rkl2_increments(s.cells, stages, tau, k, m0, rate, buf, s.source_rate(), b_y0, g_y0,
+                                                 [this](const Real* inc, double& g) {
+                                                     temperatures(inc, field);
+                                                     return stage_rate(field, g);
+                                                 },
+                                                 heat);
+        temperatures(d, s.t);
+        return heat;
     }
 };
 
@@ -418,7 +398,7 @@ template <class Real> AdvanceResult rkl2(PropertyAdvance<Real>& a, double dt) {
     while (done < dt) {
         if (varies && res.substeps > 0) plan = schemes::rkl2_plan(dt - done, s.dt_stable, a.source_limit(s.t));
         if (res.sweeps > s.max_sweeps) return runaway(s, res, plan.tau);
-        const StageHeat heat = step.run(plan.stages, plan.tau, schemes::rkl2_coefficients(plan.stages));
+        const schemes::StageHeat heat = step.run(plan.stages, plan.tau, schemes::rkl2_coefficients(plan.stages));
         s.ledger->boundary_J += heat.boundary;
         s.ledger->source_J += heat.source;
         s.ledger->generated_J += heat.generated;

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <vector>
 
+#include "ibd/rkl2_stages.hpp"
 #include "ibd/schemes.hpp"
 
 namespace ibd::schemes {
@@ -21,25 +22,11 @@ namespace {
 // b_j of eq. (17): b_0 = b_1 = b_2 = 1/3, b_j = (j^2 + j - 2) / (2 j (j + 1)).
 double rkl2_b(int j) { return j < 2 ? 1.0 / 3.0 : (j * j + j - 2.0) / (2.0 * j * (j + 1.0)); }
 
-// Heat entered by the current stage, tracked with the stage recurrence itself so that the ledger
-// matches the update exactly (the stage is an affine combination of fields and rates).
-struct StageHeat {
-    double boundary = 0, source = 0, generated = 0;
-};
-
-// The stages are kept as increments D_j = Y_j - Y_0 (the recurrence is the same with the Y_0
-// term dropped, since mu + nu + (1 - mu - nu) = 1), so that rounding, in float above all, is
-// relative to the change of the field and not to the field itself.
+// One super-step on the solver's field: the recurrence of rkl2_stages.hpp with each stage's
+// rate M(Y0 + D_j) from the Stepper.
 template <class Real> struct Rkl2Step {
     Stepper<Real>& s;
     Real *y0, *m0, *rate, *field, *buf[3];
-
-    void combine(Real* out, const Real* d1, const Real* d2, double mu, double nu, double mut,
-                 double gat, double tau) const {
-        const Real c1 = Real(mu), c2 = Real(nu), e1 = Real(mut * tau), e0 = Real(gat * tau);
-        for (std::size_t c = 0; c < s.cells; ++c)
-            out[c] = c1 * d1[c] + c2 * d2[c] + e1 * rate[c] + e0 * m0[c];
-    }
 
     // rate = M(Y0 + d); returns the boundary heat rate of that field (and its generated heat
     // rate in `generated`).
@@ -57,30 +44,11 @@ template <class Real> struct Rkl2Step {
         std::memcpy(y0, s.t, s.cells * sizeof(Real));
         s.rate(y0, m0);
         const double b_y0 = boundary_heat_rate(s.op, y0), g_y0 = s.generated_rate(y0);
-        // Stage 1: D1 = mu~_1 tau M(Y0); D0 = 0.
-        const double mut1 = k[0];
-        Real* prev2 = buf[2];
-        Real* prev1 = buf[0];
-        std::fill(prev2, prev2 + s.cells, Real(0));
-        for (std::size_t c = 0; c < s.cells; ++c) prev1[c] = Real(mut1 * tau) * m0[c];
-        StageHeat h2{}, h1{mut1 * tau * b_y0, mut1 * tau * src, mut1 * tau * g_y0};
-        for (int j = 2; j <= stages; ++j) {
-            const double* kj = k.data() + 1 + 4 * (j - 2);
-            const double mu = kj[0], nu = kj[1], mut = kj[2], gat = kj[3];
-            double g_prev = 0;
-            const double b_prev = stage_rate(prev1, g_prev);
-            Real* out = buf[(j - 1) % 3];
-            combine(out, prev1, prev2, mu, nu, mut, gat, tau);
-            const StageHeat hj{mu * h1.boundary + nu * h2.boundary + mut * tau * b_prev + gat * tau * b_y0,
-                               mu * h1.source + nu * h2.source + (mut + gat) * tau * src,
-                               mu * h1.generated + nu * h2.generated + mut * tau * g_prev + gat * tau * g_y0};
-            h2 = h1;
-            h1 = hj;
-            prev2 = prev1;
-            prev1 = out;
-        }
-        for (std::size_t c = 0; c < s.cells; ++c) s.t[c] = y0[c] + prev1[c];
-        return h1;
+        StageHeat heat;
+        const Real* d = rkl2_increments(s.cells, stages, tau, k, m0, rate, buf, src, b_y0, g_y0,
+                                        [this](const Real* inc, double& g) { return stage_rate(inc, g); }, heat);
+        for (std::size_t c = 0; c < s.cells; ++c) s.t[c] = y0[c] + d[c];
+        return heat;
     }
 };
 
