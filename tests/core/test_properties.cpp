@@ -218,6 +218,36 @@ TEST(Properties, LedgerClosesWithCpTableAndSources) {
     }
 }
 
+// Float fields run the same stepper (ledger to float rounding); a particle with tables is never
+// lumped, and error-estimate style copies (pack / unpack) keep the stored heat rho V H(T).
+TEST(Properties, FloatFieldsAndNeverLumped) {
+    const Material mat{1.0, 2000, 900};
+    auto tables = tables_of({250, 350, 500}, {0.6, 1.4, 2.0}, {250, 320, 400}, {700, 1400, 1000});
+    auto s = make_solver({3e-3, 2e-3, 1e-3, 4}, 8, mat,
+                         Boundary::from_rules(8, {{PatchSelector::All, PatchBc::robin(50, 280)}}), Precision::Float);
+    StepEconomy lump_everything;
+    lump_everything.lumped_biot = 1e9;
+    s->set_economy(lump_everything);
+    s->set_properties(tables);
+    s->fill(330);
+    EXPECT_EQ(s->plan(), StepPlan::Resolved);
+    for (int k = 0; k < 3; ++k) {
+        const AdvanceResult r = s->advance(0.5, "auto");
+        ASSERT_TRUE(r.ok) << r.message;
+        EXPECT_FALSE(r.lumped);
+    }
+    std::printf("float with tables: drift %.2e\n", s->energy_rel_drift());
+    EXPECT_LE(std::fabs(s->energy_rel_drift()), 2e-6);
+    std::vector<double> state(s->state_size());
+    s->pack(state.data());
+    auto copy = make_solver({3e-3, 2e-3, 1e-3, 4}, 8, mat,
+                            Boundary::from_rules(8, {{PatchSelector::All, PatchBc::robin(50, 280)}}), Precision::Float);
+    copy->set_properties(tables);
+    copy->unpack(state.data());
+    EXPECT_DOUBLE_EQ(copy->energy(), s->energy());
+    EXPECT_DOUBLE_EQ(copy->energy_rel_drift(), s->energy_rel_drift());
+}
+
 // Sphere of radius R, uniform q''', surface at T0, k(T) = k0 (1 + beta (T - T0)): with the
 // Kirchhoff transform Phi = integral k / k0 dT the steady problem is linear, so
 // T - T0 = (sqrt(1 + 2 beta Phi) - 1) / beta, Phi = q (R^2 - r^2) / (6 k0).

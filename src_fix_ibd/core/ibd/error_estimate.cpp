@@ -24,6 +24,7 @@ StepEconomy resolved_economy() {
 void copy_setup(const ParticleSolver& from, ParticleSolver& to) {
     to.set_economy(resolved_economy());
     to.set_generation(from.generation());
+    to.set_properties(from.properties());  // k(T), c_p(T) tables (properties.hpp)
 }
 
 // Cell (i, j, k) of grid n is (i n + j) n + k (kernels/ibd_kernel.h); its parent on grid n / 2.

@@ -178,6 +178,25 @@ namespace {
 inline double face_conductivity(const PropertyTables& tables, double k_const, double a, double b) {
     return tables.k.empty() ? k_const : tables.k.mean(a, b);
 }
+
+// Each cell's k(T) and table piece, looked up once per residual: a face whose two cells lie on
+// one piece takes the mean of their k (= the mean over [T_L, T_R] there), the others
+// PropertyTable::mean.
+struct CellConductivity {
+    std::vector<double> k;
+    std::vector<std::size_t> piece;
+};
+template <class Real>
+const CellConductivity& cell_conductivity(const PropertyTable& table, const Real* t, std::size_t cells) {
+    thread_local CellConductivity out;
+    out.k.resize(cells);
+    out.piece.resize(cells);
+    for (std::size_t c = 0; c < cells; ++c) {
+        out.piece[c] = table.piece(t[c]);
+        out.k[c] = table.value(t[c]);
+    }
+    return out;
+}
 }  // namespace
 
 template <class Real>
@@ -189,8 +208,14 @@ double property_residual(const Stepper<Real>& s, const PropertyTables& tables, d
     const int block = (n + 1) * n * n;
     for (int i = 0; i < n; ++i)
         for (int j = 0; j < n; ++j)
-            for (int k = 0; k < n; ++k) Kernel<Real>::cell_gradients(n, i, j, k, t, op.bpatch, op.patch, g);
+            for (int k = 0; k < n; ++k) Kernel<Real>::cell_gradients_inline(n, i, j, k, t, op.bpatch, op.patch, g);
     std::fill(r, r + cells, Real(0));
+    const CellConductivity* kc = tables.k.empty() ? nullptr : &cell_conductivity(tables.k, t, cells);
+    auto k_between = [&](int cl, int ch) {
+        if (!kc) return k_const;
+        if (kc->piece[cl] == kc->piece[ch]) return 0.5 * (kc->k[cl] + kc->k[ch]);
+        return tables.k.mean(t[cl], t[ch]);
+    };
     // Interior faces: one flux per face, into the low cell and out of the high one (the same
     // bits both ways: heat is conserved exactly).
     for (int d = 0; d < 3; ++d) {
@@ -205,7 +230,7 @@ double property_residual(const Stepper<Real>& s, const PropertyTables& tables, d
                 for (p[f] = 0; p[f] < n; ++p[f]) {
                     const int cl = cell_index(n, p[0], p[1], p[2]), ch = cl + sd;
                     const int face = kernel_double::ibd_face(n, p[d] + 1, p[e], p[f]);
-                    const Real kf = static_cast<Real>(face_conductivity(tables, k_const, t[cl], t[ch]));
+                    const Real kf = static_cast<Real>(k_between(cl, ch));
                     const Real w = Kernel<Real>::face_flux_conducting(kf, op.flux_scale, kd, block, face,
                                                                       cl, ch, t, ge, gf);
                     r[cl] += w;

@@ -47,8 +47,11 @@ public:
     // enthalpy update, method.md 2.9).
     double advance_integral(double T, double dh) const;
 
+    // The linear piece T lies on: 0 below t_0, i + 1 on [t_i, t_i+1), size() above. Two
+    // temperatures on one piece have mean(a, b) = (value(a) + value(b)) / 2.
+    std::size_t piece(double T) const;
+
 private:
-    std::size_t piece(double T) const;  // 0 below t_0, i + 1 on [t_i, t_i+1), size() above
     double piece_integral(std::size_t p, double a, double b) const;  // a, b inside piece p
     std::vector<double> t_, v_;
     std::vector<double> h_;  // integral(t_i)
