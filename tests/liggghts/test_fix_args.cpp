@@ -288,6 +288,16 @@ TEST(FixArgs, ConductivityTensor) {
                   .find("keyword 'conductivity_tensor' is missing its value (K12 W/(m K))"), std::string::npos);
 }
 
+// Each `prefix + words` is refused with a message containing its `expect`.
+template <std::size_t N>
+void expect_each_refused(const std::string& prefix, const std::pair<const char*, const char*> (&bad)[N]) {
+    for (const auto& [words, expect] : bad) {
+        FixConfig cfg;
+        const std::string why = parse(prefix + words, cfg);
+        EXPECT_NE(why.find(expect), std::string::npos) << words << " -> " << why;
+    }
+}
+
 // k_table / cp_table TYPE N T1 v1 ... (docs/sources.md, "Temperature-dependent properties").
 TEST(FixArgs, PropertyTables) {
     FixConfig c;
@@ -309,11 +319,7 @@ TEST(FixArgs, PropertyTables) {
         {"k_table 1 1 300 1 scheme implicit", "keyword 'k_table': scheme 'implicit' does not run with"},
         {"cp_table 1 1 300 900 scheme euler-fct", "keyword 'cp_table': scheme 'euler-fct' does not run with"},
     };
-    for (const auto& [words, expect] : bad) {
-        FixConfig d;
-        const std::string why = parse(std::string("grid 6 shape 1 1 1 1 2 initial_temperature 300 ") + words, d);
-        EXPECT_NE(why.find(expect), std::string::npos) << words << ": " << why;
-    }
+    expect_each_refused("grid 6 shape 1 1 1 1 2 initial_temperature 300 ", bad);
 }
 
 // error_estimate every N [sample S] (docs/accuracy.md): off by default, 'every' read as its word.
@@ -338,11 +344,7 @@ TEST(FixArgs, ErrorEstimate) {
         {"error_estimate every 10 sample 2000000", "'2000000' is larger than 1000000"},
         {"error_estimate sample 4", "'sample' is not 'every'"},
     };
-    for (const auto& [text, expect] : bad) {
-        FixConfig e;
-        const std::string msg = parse(std::string("grid 8 shape 1 1 2 3 4 initial_temperature 300 ") + text, e);
-        EXPECT_NE(msg.find(expect), std::string::npos) << text << " -> " << msg;
-    }
+    expect_each_refused("grid 8 shape 1 1 2 3 4 initial_temperature 300 ", bad);
     FixConfig large;
     EXPECT_NE(parse("grid 600 shape 1 1 2 3 4 initial_temperature 300 error_estimate every 1", large)
                   .find("keyword 'error_estimate' needs a grid of 4 to 512"), std::string::npos);
