@@ -86,6 +86,9 @@ struct StepEconomy {
     std::string validate() const;  // empty when valid
 };
 
+// [properties hook] Temperature-dependent k(T), c_p(T) tables (ibd/properties.hpp).
+struct PropertyTables;
+
 enum class Precision { Double, Float };
 bool parse_precision(const std::string& word, Precision& out);
 
@@ -118,7 +121,9 @@ public:
     double biot() const;
     // The lumped mode holds for this boundary (StepEconomy::lumped_biot): advance() treats the
     // particle as one temperature unless it is quiescent.
-    bool lumps() const { return economy_.lumped_biot > 0 && biot() < economy_.lumped_biot; }
+    bool lumps() const {  // never with property tables (properties.hpp)
+        return economy_.lumped_biot > 0 && !properties_ && biot() < economy_.lumped_biot;
+    }
     // rho c_p L^3 (the unit shape's cell volumes times this are the cells' heat capacities) and
     // rho c_p V of the whole grid, J/K.
     double mass_scale() const { return material_.rho * material_.cp * scale_ * scale_ * scale_; }
@@ -133,6 +138,12 @@ public:
     GenerationCoefficients generation_coefficients() const;
     // Heat generated per second at the current field, W.
     virtual double generated_rate() const = 0;
+    // [properties hook] k(T), c_p(T) tables (ibd/properties.hpp; null: the Material's
+    // constants). Set before fill()/set_field()/unpack(): with a c_p table the stored heat is
+    // rho V H(T). Such a particle runs the schemes of property_scheme_error (others throw
+    // std::invalid_argument) and is never lumped.
+    virtual void set_properties(std::shared_ptr<const PropertyTables> p) = 0;
+    const std::shared_ptr<const PropertyTables>& properties() const { return properties_; }
 
     // Set the field (and restart the ledger).
     virtual void fill(double t0) = 0;
@@ -183,6 +194,7 @@ protected:
     Boundary boundary_;
     std::vector<PointSource> sources_;
     HeatGeneration generation_;
+    std::shared_ptr<const PropertyTables> properties_;  // [properties hook]
     Ledger ledger_;
     StepEconomy economy_;
     mutable LumpedCoefficients lumped_cache_;
