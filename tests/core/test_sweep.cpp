@@ -124,6 +124,52 @@ TEST(Sweep, EulerSubstepsEqualReferenceFloat) {
     for (const Case& c : kCases) euler_case<float>(c);
 }
 
+// Sweeping a plane a few rows at a time changes only which cells are computed when: the fields
+// and boundary heats after several sub-steps (sources, Robin, Dirichlet and Neumann patches)
+// are the same bits for one row, a few rows and the whole plane per block, and still equal the
+// reference kernel.
+template <class Real> std::vector<Real> blocked_euler(const Case& cs, int block_cells, std::vector<double>& heats) {
+    set_sweep_block_cells(block_cells);
+    const auto metric = MetricCache::global().get(normalise(cs.shape).unit, cs.n);
+    const Boundary b = mixed_boundary(cs.n);
+    const std::vector<Real> patch = b.packed<Real>();
+    const double k = 2.0, scale = 1.3e-3, rho_cp = 2500.0 * 800.0;
+    const OperatorView<Real> op = make_view<Real>(*metric, *b.map, patch.data(), k, scale);
+    const std::size_t cells = metric->cells();
+    const std::vector<PointSource> sources = {{cells / 2, 0.3}, {7, -0.05}, {cells / 3, 0.011}, {cells - 1, 0.07}};
+    const double h = 0.4 * step_limits(*metric, b, k, k / rho_cp, scale).explicit_step();
+    const Real step_scale = static_cast<Real>(1.0 / (rho_cp * scale * scale * scale) * h);
+    std::vector<Real> t = random_field<Real>(cells, 9);
+    EulerSweep<Real> sweep(*sweep_table<Real>(metric), op, metric->inv_volume<Real>().data(), step_scale, sources);
+    heats.clear();
+    for (int step = 0; step < 4; ++step) heats.push_back(sweep.substep(t.data()));
+    set_sweep_block_cells(0);
+    return t;
+}
+
+template <class Real> void row_blocks_case(const Case& cs) {
+    std::vector<double> whole_heat, heat;
+    const std::vector<Real> whole = blocked_euler<Real>(cs, cs.n * cs.n, whole_heat);
+    for (int block : {1, 2 * cs.n, 3 * cs.n + 1, 0}) {
+        const std::vector<Real> t = blocked_euler<Real>(cs, block, heat);
+        long differ = 0;
+        for (std::size_t c = 0; c < t.size(); ++c) differ += t[c] != whole[c];
+        EXPECT_EQ(differ, 0) << cs.name << ", " << block << " cells per block";
+        EXPECT_EQ(heat, whole_heat) << cs.name << ", " << block << " cells per block";
+    }
+    set_sweep_block_cells(1);  // one row per block against the reference kernel
+    residual_case<Real>(cs);
+    euler_case<Real>(cs);
+    set_sweep_block_cells(0);
+}
+
+TEST(Sweep, RowBlocksGiveTheSameFieldsDouble) {
+    for (const Case& c : kCases) row_blocks_case<double>(c);
+}
+TEST(Sweep, RowBlocksGiveTheSameFieldsFloat) {
+    for (const Case& c : kCases) row_blocks_case<float>(c);
+}
+
 // The solver's euler scheme (fused sweep) against the reference path (parallel inside one
 // particle takes the reference kernel loop): same field, same ledger.
 TEST(Sweep, SolverEulerMatchesReferencePath) {

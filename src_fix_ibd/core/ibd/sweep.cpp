@@ -12,6 +12,7 @@
 #include "ibd/sweep.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <map>
 #include <mutex>
 #include <utility>
@@ -90,6 +91,20 @@ namespace {
 inline int bslot(int n, int d, int side, int pe, int pf) {
     return d == 1 ? ((2 + side) * n + pf) * n + pe : kernel_double::ibd_bface(n, d, side, pe, pf);
 }
+
+std::atomic<int> block_cells_setting{0};
+
+}  // namespace
+
+void set_sweep_block_cells(int cells) { block_cells_setting = cells > 0 ? cells : 0; }
+
+int sweep_block_rows(int n) {
+    const int set = block_cells_setting.load(std::memory_order_relaxed);
+    const int cells = set > 0 ? set : kSweepBlockCells;
+    return std::max(1, std::min(n, cells / std::max(1, n)));
+}
+
+namespace {
 
 // Per-thread scratch, sized for the grid in use (a few n^2 numbers; never per particle).
 template <class Real> struct Workspace {
@@ -208,10 +223,10 @@ template <class Real> IBD_ALWAYS_INLINE void last_plane_x_gradients(const SweepA
                                      ws.btarget[b0 + c], tq[c], tm[c], tmm[c]);
 }
 
-// Gradients of plane q (ibd_cell_gradients): centred differences inside, the boundary faces'
-// second-order one-sided or Dirichlet differences next to them.
-template <class Real> IBD_ALWAYS_INLINE void plane_gradients(const SweepArgs<Real>& a, int q) {
-    const int n = a.n, nn = n * n;
+// Gradients of rows [j0, j1) of plane q (ibd_cell_gradients): centred differences inside, the
+// boundary faces' second-order one-sided or Dirichlet differences next to them.
+template <class Real> IBD_ALWAYS_INLINE void plane_gradients(const SweepArgs<Real>& a, int q, int j0, int j1) {
+    const int n = a.n, nn = n * n, c0 = j0 * n, c1 = j1 * n;
     Workspace<Real>& ws = *a.ws;
     const Real* __restrict tq = a.t + static_cast<std::size_t>(q) * nn;
     Real* __restrict gx = ws.g.data() + (q & 1) * 3 * nn;
@@ -223,45 +238,51 @@ template <class Real> IBD_ALWAYS_INLINE void plane_gradients(const SweepArgs<Rea
     const int two = n >= 3 ? 2 : 0;
     if (q > 0 && q < n - 1) {
 #pragma omp simd
-        for (int c = 0; c < nn; ++c) gx[c] = Kernel<Real>::centred_gradient(tq[c - nn], tq[c + nn]);
+        for (int c = c0; c < c1; ++c) gx[c] = Kernel<Real>::centred_gradient(tq[c - nn], tq[c + nn]);
     } else if (q == 0) {
         const int b0 = kernel_double::ibd_bface(n, 0, 0, 0, 0);
-        for (int c = 0; c < nn; ++c)
+        for (int c = c0; c < c1; ++c)
             gx[c] = low_gradient(kernel_double::ibd_second_order_gradient(n, c / n, c % n), dir[b0 + c] != 0,
                                  bt[b0 + c], tq[c], tq[c + nn], tq[c + two * nn]);
     } else {
-        for (int c = 0; c < nn; ++c) gx[c] = ws.gxlast[c];
+        for (int c = c0; c < c1; ++c) gx[c] = ws.gxlast[c];
     }
+    const int ya = std::max(n, c0), yb = std::min(nn - n, c1);
 #pragma omp simd
-    for (int c = n; c < nn - n; ++c) gy[c] = Kernel<Real>::centred_gradient(tq[c - n], tq[c + n]);
-    {  // rows 0 and n-1: the y boundary faces
-        const int fl = bslot(n, 1, 0, 0, q), fh = bslot(n, 1, 1, 0, q), ch = nn - n;
-        // y faces: tangential directions z (k) and x (q)
+    for (int c = ya; c < yb; ++c) gy[c] = Kernel<Real>::centred_gradient(tq[c - n], tq[c + n]);
+    // rows 0 and n-1: the y boundary faces; tangential directions z (k) and x (q)
+    if (j0 == 0) {
+        const int fl = bslot(n, 1, 0, 0, q);
         for (int k = 0; k < n; ++k)
             gy[k] = low_gradient(kernel_double::ibd_second_order_gradient(n, k, q), dir[fl + k] != 0, bt[fl + k],
                                  tq[k], tq[k + n], tq[k + two * n]);
+    }
+    if (j1 == n) {
+        const int fh = bslot(n, 1, 1, 0, q), ch = nn - n;
         for (int k = 0; k < n; ++k)
             gy[ch + k] = high_gradient(kernel_double::ibd_second_order_gradient(n, k, q), dir[fh + k] != 0,
                                        bt[fh + k], tq[ch + k], tq[ch + k - n], tq[ch + k - two * n]);
     }
+    const int za = std::max(1, c0), zb = std::min(nn - 1, c1);
 #pragma omp simd
-    for (int c = 1; c < nn - 1; ++c) gz[c] = Kernel<Real>::centred_gradient(tq[c - 1], tq[c + 1]);
-    for (int j = 0; j < n; ++j) {  // z faces: tangential directions x (q) and y (j)
+    for (int c = za; c < zb; ++c) gz[c] = Kernel<Real>::centred_gradient(tq[c - 1], tq[c + 1]);
+    for (int j = j0; j < j1; ++j) {  // z faces: tangential directions x (q) and y (j)
         const bool second = kernel_double::ibd_second_order_gradient(n, q, j);
-        const int c0 = j * n, lo_f = kernel_double::ibd_bface(n, 2, 0, q, j);
-        gz[c0] = low_gradient(second, dir[lo_f] != 0, bt[lo_f], tq[c0], tq[c0 + 1], tq[c0 + two]);
-        const int c1 = j * n + n - 1, hi_f = kernel_double::ibd_bface(n, 2, 1, q, j);
-        gz[c1] = high_gradient(second, dir[hi_f] != 0, bt[hi_f], tq[c1], tq[c1 - 1], tq[c1 - two]);
+        const int ca = j * n, lo_f = kernel_double::ibd_bface(n, 2, 0, q, j);
+        gz[ca] = low_gradient(second, dir[lo_f] != 0, bt[lo_f], tq[ca], tq[ca + 1], tq[ca + two]);
+        const int cb = j * n + n - 1, hi_f = kernel_double::ibd_bface(n, 2, 1, q, j);
+        gz[cb] = high_gradient(second, dir[hi_f] != 0, bt[hi_f], tq[cb], tq[cb - 1], tq[cb - two]);
     }
 }
 
-// The face fluxes of plane p in one pass (ibd_interior_flux), each face once:
+// The face fluxes of rows [j0, j1) of plane p in one pass (ibd_interior_flux), each face once:
 //   fx[c]: x face above cell c (towards plane p+1; e = y, f = z), when WithX,
 //   fy[c]: y face below cell c (e = z, f = x), rows 1 .. n-1,
 //   fz[c]: z face below cell c (e = x, f = y), k >= 1; fz[j n] = 0 (boundary faces).
-// One loop reads each of T and the gradients once for the three directions.
+// One loop reads each of T and the gradients once for the three directions. The y faces below
+// row j0 read row j0 - 1 of plane p, which must still hold its old values.
 template <class Real, bool WithX>
-IBD_ALWAYS_INLINE void plane_fluxes(const SweepArgs<Real>& a, int p, Real* __restrict fx) {
+IBD_ALWAYS_INLINE void plane_fluxes(const SweepArgs<Real>& a, int p, Real* __restrict fx, int j0, int j1) {
     const int n = a.n, nn = n * n;
     Workspace<Real>& ws = *a.ws;
     const Real* __restrict t = a.t + static_cast<std::size_t>(p) * nn;
@@ -283,21 +304,23 @@ IBD_ALWAYS_INLINE void plane_fluxes(const SweepArgs<Real>& a, int p, Real* __res
     const Real* __restrict z2 = z1 + nn;
     Real* __restrict fy = ws.fy.data();
     Real* __restrict fz = ws.fz.data();
-    // row 0: no y face below
-    for (int c = 0; c < n; ++c)
-        if (WithX)
-            fx[c] = Kernel<Real>::interior_flux_halved(x0[c], x1[c], x2[c], t[c], tb[c], gy[c], hy[c], gz[c], hz[c]);
+    if (j0 == 0) {  // row 0: no y face below
+        for (int c = 0; c < n; ++c)
+            if (WithX)
+                fx[c] = Kernel<Real>::interior_flux_halved(x0[c], x1[c], x2[c], t[c], tb[c], gy[c], hy[c], gz[c], hz[c]);
 #pragma omp simd
-    for (int c = 1; c < n; ++c)
-        fz[c] = Kernel<Real>::interior_flux_halved(z0[c], z1[c], z2[c], t[c - 1], t[c], gx[c - 1], gx[c], gy[c - 1], gy[c]);
+        for (int c = 1; c < n; ++c)
+            fz[c] = Kernel<Real>::interior_flux_halved(z0[c], z1[c], z2[c], t[c - 1], t[c], gx[c - 1], gx[c], gy[c - 1], gy[c]);
+    }
+    const int ca = std::max(n, j0 * n), cb = j1 * n;
 #pragma omp simd
-    for (int c = n; c < nn; ++c) {
+    for (int c = ca; c < cb; ++c) {
         if (WithX)
             fx[c] = Kernel<Real>::interior_flux_halved(x0[c], x1[c], x2[c], t[c], tb[c], gy[c], hy[c], gz[c], hz[c]);
         fy[c] = Kernel<Real>::interior_flux_halved(y0[c], y1[c], y2[c], t[c - n], t[c], gz[c - n], gz[c], gx[c - n], gx[c]);
         fz[c] = Kernel<Real>::interior_flux_halved(z0[c], z1[c], z2[c], t[c - 1], t[c], gx[c - 1], gx[c], gy[c - 1], gy[c]);
     }
-    for (int j = 0; j < n; ++j) fz[j * n] = Real(0);
+    for (int j = j0; j < j1; ++j) fz[j * n] = Real(0);
 }
 
 // Heat of boundary face bf into a cell at temperature tp (ibd_boundary_flux), stored for the
@@ -332,13 +355,14 @@ IBD_ALWAYS_INLINE Real edge_cell(Real fs, const Real* xl, const Real* xh, const 
     return Kernel<Real>::edge_sum(fs, xl[c], xh[c], fy[c], fy[c + n], fz[c], fz[c + 1], b);
 }
 
-// Plane p (its fluxes from plane_fluxes): residual, then either the residual is stored or the
-// plane is advanced in place. Loops run over the whole plane (n^2 contiguous cells); the cells
-// next to the boundary are redone with the order of ibd_cell_residual.
+// Rows [j0, j1) of plane p (their fluxes and those of row j1 from plane_fluxes): residual,
+// then either the residual is stored or the rows are advanced in place. Loops run over the
+// rows' contiguous cells; the cells next to the boundary are redone with the order of
+// ibd_cell_residual.
 template <class Real>
 IBD_ALWAYS_INLINE void plane(const SweepArgs<Real>& a, int p, const Real* __restrict xl,
-                             const Real* __restrict xh, std::size_t& next_src) {
-    const int n = a.n, nn = n * n;
+                             const Real* __restrict xh, std::size_t& next_src, int j0, int j1) {
+    const int n = a.n, nn = n * n, ca0 = j0 * n, ca1 = j1 * n;
     Workspace<Real>& ws = *a.ws;
     const std::size_t c0 = static_cast<std::size_t>(p) * nn;
     Real* __restrict tq = a.t + c0;
@@ -348,12 +372,13 @@ IBD_ALWAYS_INLINE void plane(const SweepArgs<Real>& a, int p, const Real* __rest
     const Real fs = a.flux_scale;
     if (p > 0 && p < n - 1) {
 #pragma omp simd
-        for (int c = 0; c < nn; ++c)
+        for (int c = ca0; c < ca1; ++c)
             r[c] = Kernel<Real>::inner_sum(fs, xl[c], xh[c], fy[c], fy[c + n], fz[c], fz[c + 1]);
         // rows 0 and n-1: a y boundary face each, the end cells a z one as well
         Real* __restrict br = ws.brow.data();
         for (int side = 0; side < 2; ++side) {
             const int j = side ? n - 1 : 0, cr = j * n;
+            if (j < j0 || j >= j1) continue;
             for (int k = 0; k < n; ++k) br[k] = Real(0);
             add_row_heats(ws, bslot(n, 1, side, 0, p), n, tq + cr, br);
             br[0] = br[0] + boundary_heat(ws, kernel_double::ibd_bface(n, 2, 0, p, j), tq[cr]);
@@ -361,7 +386,7 @@ IBD_ALWAYS_INLINE void plane(const SweepArgs<Real>& a, int p, const Real* __rest
 #pragma omp simd
             for (int k = 0; k < n; ++k) r[cr + k] = edge_cell(fs, xl, xh, fy, fz, n, cr + k, br[k]);
         }
-        for (int j = 1; j < n - 1; ++j) {  // the two end cells of the other rows
+        for (int j = std::max(1, j0); j < std::min(n - 1, j1); ++j) {  // the end cells of the other rows
             const int ca = j * n, cb = j * n + n - 1;
             const Real ba = Real(0) + boundary_heat(ws, kernel_double::ibd_bface(n, 2, 0, p, j), tq[ca]);
             const Real bb = Real(0) + boundary_heat(ws, kernel_double::ibd_bface(n, 2, 1, p, j), tq[cb]);
@@ -377,69 +402,77 @@ IBD_ALWAYS_INLINE void plane(const SweepArgs<Real>& a, int p, const Real* __rest
         const Real* __restrict qq = ws.bq.data() + b0;
         Real* __restrict bfl = ws.bflux.data() + b0;
 #pragma omp simd
-        for (int c = 0; c < nn; ++c) {
+        for (int c = ca0; c < ca1; ++c) {
             const Real v = Kernel<Real>::boundary_heat(co[c], ta[c], qq[c], tq[c]);
             bfl[c] = v;
             bs[c] = Real(0) + v;
         }
-        for (int side = 0; side < 2; ++side) {
-            const int cr = side ? nn - n : 0;
-            add_row_heats(ws, bslot(n, 1, side, 0, p), n, tq + cr, bs + cr);
-        }
-        for (int j = 0; j < n; ++j) {
+        if (j0 == 0) add_row_heats(ws, bslot(n, 1, 0, 0, p), n, tq, bs);
+        if (j1 == n) add_row_heats(ws, bslot(n, 1, 1, 0, p), n, tq + nn - n, bs + nn - n);
+        for (int j = j0; j < j1; ++j) {
             const int ca = j * n, cb = j * n + n - 1;
             bs[ca] = bs[ca] + boundary_heat(ws, kernel_double::ibd_bface(n, 2, 0, p, j), tq[ca]);
             bs[cb] = bs[cb] + boundary_heat(ws, kernel_double::ibd_bface(n, 2, 1, p, j), tq[cb]);
         }
 #pragma omp simd
-        for (int c = 0; c < nn; ++c) r[c] = edge_cell(fs, xl, xh, fy, fz, n, c, bs[c]);
+        for (int c = ca0; c < ca1; ++c) r[c] = edge_cell(fs, xl, xh, fy, fz, n, c, bs[c]);
     }
     if (a.out) {
         Real* __restrict o = a.out + c0;
 #pragma omp simd
-        for (int c = 0; c < nn; ++c) o[c] = r[c];
+        for (int c = ca0; c < ca1; ++c) o[c] = r[c];
         return;
     }
-    const std::size_t end = c0 + nn;
+    const std::size_t end = c0 + ca1;
     for (; next_src < ws.src.size() && ws.src[next_src].first < end; ++next_src)
         r[ws.src[next_src].first - c0] += ws.src[next_src].second;
     const Real* __restrict iv = a.inv_vol + c0;
     const Real scale = a.scale;
 #pragma omp simd
-    for (int c = 0; c < nn; ++c) tq[c] += scale * r[c] * iv[c];
+    for (int c = ca0; c < ca1; ++c) tq[c] += scale * r[c] * iv[c];
 }
 
 // The whole sweep: plane p needs the gradients of planes p and p+1 and the x fluxes of its two
 // faces; after it, nothing reads its old values any more, so it is advanced in place.
 template <class Real> IBD_ALWAYS_INLINE void sweep_begin(const SweepArgs<Real>& a) {
     last_plane_x_gradients(a);
-    plane_gradients(a, 0);
+    plane_gradients(a, 0, 0, a.n);
     a.ws->fxl = a.ws->zero.data();
     a.ws->next_src = 0;
 }
 
-template <class Real> IBD_ALWAYS_INLINE void sweep_plane(const SweepArgs<Real>& a, int p) {
+// Rows [j0, j1) of plane p: the gradients of plane p+1 and the fluxes of these rows, then the
+// residual and update of the rows whose faces are all known (one row behind: the y faces
+// below row j1 come with the next rows, and row j1 - 1 must keep its old values until then).
+// A few rows at a time keep every intermediate of the plane in L1 (docs/perf.md).
+template <class Real> IBD_ALWAYS_INLINE void sweep_rows(const SweepArgs<Real>& a, int p, int j0, int j1) {
     const int n = a.n, nn = n * n;
     Workspace<Real>& ws = *a.ws;
     const Real* fxh = ws.zero.data();
     if (p + 1 < n) {
-        plane_gradients(a, p + 1);
+        plane_gradients(a, p + 1, j0, j1);
         Real* f = ws.fx.data() + (p & 1) * nn;
-        plane_fluxes<Real, true>(a, p, f);
+        plane_fluxes<Real, true>(a, p, f, j0, j1);
         fxh = f;
     } else {
-        plane_fluxes<Real, false>(a, p, nullptr);
+        plane_fluxes<Real, false>(a, p, nullptr, j0, j1);
     }
-    plane(a, p, ws.fxl, fxh, ws.next_src);
-    ws.fxl = fxh;
+    const int u0 = j0 == 0 ? 0 : j0 - 1, u1 = j1 == n ? n : j1 - 1;
+    plane(a, p, ws.fxl, fxh, ws.next_src, u0, u1);
+    if (j1 == n) ws.fxl = fxh;
 }
 
-// A group of particles of one metric, plane by plane: plane p's coefficients are read from
-// memory once for the whole group (each particle's arithmetic is unchanged).
+// A group of particles of one metric, a few rows of a plane at a time: those rows'
+// coefficients are read from L2 once for the whole group and stay in L1 while each member
+// uses them (each particle's arithmetic is unchanged).
 template <class Real> IBD_ALWAYS_INLINE void sweep_group(const SweepArgs<Real>* a, int count) {
+    const int n = a[0].n, rows = sweep_block_rows(n);
     for (int i = 0; i < count; ++i) sweep_begin(a[i]);
-    for (int p = 0; p < a[0].n; ++p)
-        for (int i = 0; i < count; ++i) sweep_plane(a[i], p);
+    for (int p = 0; p < n; ++p)
+        for (int j0 = 0; j0 < n; j0 += rows) {
+            const int j1 = std::min(n, j0 + rows);
+            for (int i = 0; i < count; ++i) sweep_rows(a[i], p, j0, j1);
+        }
 }
 
 IBD_SWEEP_CLONES void sweep_double(const SweepArgs<double>* a, int count) { sweep_group(a, count); }

@@ -73,6 +73,16 @@ inline int sweep_group_size(int n, std::size_t real_bytes) {
     return k < 1 ? 1 : (k > static_cast<std::size_t>(kSweepGroup) ? kSweepGroup : static_cast<int>(k));
 }
 
+// Cells of a plane swept at a time, rounded down to whole rows: the gradients, face fluxes and
+// residual of a few rows stay in L1 between the loops that write and read them, and the rows'
+// coefficients stay there for every particle of a group. Measured at n = 32 (docs/perf.md).
+constexpr int kSweepBlockCells = 256;
+// Rows per block of grid n (1 .. n).
+int sweep_block_rows(int n);
+// Sets the cells per block (0: kSweepBlockCells) for every later sweep; for tests and
+// measurements (the numbers do not depend on it).
+void set_sweep_block_cells(int cells);
+
 // Forward Euler sub-steps of up to kSweepGroup particles of one metric, in place:
 //     t[c] += scale * (residual[c] + sources at c) * inv_vol[c]
 // the same operation sequence per particle as advance_euler with Stepper::residual
