@@ -186,7 +186,10 @@ template <class Real> Workspace<Real>& workspace(int slot = 0) {
 }
 
 // Arguments of one sweep (plain pointers, so the cloned row kernels see restrict-able arrays).
-template <class Real> struct SweepArgs {
+// N > 0: the grid is N, a compile-time constant, so that the arrays of a plane sit at constant
+// offsets from a few base registers (the face-flux loop reads 22 arrays; with a run-time n
+// their pointers spill).
+template <class Real, int N = 0> struct SweepArgs {
     int n;
     const Real* table;
     std::size_t stride, yoff, zoff;
@@ -196,6 +199,15 @@ template <class Real> struct SweepArgs {
     const Real* inv_vol;  // Euler only
     Real scale;           // Euler only
     Workspace<Real>* ws;
+
+    int grid() const { return N > 0 ? N : n; }
+    // SweepTable's layout (plane_stride, y_offset, z_offset) for grid N
+    std::size_t plane_stride() const { return N > 0 ? 6 * N * N + 3 * (N + 1) * N : stride; }
+    std::size_t y_offset() const { return N > 0 ? 3 * N * N : yoff; }
+    std::size_t z_offset() const { return N > 0 ? 3 * N * N + 3 * (N + 1) * N : zoff; }
+    template <int M> SweepArgs<Real, M> fixed() const {
+        return {n, table, stride, yoff, zoff, flux_scale, t, out, inv_vol, scale, ws};
+    }
 };
 
 // One boundary cell's per-index gradient (ibd_tangent_gradient): t0 the cell, t1 and t2 one and
@@ -211,8 +223,8 @@ IBD_ALWAYS_INLINE Real high_gradient(bool second, bool dirichlet, Real tb, Real 
 
 // x gradients of the last plane (n - 1). They read planes n-2 and n-3, which the in-place
 // sweep has advanced by the time plane n-1 is reached, so they are taken at the start.
-template <class Real> IBD_ALWAYS_INLINE void last_plane_x_gradients(const SweepArgs<Real>& a) {
-    const int n = a.n, nn = n * n;
+template <class Real, int N> IBD_ALWAYS_INLINE void last_plane_x_gradients(const SweepArgs<Real, N>& a) {
+    const int n = a.grid(), nn = n * n;
     Workspace<Real>& ws = *a.ws;
     const Real* __restrict tq = a.t + static_cast<std::size_t>(n - 1) * nn;
     const Real* __restrict tm = n >= 2 ? tq - nn : tq;
@@ -225,8 +237,9 @@ template <class Real> IBD_ALWAYS_INLINE void last_plane_x_gradients(const SweepA
 
 // Gradients of rows [j0, j1) of plane q (ibd_cell_gradients): centred differences inside, the
 // boundary faces' second-order one-sided or Dirichlet differences next to them.
-template <class Real> IBD_ALWAYS_INLINE void plane_gradients(const SweepArgs<Real>& a, int q, int j0, int j1) {
-    const int n = a.n, nn = n * n, c0 = j0 * n, c1 = j1 * n;
+template <class Real, int N>
+IBD_ALWAYS_INLINE void plane_gradients(const SweepArgs<Real, N>& a, int q, int j0, int j1) {
+    const int n = a.grid(), nn = n * n, c0 = j0 * n, c1 = j1 * n;
     Workspace<Real>& ws = *a.ws;
     const Real* __restrict tq = a.t + static_cast<std::size_t>(q) * nn;
     Real* __restrict gx = ws.g.data() + (q & 1) * 3 * nn;
@@ -281,44 +294,40 @@ template <class Real> IBD_ALWAYS_INLINE void plane_gradients(const SweepArgs<Rea
 //   fz[c]: z face below cell c (e = x, f = y), k >= 1; fz[j n] = 0 (boundary faces).
 // One loop reads each of T and the gradients once for the three directions. The y faces below
 // row j0 read row j0 - 1 of plane p, which must still hold its old values.
-template <class Real, bool WithX>
-IBD_ALWAYS_INLINE void plane_fluxes(const SweepArgs<Real>& a, int p, Real* __restrict fx, int j0, int j1) {
-    const int n = a.n, nn = n * n;
+template <bool WithX, class Real, int N>
+IBD_ALWAYS_INLINE void plane_fluxes(const SweepArgs<Real, N>& a, int p, Real* __restrict fx, int j0, int j1) {
+    const int n = a.grid(), nn = n * n;
     Workspace<Real>& ws = *a.ws;
-    const Real* __restrict t = a.t + static_cast<std::size_t>(p) * nn;
-    const Real* __restrict tb = t + nn;  // plane p+1 (WithX only)
-    const Real* __restrict gx = ws.g.data() + (p & 1) * 3 * nn;
-    const Real* __restrict gy = gx + nn;
-    const Real* __restrict gz = gx + 2 * nn;
-    const Real* __restrict hy = ws.g.data() + ((p + 1) & 1) * 3 * nn + nn;  // plane p+1
-    const Real* __restrict hz = hy + nn;
-    const Real* __restrict kp = a.table + p * a.stride;
-    const Real* __restrict x0 = kp;
-    const Real* __restrict x1 = x0 + nn;
-    const Real* __restrict x2 = x1 + nn;
-    const Real* __restrict y0 = kp + a.yoff;
-    const Real* __restrict y1 = y0 + (n + 1) * n;
-    const Real* __restrict y2 = y1 + (n + 1) * n;
-    const Real* __restrict z0 = kp + a.zoff;
-    const Real* __restrict z1 = z0 + nn;
-    const Real* __restrict z2 = z1 + nn;
+    // One base pointer each for the coefficients, T, the gradients of planes p and p+1 and the
+    // three flux arrays; the arrays behind a base at offsets that are constants for a fixed grid.
+    const Real* __restrict t = a.t + static_cast<std::size_t>(p) * nn;  // t[c + nn]: plane p+1
+    const Real* __restrict g = ws.g.data() + (p & 1) * 3 * nn;         // gx, gy, gz at 0, nn, 2 nn
+    const Real* __restrict h = ws.g.data() + ((p + 1) & 1) * 3 * nn;   // plane p+1
+    const Real* __restrict k = a.table + p * a.plane_stride();
+    const std::size_t ny = (n + 1) * n, y0 = a.y_offset(), z0 = a.z_offset();
+    const int gy = nn, gz = 2 * nn;
     Real* __restrict fy = ws.fy.data();
     Real* __restrict fz = ws.fz.data();
     if (j0 == 0) {  // row 0: no y face below
         for (int c = 0; c < n; ++c)
             if (WithX)
-                fx[c] = Kernel<Real>::interior_flux_halved(x0[c], x1[c], x2[c], t[c], tb[c], gy[c], hy[c], gz[c], hz[c]);
+                fx[c] = Kernel<Real>::interior_flux_halved(k[c], k[c + nn], k[c + 2 * nn], t[c], t[c + nn], g[c + gy],
+                                                           h[c + gy], g[c + gz], h[c + gz]);
 #pragma omp simd
         for (int c = 1; c < n; ++c)
-            fz[c] = Kernel<Real>::interior_flux_halved(z0[c], z1[c], z2[c], t[c - 1], t[c], gx[c - 1], gx[c], gy[c - 1], gy[c]);
+            fz[c] = Kernel<Real>::interior_flux_halved(k[c + z0], k[c + z0 + nn], k[c + z0 + 2 * nn], t[c - 1], t[c],
+                                                       g[c - 1], g[c], g[c + gy - 1], g[c + gy]);
     }
     const int ca = std::max(n, j0 * n), cb = j1 * n;
 #pragma omp simd
     for (int c = ca; c < cb; ++c) {
         if (WithX)
-            fx[c] = Kernel<Real>::interior_flux_halved(x0[c], x1[c], x2[c], t[c], tb[c], gy[c], hy[c], gz[c], hz[c]);
-        fy[c] = Kernel<Real>::interior_flux_halved(y0[c], y1[c], y2[c], t[c - n], t[c], gz[c - n], gz[c], gx[c - n], gx[c]);
-        fz[c] = Kernel<Real>::interior_flux_halved(z0[c], z1[c], z2[c], t[c - 1], t[c], gx[c - 1], gx[c], gy[c - 1], gy[c]);
+            fx[c] = Kernel<Real>::interior_flux_halved(k[c], k[c + nn], k[c + 2 * nn], t[c], t[c + nn], g[c + gy],
+                                                       h[c + gy], g[c + gz], h[c + gz]);
+        fy[c] = Kernel<Real>::interior_flux_halved(k[c + y0], k[c + y0 + ny], k[c + y0 + 2 * ny], t[c - n], t[c],
+                                                   g[c + gz - n], g[c + gz], g[c - n], g[c]);
+        fz[c] = Kernel<Real>::interior_flux_halved(k[c + z0], k[c + z0 + nn], k[c + z0 + 2 * nn], t[c - 1], t[c],
+                                                   g[c - 1], g[c], g[c + gy - 1], g[c + gy]);
     }
     for (int j = j0; j < j1; ++j) fz[j * n] = Real(0);
 }
@@ -359,10 +368,10 @@ IBD_ALWAYS_INLINE Real edge_cell(Real fs, const Real* xl, const Real* xh, const 
 // then either the residual is stored or the rows are advanced in place. Loops run over the
 // rows' contiguous cells; the cells next to the boundary are redone with the order of
 // ibd_cell_residual.
-template <class Real>
-IBD_ALWAYS_INLINE void plane(const SweepArgs<Real>& a, int p, const Real* __restrict xl,
+template <class Real, int N>
+IBD_ALWAYS_INLINE void plane(const SweepArgs<Real, N>& a, int p, const Real* __restrict xl,
                              const Real* __restrict xh, std::size_t& next_src, int j0, int j1) {
-    const int n = a.n, nn = n * n, ca0 = j0 * n, ca1 = j1 * n;
+    const int n = a.grid(), nn = n * n, ca0 = j0 * n, ca1 = j1 * n;
     Workspace<Real>& ws = *a.ws;
     const std::size_t c0 = static_cast<std::size_t>(p) * nn;
     Real* __restrict tq = a.t + c0;
@@ -434,9 +443,9 @@ IBD_ALWAYS_INLINE void plane(const SweepArgs<Real>& a, int p, const Real* __rest
 
 // The whole sweep: plane p needs the gradients of planes p and p+1 and the x fluxes of its two
 // faces; after it, nothing reads its old values any more, so it is advanced in place.
-template <class Real> IBD_ALWAYS_INLINE void sweep_begin(const SweepArgs<Real>& a) {
+template <class Real, int N> IBD_ALWAYS_INLINE void sweep_begin(const SweepArgs<Real, N>& a) {
     last_plane_x_gradients(a);
-    plane_gradients(a, 0, 0, a.n);
+    plane_gradients(a, 0, 0, a.grid());
     a.ws->fxl = a.ws->zero.data();
     a.ws->next_src = 0;
 }
@@ -445,17 +454,18 @@ template <class Real> IBD_ALWAYS_INLINE void sweep_begin(const SweepArgs<Real>& 
 // residual and update of the rows whose faces are all known (one row behind: the y faces
 // below row j1 come with the next rows, and row j1 - 1 must keep its old values until then).
 // A few rows at a time keep every intermediate of the plane in L1 (docs/perf.md).
-template <class Real> IBD_ALWAYS_INLINE void sweep_rows(const SweepArgs<Real>& a, int p, int j0, int j1) {
-    const int n = a.n, nn = n * n;
+template <class Real, int N>
+IBD_ALWAYS_INLINE void sweep_rows(const SweepArgs<Real, N>& a, int p, int j0, int j1) {
+    const int n = a.grid(), nn = n * n;
     Workspace<Real>& ws = *a.ws;
     const Real* fxh = ws.zero.data();
     if (p + 1 < n) {
         plane_gradients(a, p + 1, j0, j1);
         Real* f = ws.fx.data() + (p & 1) * nn;
-        plane_fluxes<Real, true>(a, p, f, j0, j1);
+        plane_fluxes<true>(a, p, f, j0, j1);
         fxh = f;
     } else {
-        plane_fluxes<Real, false>(a, p, nullptr, j0, j1);
+        plane_fluxes<false>(a, p, static_cast<Real*>(nullptr), j0, j1);
     }
     const int u0 = j0 == 0 ? 0 : j0 - 1, u1 = j1 == n ? n : j1 - 1;
     plane(a, p, ws.fxl, fxh, ws.next_src, u0, u1);
@@ -465,8 +475,8 @@ template <class Real> IBD_ALWAYS_INLINE void sweep_rows(const SweepArgs<Real>& a
 // A group of particles of one metric, a few rows of a plane at a time: those rows'
 // coefficients are read from L2 once for the whole group and stay in L1 while each member
 // uses them (each particle's arithmetic is unchanged).
-template <class Real> IBD_ALWAYS_INLINE void sweep_group(const SweepArgs<Real>* a, int count) {
-    const int n = a[0].n, rows = sweep_block_rows(n);
+template <class Real, int N> IBD_ALWAYS_INLINE void sweep_group(const SweepArgs<Real, N>* a, int count) {
+    const int n = a[0].grid(), rows = sweep_block_rows(n);
     for (int i = 0; i < count; ++i) sweep_begin(a[i]);
     for (int p = 0; p < n; ++p)
         for (int j0 = 0; j0 < n; j0 += rows) {
@@ -475,8 +485,21 @@ template <class Real> IBD_ALWAYS_INLINE void sweep_group(const SweepArgs<Real>* 
         }
 }
 
-IBD_SWEEP_CLONES void sweep_double(const SweepArgs<double>* a, int count) { sweep_group(a, count); }
-IBD_SWEEP_CLONES void sweep_float(const SweepArgs<float>* a, int count) { sweep_group(a, count); }
+// Grids with a compiled copy of the sweep (constant offsets); any other grid takes the
+// run-time one.
+template <int M, class Real> IBD_ALWAYS_INLINE bool sweep_fixed(const SweepArgs<Real>* a, int count) {
+    if (a[0].n != M) return false;
+    SweepArgs<Real, M> b[kSweepGroup];
+    for (int i = 0; i < count; ++i) b[i] = a[i].template fixed<M>();
+    sweep_group(b, count);
+    return true;
+}
+template <class Real> IBD_ALWAYS_INLINE void sweep_any(const SweepArgs<Real>* a, int count) {
+    if (!sweep_fixed<32>(a, count) && !sweep_fixed<16>(a, count)) sweep_group(a, count);
+}
+
+IBD_SWEEP_CLONES void sweep_double(const SweepArgs<double>* a, int count) { sweep_any(a, count); }
+IBD_SWEEP_CLONES void sweep_float(const SweepArgs<float>* a, int count) { sweep_any(a, count); }
 void run_sweep(const SweepArgs<double>* a, int count) { sweep_double(a, count); }
 void run_sweep(const SweepArgs<float>* a, int count) { sweep_float(a, count); }
 
