@@ -1,6 +1,7 @@
 // ibd-bench: throughput of the pool engines (CPU, OpenCL resident/swapped). One JSON object on
 // stdout, progress on stderr. See docs/opencl.md "ibd-bench".
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -42,6 +43,25 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// CPU seconds of all threads of this process: on a shared machine the timed advance's CPU time
+// per update moves much less with the other jobs than its wall time does.
+double process_cpu_seconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// 1-minute load average (/proc/loadavg), -1 where it cannot be read.
+double load_average() {
+    std::FILE* f = std::fopen("/proc/loadavg", "r");
+    double v = -1;
+    if (f) {
+        if (std::fscanf(f, "%lf", &v) != 1) v = -1;
+        std::fclose(f);
+    }
+    return v;
 }
 
 // Host copy bandwidth: best of 5 OpenMP-parallel copies of `mib` MiB, counting read + write
@@ -164,9 +184,12 @@ template <class Real> ibd::JsonObject run(const Settings& s) {
     std::cerr << "ibd-bench: warm-up (1 sub-step)\n";
     engine->advance(*pool, limit * 0.999);
     std::cerr << "ibd-bench: timing " << s.steps << " sub-steps\n";
+    const double load = load_average();
+    const double cpu0 = process_cpu_seconds();
     const auto t0 = Clock::now();
     const ibd::PoolAdvanceReport rep = engine->advance(*pool, s.steps * limit * 0.999);
     const double secs = seconds_since(t0);
+    const double cpu_secs = process_cpu_seconds() - cpu0;
     const long rss = peak_rss_bytes();  // before the probe allocates its buffers
     std::cerr << "ibd-bench: " << secs << " s; copy-bandwidth probe\n";
     const double gbps = copy_gbps(static_cast<std::size_t>(s.copy_mib), static_cast<int>(s.threads));
@@ -220,6 +243,11 @@ template <class Real> ibd::JsonObject run(const Settings& s) {
         .add("flops_per_update", static_cast<long>(ibd::kSweepFlopsPerCell))
         .add("gflops", ups * ibd::kSweepFlopsPerCell / 1e9)
         .add("ns_per_update_per_thread", 1e9 * static_cast<double>(s.threads) / ups)
+        // CPU time of the timed advance (all threads) and the load average before it: with
+        // other jobs on the machine, ns_per_update_per_thread grows, cpu_ns_per_update much less.
+        .add("cpu_seconds", cpu_secs)
+        .add("cpu_ns_per_update", updates > 0 ? 1e9 * cpu_secs / updates : 0.0)
+        .add("load_average_1min", load)
         .add("peak_rss_bytes", rss)
         .add("baseline_rss_bytes", static_cast<double>(s.baseline_rss))
         .add("memory_estimate_bytes", ibd::estimate_memory(memory_run<Real>(s)).peak())

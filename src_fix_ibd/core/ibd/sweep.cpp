@@ -107,16 +107,39 @@ int sweep_block_rows(int n) {
 namespace {
 
 // Per-thread scratch, sized for the grid in use (a few n^2 numbers; never per particle).
+// A scratch array starting `lines` cache lines into its allocation. The workspace's arrays are
+// n^2 numbers long (8 KiB at 32^3 double), so without the shifts they all start at the same
+// address modulo 4 KiB, like the field's planes and the coefficient table's arrays: then each
+// store of a loop (fluxes, gradients, residual) sits at the same low 12 address bits as the next
+// loads at the same index in the other arrays, which the core's memory disambiguation treats as
+// a possible dependence (4K aliasing) and stalls on.
+template <class T> class ShiftedArray {
+public:
+    void assign(std::size_t count, T value, int lines) {
+        shift_ = static_cast<std::size_t>(lines) * (64 / sizeof(T));
+        v_.assign(count + shift_, value);
+    }
+    T* data() { return v_.data() + shift_; }
+    const T* data() const { return v_.data() + shift_; }
+    T& operator[](std::size_t i) { return v_[shift_ + i]; }
+    const T& operator[](std::size_t i) const { return v_[shift_ + i]; }
+    std::size_t size() const { return v_.size() - shift_; }
+
+private:
+    AlignedVector<T> v_;
+    std::size_t shift_ = 0;
+};
+
 template <class Real> struct Workspace {
     int n = 0;
-    AlignedVector<Real> g;       // gradients of two planes: [parity][gx, gy, gz][n^2]
-    AlignedVector<Real> gxlast;  // x gradients of plane n-1, taken before planes n-3.. advance
-    AlignedVector<Real> fx;      // x-face fluxes of the low and high face of a plane: [2][n^2]
-    AlignedVector<Real> zero;    // n^2 zeros (boundary x faces)
-    AlignedVector<Real> fy;      // y-face fluxes of a plane, low face of cell c at c: (n+1) n
-    AlignedVector<Real> fz;      // z-face fluxes of a plane, low face of cell c at c: n^2 + 1
-    AlignedVector<Real> rp;      // residual of a plane
-    AlignedVector<Real> bsum;    // boundary heat of the cells of a plane (boundary planes)
+    ShiftedArray<Real> g;       // gradients of two planes: [parity][gx, gy, gz][n^2]
+    ShiftedArray<Real> gxlast;  // x gradients of plane n-1, taken before planes n-3.. advance
+    ShiftedArray<Real> fx;      // x-face fluxes of the low and high face of a plane: [2][n^2]
+    ShiftedArray<Real> zero;    // n^2 zeros (boundary x faces)
+    ShiftedArray<Real> fy;      // y-face fluxes of a plane, low face of cell c at c: (n+1) n
+    ShiftedArray<Real> fz;      // z-face fluxes of a plane, low face of cell c at c: n^2 + 1
+    ShiftedArray<Real> rp;      // residual of a plane
+    ShiftedArray<Real> bsum;    // boundary heat of the cells of a plane (boundary planes)
     AlignedVector<Real> brow;    // boundary heat of the cells of a row
     AlignedVector<Real> bflux;   // heat through each boundary face this sweep, 6 n^2 (ledger)
     // Boundary face data of the particle, 6 n^2 each: heat = coef (target - T_P) + q; Dirichlet
@@ -132,14 +155,15 @@ template <class Real> struct Workspace {
         if (grid == n) return;
         n = grid;
         const std::size_t nn = static_cast<std::size_t>(n) * n;
-        g.assign(6 * nn, Real(0));
-        gxlast.assign(nn, Real(0));
-        fx.assign(2 * nn, Real(0));
-        zero.assign(nn, Real(0));
-        fy.assign((n + 1) * n, Real(0));  // faces 0 and n stay 0
-        fz.assign(nn + 1, Real(0));       // faces k = 0 (and the last one) stay 0
-        rp.assign(nn, Real(0));
-        bsum.assign(nn, Real(0));
+        // shifts of 3 .. 17 lines: distinct, and none a multiple of 64 lines (4 KiB)
+        g.assign(6 * nn, Real(0), 3);
+        gxlast.assign(nn, Real(0), 5);
+        fx.assign(2 * nn, Real(0), 7);
+        zero.assign(nn, Real(0), 0);
+        fy.assign((n + 1) * n, Real(0), 9);  // faces 0 and n stay 0
+        fz.assign(nn + 1, Real(0), 11);      // faces k = 0 (and the last one) stay 0
+        rp.assign(nn, Real(0), 13);
+        bsum.assign(nn, Real(0), 15);
         brow.assign(n, Real(0));
         bflux.assign(6 * nn, Real(0));
         bcoef.assign(6 * nn, Real(0));
