@@ -33,11 +33,13 @@ const char* kUsage =
     "                 [--precision float|double] [--shape a,b,c,m] [--threads T]\n"
     "                 [--mode resident|swapped] [--packet P] [--queues Q] [--swap-memory BYTES]\n"
     "                 [--residency K] [--chunk C] [--local L] [--device SPEC] [--poison]\n"
-    "                 [--copy-mib M] [--scheme euler|rkl2|euler-fct|auto]\n"
+    "                 [--copy-mib M] [--scheme euler|rkl2|euler-fct|auto] [--block-cells C]\n"
     "  Advances N particles by one thermal step of S forward Euler sub-steps (one advance\n"
     "  call, after a 1-step warm-up; other schemes: the same dt) and prints one JSON object.\n"
     "  --packet/--swap-memory imply --mode swapped; --scheme other than euler needs opencl.\n"
-    "  --copy-mib: size of each buffer of the host copy-bandwidth probe (default 256).\n";
+    "  --copy-mib: size of each buffer of the host copy-bandwidth probe (default 256).\n"
+    "  --block-cells: cells of a plane the CPU sweep does at a time, in whole rows (default 0:\n"
+    "  the built-in size); the numbers do not depend on it.\n";
 
 using Clock = std::chrono::steady_clock;
 
@@ -110,6 +112,7 @@ struct Settings {
     long packet, queues, residency, chunk, local;
     double swap_memory;
     long copy_mib;
+    long block_cells;
     bool poison;
     std::size_t baseline_rss;  // resident bytes before anything is allocated
 };
@@ -178,6 +181,7 @@ template <class Real> ibd::JsonObject run(const Settings& s) {
     if (!too_big.empty()) throw std::runtime_error(too_big);
     std::cerr << "ibd-bench: building " << s.particles << " particles, grid " << s.grid << "\n";
     auto pool = build_pool<Real>(s);
+    ibd::set_sweep_block_cells(static_cast<int>(s.block_cells));
     auto engine = build_engine<Real>(s, out);
     engine->set_scheme(s.scheme);
     const double limit = pool->substep_limit(0);
@@ -207,7 +211,8 @@ template <class Real> ibd::JsonObject run(const Settings& s) {
         .add("grid", s.grid)
         .add("cells", static_cast<long>(pool->cells()))
         .add("steps", rep.max_substeps)
-        .add("threads", s.threads);
+        .add("threads", s.threads)
+        .add("sweep_block_rows", ibd::sweep_block_rows(static_cast<int>(s.grid)));
     if (s.backend == "opencl") {
 #ifdef IBD_HAVE_OPENCL
         const auto info = static_cast<ibd::ocl::OpenClEngine<Real>&>(*engine).info();
@@ -269,7 +274,7 @@ Settings parse(int argc, char** argv) {
                               {"--particles", "--grid", "--steps", "--backend", "--precision",
                                "--shape", "--threads", "--mode", "--packet", "--queues",
                                "--swap-memory", "--residency", "--chunk", "--local", "--device",
-                               "--copy-mib", "--scheme"},
+                               "--copy-mib", "--scheme", "--block-cells"},
                               {"--poison"}, kUsage);
     Settings s;
     s.baseline_rss = ibd::resident_memory_bytes();
@@ -305,6 +310,7 @@ Settings parse(int argc, char** argv) {
     s.device = args.text("--device", "");
     s.poison = args.has("--poison");
     s.copy_mib = args.integer("--copy-mib", 256, 1, 1 << 20);
+    s.block_cells = args.integer("--block-cells", 0, 0, kMaxInt);
     s.scheme = args.text("--scheme", "euler");
     if (s.scheme != "euler" && s.scheme != "rkl2" && s.scheme != "euler-fct" && s.scheme != "auto")
         args.fail("--scheme", "'" + s.scheme + "' must be euler, rkl2, euler-fct or auto");
