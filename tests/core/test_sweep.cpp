@@ -85,19 +85,39 @@ TEST(Sweep, ResidualEqualsReferenceFloat) {
 
 // Forward Euler sub-steps as advance_euler did them before the sweep: residual, sources,
 // boundary heat rate of the old field, update.
+// A particle of case `cs` with the mixed boundary and its forward Euler step scale (0.4 of the
+// explicit limit).
+template <class Real> struct EulerSetup {
+    static constexpr double k = 2.0, scale = 1.3e-3, rho_cp = 2500.0 * 800.0;
+    explicit EulerSetup(const Case& cs)
+        : metric(MetricCache::global().get(normalise(cs.shape).unit, cs.n)),
+          b(mixed_boundary(cs.n)),
+          patch(b.packed<Real>()),
+          op(make_view<Real>(*metric, *b.map, patch.data(), k, scale)),
+          cells(metric->cells()) {
+        const double h = 0.4 * step_limits(*metric, b, k, k / rho_cp, scale).explicit_step();
+        step_scale = static_cast<Real>(1.0 / (rho_cp * scale * scale * scale) * h);
+    }
+    EulerSetup(const EulerSetup&) = delete;  // op points into patch
+    const Real* inv_volume() const { return metric->inv_volume<Real>().data(); }
+    std::shared_ptr<const Metric> metric;
+    Boundary b;
+    std::vector<Real> patch;
+    OperatorView<Real> op;
+    std::size_t cells;
+    Real step_scale = 0;
+};
+
 template <class Real> void euler_case(const Case& cs) {
-    const auto metric = MetricCache::global().get(normalise(cs.shape).unit, cs.n);
-    const Boundary b = mixed_boundary(cs.n);
-    const std::vector<Real> patch = b.packed<Real>();
-    const double k = 2.0, scale = 1.3e-3, rho_cp = 2500.0 * 800.0;
-    const OperatorView<Real> op = make_view<Real>(*metric, *b.map, patch.data(), k, scale);
-    const std::size_t cells = metric->cells();
+    const EulerSetup<Real> e(cs);
+    const auto& metric = e.metric;
+    const OperatorView<Real>& op = e.op;
+    const std::size_t cells = e.cells;
     // several sources, two on one cell (their order matters in rounding), one on a corner
     const std::vector<PointSource> sources = {
         {cells / 2, 0.3}, {7, -0.05}, {cells / 2, 0.011}, {0, 0.2}, {cells - 1, 0.07}};
-    const double h = 0.4 * step_limits(*metric, b, k, k / rho_cp, scale).explicit_step();
-    const Real step_scale = static_cast<Real>(1.0 / (rho_cp * scale * scale * scale) * h);
-    const Real* inv_vol = metric->inv_volume<Real>().data();
+    const Real step_scale = e.step_scale;
+    const Real* inv_vol = e.inv_volume();
     std::vector<Real> ref = random_field<Real>(cells, 5), fast = ref;
     std::vector<Real> grad(3 * cells), r(cells);
     EulerSweep<Real> sweep(*sweep_table<Real>(metric), op, inv_vol, step_scale, sources);
@@ -130,17 +150,11 @@ TEST(Sweep, EulerSubstepsEqualReferenceFloat) {
 // reference kernel.
 template <class Real> std::vector<Real> blocked_euler(const Case& cs, int block_cells, std::vector<double>& heats) {
     set_sweep_block_cells(block_cells);
-    const auto metric = MetricCache::global().get(normalise(cs.shape).unit, cs.n);
-    const Boundary b = mixed_boundary(cs.n);
-    const std::vector<Real> patch = b.packed<Real>();
-    const double k = 2.0, scale = 1.3e-3, rho_cp = 2500.0 * 800.0;
-    const OperatorView<Real> op = make_view<Real>(*metric, *b.map, patch.data(), k, scale);
-    const std::size_t cells = metric->cells();
+    const EulerSetup<Real> e(cs);
+    const std::size_t cells = e.cells;
     const std::vector<PointSource> sources = {{cells / 2, 0.3}, {7, -0.05}, {cells / 3, 0.011}, {cells - 1, 0.07}};
-    const double h = 0.4 * step_limits(*metric, b, k, k / rho_cp, scale).explicit_step();
-    const Real step_scale = static_cast<Real>(1.0 / (rho_cp * scale * scale * scale) * h);
     std::vector<Real> t = random_field<Real>(cells, 9);
-    EulerSweep<Real> sweep(*sweep_table<Real>(metric), op, metric->inv_volume<Real>().data(), step_scale, sources);
+    EulerSweep<Real> sweep(*sweep_table<Real>(e.metric), e.op, e.inv_volume(), e.step_scale, sources);
     heats.clear();
     for (int step = 0; step < 4; ++step) heats.push_back(sweep.substep(t.data()));
     set_sweep_block_cells(0);

@@ -7,7 +7,8 @@
 // describes the layout and the timings.
 //
 // Forward Euler uses it in place (EulerSweep::substep): a plane is updated as soon as no later
-// plane needs its old values, so a sub-step reads and writes the field once.
+// plane needs its old values, so a sub-step reads and writes the field once. Each plane is done
+// a few rows at a time (sweep_block_rows), the residual and update one row behind the fluxes.
 //
 // Scratch lives in one workspace per thread (never per particle); the re-laid coefficient table
 // is one per metric and precision (sweep_table, cached while the metric lives).
