@@ -106,13 +106,12 @@ int sweep_block_rows(int n) {
 
 namespace {
 
-// Per-thread scratch, sized for the grid in use (a few n^2 numbers; never per particle).
 // A scratch array starting `lines` cache lines into its allocation. The workspace's arrays are
 // n^2 numbers long (8 KiB at 32^3 double), so without the shifts they all start at the same
 // address modulo 4 KiB, like the field's planes and the coefficient table's arrays: then each
 // store of a loop (fluxes, gradients, residual) sits at the same low 12 address bits as the next
 // loads at the same index in the other arrays, which the core's memory disambiguation treats as
-// a possible dependence (4K aliasing) and stalls on.
+// a possible dependence (4K aliasing) and can stall on (docs/perf.md).
 template <class T> class ShiftedArray {
 public:
     void assign(std::size_t count, T value, int lines) {
@@ -130,6 +129,7 @@ private:
     std::size_t shift_ = 0;
 };
 
+// Per-thread scratch, sized for the grid in use (a few n^2 numbers; never per particle).
 template <class Real> struct Workspace {
     int n = 0;
     ShiftedArray<Real> g;       // gradients of two planes: [parity][gx, gy, gz][n^2]
