@@ -1,6 +1,7 @@
 // ibd-bench: throughput of the pool engines (CPU, OpenCL resident/swapped). One JSON object on
 // stdout, progress on stderr. See docs/opencl.md "ibd-bench".
 #include <sys/resource.h>
+#include <time.h>
 
 #include <algorithm>
 #include <chrono>
@@ -32,16 +33,37 @@ const char* kUsage =
     "                 [--precision float|double] [--shape a,b,c,m] [--threads T]\n"
     "                 [--mode resident|swapped] [--packet P] [--queues Q] [--swap-memory BYTES]\n"
     "                 [--residency K] [--chunk C] [--local L] [--device SPEC] [--poison]\n"
-    "                 [--copy-mib M] [--scheme euler|rkl2|euler-fct|auto]\n"
+    "                 [--copy-mib M] [--scheme euler|rkl2|euler-fct|auto] [--block-cells C]\n"
     "  Advances N particles by one thermal step of S forward Euler sub-steps (one advance\n"
     "  call, after a 1-step warm-up; other schemes: the same dt) and prints one JSON object.\n"
     "  --packet/--swap-memory imply --mode swapped; --scheme other than euler needs opencl.\n"
-    "  --copy-mib: size of each buffer of the host copy-bandwidth probe (default 256).\n";
+    "  --copy-mib: size of each buffer of the host copy-bandwidth probe (default 256).\n"
+    "  --block-cells: cells of a plane the CPU sweep does at a time, in whole rows (default 0:\n"
+    "  the built-in size); the numbers do not depend on it.\n";
 
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point t0) {
     return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+// CPU seconds of all threads of this process: on a shared machine the timed advance's CPU time
+// per update moves much less with the other jobs than its wall time does.
+double process_cpu_seconds() {
+    timespec ts{};
+    clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &ts);
+    return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// 1-minute load average (/proc/loadavg), -1 where it cannot be read.
+double load_average() {
+    std::FILE* f = std::fopen("/proc/loadavg", "r");
+    double v = -1;
+    if (f) {
+        if (std::fscanf(f, "%lf", &v) != 1) v = -1;
+        std::fclose(f);
+    }
+    return v;
 }
 
 // Host copy bandwidth: best of 5 OpenMP-parallel copies of `mib` MiB, counting read + write
@@ -90,6 +112,7 @@ struct Settings {
     long packet, queues, residency, chunk, local;
     double swap_memory;
     long copy_mib;
+    long block_cells;
     bool poison;
     std::size_t baseline_rss;  // resident bytes before anything is allocated
 };
@@ -158,15 +181,19 @@ template <class Real> ibd::JsonObject run(const Settings& s) {
     if (!too_big.empty()) throw std::runtime_error(too_big);
     std::cerr << "ibd-bench: building " << s.particles << " particles, grid " << s.grid << "\n";
     auto pool = build_pool<Real>(s);
+    ibd::set_sweep_block_cells(static_cast<int>(s.block_cells));
     auto engine = build_engine<Real>(s, out);
     engine->set_scheme(s.scheme);
     const double limit = pool->substep_limit(0);
     std::cerr << "ibd-bench: warm-up (1 sub-step)\n";
     engine->advance(*pool, limit * 0.999);
     std::cerr << "ibd-bench: timing " << s.steps << " sub-steps\n";
+    const double load = load_average();
+    const double cpu0 = process_cpu_seconds();
     const auto t0 = Clock::now();
     const ibd::PoolAdvanceReport rep = engine->advance(*pool, s.steps * limit * 0.999);
     const double secs = seconds_since(t0);
+    const double cpu_secs = process_cpu_seconds() - cpu0;
     const long rss = peak_rss_bytes();  // before the probe allocates its buffers
     std::cerr << "ibd-bench: " << secs << " s; copy-bandwidth probe\n";
     const double gbps = copy_gbps(static_cast<std::size_t>(s.copy_mib), static_cast<int>(s.threads));
@@ -184,7 +211,8 @@ template <class Real> ibd::JsonObject run(const Settings& s) {
         .add("grid", s.grid)
         .add("cells", static_cast<long>(pool->cells()))
         .add("steps", rep.max_substeps)
-        .add("threads", s.threads);
+        .add("threads", s.threads)
+        .add("sweep_block_rows", ibd::sweep_block_rows(static_cast<int>(s.grid)));
     if (s.backend == "opencl") {
 #ifdef IBD_HAVE_OPENCL
         const auto info = static_cast<ibd::ocl::OpenClEngine<Real>&>(*engine).info();
@@ -220,6 +248,11 @@ template <class Real> ibd::JsonObject run(const Settings& s) {
         .add("flops_per_update", static_cast<long>(ibd::kSweepFlopsPerCell))
         .add("gflops", ups * ibd::kSweepFlopsPerCell / 1e9)
         .add("ns_per_update_per_thread", 1e9 * static_cast<double>(s.threads) / ups)
+        // CPU time of the timed advance (all threads) and the load average before it: with
+        // other jobs on the machine, ns_per_update_per_thread grows, cpu_ns_per_update much less.
+        .add("cpu_seconds", cpu_secs)
+        .add("cpu_ns_per_update", updates > 0 ? 1e9 * cpu_secs / updates : 0.0)
+        .add("load_average_1min", load)
         .add("peak_rss_bytes", rss)
         .add("baseline_rss_bytes", static_cast<double>(s.baseline_rss))
         .add("memory_estimate_bytes", ibd::estimate_memory(memory_run<Real>(s)).peak())
@@ -241,7 +274,7 @@ Settings parse(int argc, char** argv) {
                               {"--particles", "--grid", "--steps", "--backend", "--precision",
                                "--shape", "--threads", "--mode", "--packet", "--queues",
                                "--swap-memory", "--residency", "--chunk", "--local", "--device",
-                               "--copy-mib", "--scheme"},
+                               "--copy-mib", "--scheme", "--block-cells"},
                               {"--poison"}, kUsage);
     Settings s;
     s.baseline_rss = ibd::resident_memory_bytes();
@@ -277,6 +310,7 @@ Settings parse(int argc, char** argv) {
     s.device = args.text("--device", "");
     s.poison = args.has("--poison");
     s.copy_mib = args.integer("--copy-mib", 256, 1, 1 << 20);
+    s.block_cells = args.integer("--block-cells", 0, 0, kMaxInt);
     s.scheme = args.text("--scheme", "euler");
     if (s.scheme != "euler" && s.scheme != "rkl2" && s.scheme != "euler-fct" && s.scheme != "auto")
         args.fail("--scheme", "'" + s.scheme + "' must be euler, rkl2, euler-fct or auto");
