@@ -94,7 +94,6 @@ ibd::MemoryRun memory_run(const ibd::lig::FixConfig& cfg, bool sq_atoms, int cou
     m.threads = first ? 1 : 0;
 #endif
     m.implicit_sizes = sizes;  // new sizes may need new systems even after the first
-    m.staged_pool = cfg.backend != "cpu";  // solvers plus the pool advance_on_engine fills
     return m;
 }
 
@@ -148,6 +147,8 @@ FixIbdSuperquadric::~FixIbdSuperquadric() {
     atom->delete_callback(id, 0);
     atom->delete_callback(id, 1);
     // No comm here: LAMMPS::destroy deletes comm before modify (pre_delete gives the share back).
+    // Last slots first: a pool fills the hole of a removed particle with its last one.
+    for (std::size_t i = solvers_.size(); i-- > 0;) solvers_[i].reset();
     memory->destroy(stats_);
     memory->destroy(slots_);
     delete[] extlist;
@@ -300,7 +301,7 @@ std::unique_ptr<ibd::ParticleSolver> FixIbdSuperquadric::build_solver(int i) {
             material.k = tensor.k;
         }
         auto solver = ibd::make_solver(shape, cfg_.grid, material, boundary_for(region_mask(i)).boundary,
-                                       cfg_.precision, tensor.ratio);
+                                       cfg_.precision, tensor.ratio, pools_);
         solver->set_economy(cfg_.economy);
         if (const auto g = cfg_.generation.find(atom->type[i]); g != cfg_.generation.end())
             solver->set_generation(g->second);  // heat_generation (docs/sources.md)
@@ -334,9 +335,11 @@ void FixIbdSuperquadric::create_missing() {
     check_memory(counts[0]);
     if (sq_) sq_check_atoms();
     const std::vector<double> t0 = initial_temperatures();
+    pools_->expect(counts[0]);  // each pool grows once for the new particles (peak memory)
     for (int i = 0; i < atom->nlocal; ++i)
         if ((atom->mask[i] & groupbit) && !solvers_[i])
             create_for(i, initial_temperature_of(i, t0.empty() ? cfg_.t0 : t0[i]));
+    pools_->expect(0);
 }
 
 // Stop before allocating grids for `count` new particles on this rank that would not fit
@@ -475,56 +478,48 @@ void FixIbdSuperquadric::create_engine() {
     }
 }
 
-// One thermal step on a pool engine: the particles of each (shape, patch map) are staged into a
-// ParticlePool (field and ledger in ParticleSolver::pack layout, sources), advanced by the engine
-// with the fix's scheme (euler, rkl2, euler-fct or auto: set in create_engine), and copied back.
-// Staging each step costs one pass over the fields; a pool owned by the fix is the performance
-// issue's work.
+// One thermal step on a pool engine: the engine advances the fix's pools where the particles
+// live (PoolRegistry: one pool per shape, patch map and precision), with the fix's scheme (euler,
+// rkl2, euler-fct or auto: set in create_engine). Skipped, lumped and heat-generating particles
+// are advanced here on the host and get no sub-steps in the engine's plan (set_engine_steps).
 template <class Real>
 void FixIbdSuperquadric::advance_on_engine(ibd::PoolEngine<Real>& engine, double dt,
                                            std::vector<long>& bad_cell) {
-    // Skipped and lumped particles are advanced here on the host: nothing to transfer.
-    std::map<std::pair<const ibd::Metric*, const ibd::PatchMap*>, std::vector<int>> groups;
+    for (std::size_t j = atom->nlocal; j < solvers_.size(); ++j)  // not yet retired: left alone
+        if (solvers_[j]) solvers_[j]->set_engine_steps(false);
+    std::vector<int> stepped;  // atoms the engine advances
     for (int i = 0; i < atom->nlocal; ++i) {
         if (!solvers_[i]) continue;
+        ibd::ParticleSolver& s = *solvers_[i];
         // Particles generating heat inside (heat_generation) stay on the host: the engines run
         // the diffusion kernel without it.
-        const bool generates = solvers_[i]->generation().active();
-        if (generates || solvers_[i]->plan() != ibd::ParticleSolver::StepPlan::Resolved) {
-            const ibd::AdvanceResult r = solvers_[i]->advance(dt, generates ? cfg_.scheme : "euler");
+        const bool generates = s.generation().active();
+        const bool on_host = generates || s.plan() != ibd::StepPlan::Resolved;
+        s.set_engine_steps(!on_host);
+        if (on_host) {
+            const ibd::AdvanceResult r = s.advance(dt, generates ? cfg_.scheme : "euler");
             if (!r.ok) bad_cell[i] = 0;
             count_plan(r, i);
             continue;
         }
-        groups[{&solvers_[i]->metric(), solvers_[i]->boundary().map.get()}].push_back(i);
+        stepped.push_back(i);
         ++plan_counts_[static_cast<int>(ibd::StepPlan::Resolved)];
         restat_[i] = 1;
     }
-    std::vector<double> buf;
     ++engine_traffic_.thermal_steps;
-    for (const auto& [key, members] : groups) {
-        const ibd::ParticleSolver& first = *solvers_[members.front()];
-        ibd::ParticlePool<Real> pool(first.metric_ptr(), first.boundary().map);
-        pool.reserve(members.size());  // no growth: never the old and the new array at once
-        buf.resize(pool.state_size());
-        for (const int i : members) {
-            const ibd::ParticleSolver& s = *solvers_[i];
-            const std::size_t k = pool.add(s.scale(), s.material(), s.boundary().values);
-            s.pack(buf.data());
-            pool.unpack(k, buf.data());
-            pool.set_sources(k, s.sources());
-        }
-        const ibd::PoolAdvanceReport report = engine.advance(pool, dt);
+    bool failed = false;
+    for (const std::shared_ptr<ibd::ParticlePool<Real>>& pool : pools_->pools<Real>()) {
+        bool any = false;
+        for (std::size_t k = 0; k < pool->size() && !any; ++k) any = !pool->on_host(k);
+        if (!any) continue;
+        const ibd::PoolAdvanceReport report = engine.advance(*pool, dt);
         engine_traffic_.bytes += report.bytes_host_device;
-        engine_traffic_.field_bytes += static_cast<double>(pool.field_bytes());
-        for (std::size_t k = 0; k < members.size(); ++k) {
-            pool.pack(k, buf.data());
-            solvers_[members[k]]->unpack(buf.data());
-        }
-        if (!report.ok) {
-            const long bad = report.bad_particle >= 0 ? report.bad_particle : ibd::first_bad_particle(pool);
-            bad_cell[members[bad >= 0 ? bad : 0]] = 0;
-        }
+        engine_traffic_.field_bytes += static_cast<double>(pool->field_bytes());
+        failed = failed || !report.ok;
+    }
+    for (const int i : stepped) {
+        solvers_[i]->field_written();
+        if (failed && !std::isfinite(solvers_[i]->energy())) bad_cell[i] = 0;  // a non-finite cell
     }
 }
 

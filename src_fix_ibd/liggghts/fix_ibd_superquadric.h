@@ -1,7 +1,8 @@
 // fix ID group ibd/superquadric ...: heat conduction inside each particle of the group on a
 // body-fitted grid (docs/liggghts.md). A thin adapter: the numerics live in the core library
-// (ibd::ParticleSolver); this class owns one solver per owned atom, moves it with the atom
-// (exchange, sort, restart) and reports per-atom statistics and the group's energy ledger.
+// (ibd::ParticleSolver); this class owns one solver per owned atom (a view of a slot in the
+// fix's pools, ibd::PoolRegistry), moves it with the atom (exchange, sort, restart) and reports
+// per-atom statistics and the group's energy ledger.
 // With contact_model, touching particles (and wall_temperature walls) exchange heat through
 // the core contact models, conservatively and independent of the decomposition (docs/contacts.md).
 #pragma once
@@ -193,6 +194,8 @@ private:
     std::map<std::uint64_t, BoundaryChoice> boundaries_;  // by mask of active region rules
     std::vector<double> conductivity_, capacity_;  // per atom type (index type - 1)
     class FixPropertyAtom *fix_h_ = nullptr, *fix_tinf_ = nullptr;
+    // The particles' state lives in these pools; solvers_ are views of their slots.
+    std::shared_ptr<ibd::PoolRegistry> pools_ = std::make_shared<ibd::PoolRegistry>();
     std::vector<std::unique_ptr<ibd::ParticleSolver>> solvers_;
     std::vector<std::array<double, 4>> quat_;
     double** stats_ = nullptr;

@@ -486,7 +486,8 @@ PoolAdvanceReport OpenClEngine<Real>::advance(ParticlePool<Real>& pool, double d
     const PoolPlan<Real> plan = pool.plan(dt, this->scheme());
     // Stored heat at the start, for the ledger (see below).
     std::vector<double> e0(pool.size());
-    for (std::size_t i = 0; i < pool.size(); ++i) e0[i] = pool.energy(i);
+    for (std::size_t i = 0; i < pool.size(); ++i)
+        if (!pool.on_host(i)) e0[i] = pool.energy(i);
     m.bytes = 0;
     try {
         m.upload_geometry(pool);
@@ -499,6 +500,7 @@ PoolAdvanceReport OpenClEngine<Real>::advance(ParticlePool<Real>& pool, double d
         throw std::runtime_error(describe(e));
     }
     for (std::size_t i = 0; i < pool.size(); ++i) {
+        if (pool.on_host(i)) continue;  // not stepped here (its field came back as it went)
         const long nsub = plan.info[i * kPoolInfoStride];
         double src = 0;
         for (const PointSource& s : pool.sources(i)) src += s.watts;

@@ -11,6 +11,11 @@ add_executable(test_pool test_pool.cpp)
 target_link_libraries(test_pool PRIVATE ibd_core ibd_test_support GTest::gtest_main)
 gtest_discover_tests(test_pool PROPERTIES LABELS core TIMEOUT 60)
 
+# One particle store: solvers as views of pool slots (slot moves, pool changes, engine in place).
+add_executable(test_particle_store test_particle_store.cpp)
+target_link_libraries(test_particle_store PRIVATE ibd_core ibd_test_support GTest::gtest_main)
+gtest_discover_tests(test_particle_store PROPERTIES LABELS core TIMEOUT 60)
+
 # ibd-solo's command line: bad arguments exit 2 naming the argument; JSON has its fields.
 add_test(NAME ibd_solo_cli COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_solo_cli.sh $<TARGET_FILE:ibd-solo>)
 set_tests_properties(ibd_solo_cli PROPERTIES LABELS core)

@@ -106,8 +106,7 @@ MemoryEstimate estimate_memory(const MemoryRun& run) {
     // Counted at capacity: a pool reserved before its particles are added never holds the old
     // and the grown array at once (docs/opencl.md "Peak memory of a pool").
     const double per_particle = g.c * real + (run.pool ? 256 : 1024);
-    const double staged = run.staged_pool ? g.c * real + 256 : 0;
-    e.fields = run.particles * (per_particle + staged);
+    e.fields = run.particles * per_particle;
     e.assembly = run.shapes > 0 ? assembly_bytes(g) : 0;
     e.scratch = run.threads * scratch_fields(run.scheme) * g.c * real;
     if (implicit_scheme(run.scheme)) {

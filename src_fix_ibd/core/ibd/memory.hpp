@@ -18,9 +18,6 @@ struct MemoryRun {
     std::string scheme = "euler";
     double threads = 1;      // threads that each keep a scheme's scratch fields
     bool pool = false;       // fields in one ParticlePool (ibd-bench), reserved up front
-    // A second copy of every field while a step runs: the fix's backend opencl stages its
-    // solvers' fields into a ParticlePool each thermal step.
-    bool staged_pool = false;
     // Particle sizes/materials with an implicit scheme: each needs its own linear systems
     // (matrix + ILUT, one per size for every implicit scheme; auto counts one), the cache holds
     // at most 16.

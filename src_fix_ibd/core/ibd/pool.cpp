@@ -33,7 +33,7 @@ ParticlePool<Real>::ParticlePool(std::shared_ptr<const Metric> metric,
 
 template <class Real>
 std::size_t ParticlePool<Real>::add(double scale, const Material& material,
-                                    const std::vector<PatchBc>& values) {
+                                    const std::vector<PatchBc>& values, std::size_t* owner) {
     const std::string bad = material.validate();
     if (!bad.empty()) throw std::invalid_argument(bad);
     if (!(scale > 0)) throw std::invalid_argument("particle scale must be > 0");
@@ -45,12 +45,13 @@ std::size_t ParticlePool<Real>::add(double scale, const Material& material,
     field_.resize((i + 1) * cells_, Real(0));
     patch_.resize((i + 1) * patch_count() * IBD_PATCH_STRIDE, Real(0));
     scale_.push_back(scale);
-    limit_.push_back(0);
-    stable_.push_back(0);
+    limits_.emplace_back();
     material_.push_back(material);
-    values_.emplace_back();
+    boundary_.push_back({map_, {}});
     sources_.emplace_back();
     ledger_.emplace_back();
+    owner_.push_back(owner);
+    on_host_.push_back(0);
     set_patch_values(i, values);  // also computes the limits
     return i;
 }
@@ -63,22 +64,25 @@ template <class Real> std::size_t ParticlePool<Real>::remove(std::size_t i) {
         std::copy(patch_.begin() + last * ps, patch_.begin() + (last + 1) * ps,
                   patch_.begin() + i * ps);
         scale_[i] = scale_[last];
-        limit_[i] = limit_[last];
-        stable_[i] = stable_[last];
+        limits_[i] = limits_[last];
         material_[i] = material_[last];
-        values_[i] = std::move(values_[last]);
+        boundary_[i] = std::move(boundary_[last]);
         sources_[i] = std::move(sources_[last]);
         ledger_[i] = ledger_[last];
+        owner_[i] = owner_[last];
+        on_host_[i] = on_host_[last];
+        if (owner_[i]) *owner_[i] = i;
     }
     field_.resize(last * cells_);
     patch_.resize(last * patch_count() * IBD_PATCH_STRIDE);
     scale_.pop_back();
-    limit_.pop_back();
-    stable_.pop_back();
+    limits_.pop_back();
     material_.pop_back();
-    values_.pop_back();
+    boundary_.pop_back();
     sources_.pop_back();
     ledger_.pop_back();
+    owner_.pop_back();
+    on_host_.pop_back();
     return last;
 }
 
@@ -107,8 +111,8 @@ void ParticlePool<Real>::set_patch_values(std::size_t i, const std::vector<Patch
             << " (adiabatic + one per rule)";
         throw std::invalid_argument(msg.str());
     }
-    values_[i] = values;
-    const std::vector<Real> packed = boundary(i).template packed<Real>();
+    boundary_[i].values = values;
+    const std::vector<Real> packed = boundary_[i].template packed<Real>();
     std::copy(packed.begin(), packed.end(), patch_.begin() + i * packed.size());
     refresh_limits(i);
 }
@@ -126,14 +130,11 @@ template <class Real> void ParticlePool<Real>::clear_sources() {
 
 template <class Real> void ParticlePool<Real>::refresh_limits(std::size_t i) {
     // The limits ParticleSolver uses (operator.hpp step_limits), so sub-step counts agree.
-    const StepLimits lim = step_limits(*metric_, boundary(i), material_[i].k,
-                                       material_[i].diffusivity(), scale_[i]);
-    stable_[i] = lim.stable;
-    limit_[i] = lim.explicit_step();
+    limits_[i] = step_limits(*metric_, boundary_[i], material_[i].k, material_[i].diffusivity(), scale_[i]);
 }
 
 template <class Real> long ParticlePool<Real>::substeps(std::size_t i, double dt) const {
-    return std::max(1L, static_cast<long>(std::ceil(dt / limit_[i] * (1.0 - 1e-12))));
+    return std::max(1L, static_cast<long>(std::ceil(dt / substep_limit(i) * (1.0 - 1e-12))));
 }
 
 template <class Real> double ParticlePool<Real>::mass_scale(std::size_t i) const {
@@ -243,12 +244,17 @@ template <class Real> PoolPlan<Real> ParticlePool<Real>::plan(double dt, const s
     p.acc.assign(2 * np, 0.0);
     std::vector<PointSource> sorted;
     for (std::size_t i = 0; i < np; ++i) {
+        int* info = p.info.data() + i * kPoolInfoStride;
+        if (on_host_[i]) {  // no sub-steps, no sources: the euler kernel's empty loop
+            info[1] = info[2] = static_cast<int>(p.src_cell.size());
+            info[5] = static_cast<int>(PoolScheme::Euler);
+            continue;
+        }
         const PoolScheme how = particle_scheme(*this, i, dt, scheme);
         const OperatorView<Real> op = view(i);
         long nsub = 0;
-        int* info = p.info.data() + i * kPoolInfoStride;
         if (how == PoolScheme::Rkl2) {  // advance_rkl2's plan (no T-dependent source here)
-            const schemes::Rkl2Plan r = schemes::rkl2_plan(dt, stable_[i], std::numeric_limits<double>::infinity());
+            const schemes::Rkl2Plan r = schemes::rkl2_plan(dt, stable_dt(i), std::numeric_limits<double>::infinity());
             nsub = r.super_steps;
             p.h[i] = r.tau;
             info[3] = static_cast<int>(p.coef.size());
@@ -262,7 +268,7 @@ template <class Real> PoolPlan<Real> ParticlePool<Real>::plan(double dt, const s
             p.sweeps += nsub * r.stages;
         } else if (how == PoolScheme::EulerFct) {  // advance_euler_fct's sub-steps
             const double limit = std::min(fct_low_order_limit(op, metric_->inv_volume<Real>().data(), 1.0 / mass_scale(i)),
-                                          stable_[i]);
+                                          stable_dt(i));
             nsub = static_cast<long>(std::max(1.0, std::ceil(dt / limit * (1.0 - 1e-12))));
             p.h[i] = dt / nsub;
             p.sweeps += nsub;
@@ -299,9 +305,9 @@ template <class Real> PoolPlan<Real> ParticlePool<Real>::plan(double dt, const s
 }
 
 template <class Real> std::size_t ParticlePool<Real>::bytes_per_particle() const {
-    return cells_ * sizeof(Real) + patch_count() * IBD_PATCH_STRIDE * sizeof(Real) +
-           4 * sizeof(double) + sizeof(Material) + sizeof(Ledger) +
-           patch_count() * sizeof(PatchBc);
+    return cells_ * sizeof(Real) + patch_count() * IBD_PATCH_STRIDE * sizeof(Real) + sizeof(double) +
+           sizeof(StepLimits) + sizeof(Material) + sizeof(Boundary) + patch_count() * sizeof(PatchBc) +
+           sizeof(std::vector<PointSource>) + sizeof(Ledger) + sizeof(std::size_t*) + sizeof(char);
 }
 
 template <class Real> long first_bad_particle(const ParticlePool<Real>& pool) {
@@ -355,8 +361,10 @@ std::vector<Group> make_groups(const ParticlePool<Real>& pool, double dt, int th
     const int most = static_cast<int>(
         std::max(1L, std::min<long>(sweep_group_size(pool.n(), sizeof(Real)), share)));
     for (std::size_t i = 0; i < pool.size(); ++i) {
+        if (pool.on_host(i)) continue;
         const long nsub = pool.substeps(i, dt);
-        if (!groups.empty() && groups.back().nsub == nsub && groups.back().count < most)
+        if (!groups.empty() && groups.back().first + groups.back().count == i &&
+            groups.back().nsub == nsub && groups.back().count < most)
             ++groups.back().count;
         else
             groups.push_back({i, 1, nsub});
@@ -472,6 +480,54 @@ template std::unique_ptr<PoolEngine<double>> make_pool_engine<double>(const std:
                                                                       const EngineKeywords&);
 template std::unique_ptr<PoolEngine<float>> make_pool_engine<float>(const std::string&,
                                                                     const EngineKeywords&);
+
+template <class Real>
+std::map<PoolRegistry::Key, std::shared_ptr<ParticlePool<Real>>>& PoolRegistry::table() {
+    if constexpr (sizeof(Real) == sizeof(double)) return double_;
+    else return float_;
+}
+
+template <class Real>
+const std::map<PoolRegistry::Key, std::shared_ptr<ParticlePool<Real>>>& PoolRegistry::table() const {
+    if constexpr (sizeof(Real) == sizeof(double)) return double_;
+    else return float_;
+}
+
+template <class Real>
+std::shared_ptr<ParticlePool<Real>> PoolRegistry::pool(const std::shared_ptr<const Metric>& metric,
+                                                       const std::shared_ptr<const PatchMap>& map) {
+    std::shared_ptr<ParticlePool<Real>>& p = table<Real>()[{metric->id(), map->id()}];
+    if (!p) p = std::make_shared<ParticlePool<Real>>(metric, map);
+    return p;
+}
+
+template <class Real> std::vector<std::shared_ptr<ParticlePool<Real>>> PoolRegistry::pools() const {
+    std::vector<std::shared_ptr<ParticlePool<Real>>> out;
+    for (const auto& entry : table<Real>()) out.push_back(entry.second);
+    return out;
+}
+
+template <class Real> void PoolRegistry::before_add(ParticlePool<Real>& pool) {
+    if (expected_ == 0) return;  // one at a time (exchange, restart): the vector's own growth
+    if (pool.size() == pool.capacity()) pool.reserve(pool.size() + expected_);
+    --expected_;
+}
+
+std::size_t PoolRegistry::field_bytes() const {
+    std::size_t sum = 0;
+    for (const auto& entry : double_) sum += entry.second->field_bytes();
+    for (const auto& entry : float_) sum += entry.second->field_bytes();
+    return sum;
+}
+
+template std::shared_ptr<ParticlePool<double>> PoolRegistry::pool<double>(const std::shared_ptr<const Metric>&,
+                                                                        const std::shared_ptr<const PatchMap>&);
+template std::shared_ptr<ParticlePool<float>> PoolRegistry::pool<float>(const std::shared_ptr<const Metric>&,
+                                                                      const std::shared_ptr<const PatchMap>&);
+template std::vector<std::shared_ptr<ParticlePool<double>>> PoolRegistry::pools<double>() const;
+template std::vector<std::shared_ptr<ParticlePool<float>>> PoolRegistry::pools<float>() const;
+template void PoolRegistry::before_add<double>(ParticlePool<double>&);
+template void PoolRegistry::before_add<float>(ParticlePool<float>&);
 
 template class ParticlePool<double>;
 template class ParticlePool<float>;

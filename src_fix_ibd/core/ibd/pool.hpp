@@ -1,11 +1,13 @@
 // ParticlePool: many particles of one metric (shape + grid) and one boundary patch map, with
-// their fields in the layout the engines (CPU and OpenCL) consume, and the CPU engine.
+// their fields in the layout the engines (CPU and OpenCL) consume, and the CPU engine. A pool
+// slot is the one home of a particle's state: a ParticleSolver made with a PoolRegistry (the
+// fix) is a view of one slot (docs/opencl.md "Pool layout").
 //
 // Layout (docs/opencl.md "Pool layout"): particle-major, cells contiguous,
 //     field(i)[c] = data()[i * cells() + c],  c = (x * n + y) * n + z  (kernels/ibd_kernel.h).
 // Per-particle values are kept in flat arrays as well: the packed patch table (4 numbers per
-// patch, the kernel's `patch` argument), scale, material, and point sources as compact
-// (cell, watts) vectors.
+// patch, the kernel's `patch` argument), scale, material, ledger, step limits, and point sources
+// as compact (cell, watts) vectors.
 //
 // Typical use from an adapter (one pool per shape + grid + rule list):
 //     auto pool = std::make_shared<ibd::ParticlePool<double>>(metric, boundary.map);
@@ -15,11 +17,13 @@
 //     ibd::CpuPoolEngine<double> engine(threads);   // or ibd::ocl::make_engine (opencl/engine.hpp)
 //     ibd::PoolAdvanceReport rep = engine.advance(*pool, dt);
 //     ibd::Stats st = pool->stats(i);
-// Indices are dense: remove(i) moves the last particle into slot i (returns its old index) so
-// an adapter updates one atom's index.
+// Indices are dense: remove(i) moves the last particle into slot i (returns its old index) and
+// tells that particle's owner (add's `owner`) its new index.
 #pragma once
 #include <cstddef>
+#include <cstdint>
 #include <functional>
+#include <map>
 #include <memory>
 #include <string>
 #include <utility>
@@ -74,14 +78,19 @@ public:
     std::size_t patch_count() const { return map_->rule_count() + 1; }  // id 0 = adiabatic
 
     // New particle with field 0; `values` has patch_count() entries (index 0: no rule).
-    std::size_t add(double scale, const Material& material, const std::vector<PatchBc>& values);
+    // `owner`, when given, is where the particle's index is kept: remove() updates it when the
+    // particle moves to another slot.
+    std::size_t add(double scale, const Material& material, const std::vector<PatchBc>& values,
+                    std::size_t* owner = nullptr);
     // Room for `particles` fields in place: adding up to that many then never reallocates (a
     // reallocation holds the old and the new array at once, up to twice the fields).
     void reserve(std::size_t particles) {
         field_.reserve(particles * cells_);
         patch_.reserve(particles * patch_count() * IBD_PATCH_STRIDE);
     }
-    // Moves the last particle into slot i; returns the index that moved (size() before - 1).
+    std::size_t capacity() const { return field_.capacity() / cells_; }
+    // Moves the last particle into slot i (and tells its owner); returns the index that moved
+    // (size() before - 1).
     std::size_t remove(std::size_t i);
     void clear();
 
@@ -93,9 +102,14 @@ public:
 
     double scale(std::size_t i) const { return scale_[i]; }
     const Material& material(std::size_t i) const { return material_[i]; }
-    const std::vector<PatchBc>& patch_values(std::size_t i) const { return values_[i]; }
+    const std::vector<PatchBc>& patch_values(std::size_t i) const { return boundary_[i].values; }
     const std::vector<PointSource>& sources(std::size_t i) const { return sources_[i]; }
-    Boundary boundary(std::size_t i) const { return {map_, values_[i]}; }
+    const Boundary& boundary(std::size_t i) const { return boundary_[i]; }
+
+    // Particles an engine leaves as they are this advance (zero sub-steps in plan()): the fix
+    // advances skipped, lumped and heat-generating particles on the host (docs/opencl.md).
+    void set_on_host(std::size_t i, bool on) { on_host_[i] = on ? 1 : 0; }
+    bool on_host(std::size_t i) const { return on_host_[i] != 0; }
 
     Real* field(std::size_t i) { return field_.data() + i * cells_; }
     const Real* field(std::size_t i) const { return field_.data() + i * cells_; }
@@ -110,8 +124,10 @@ public:
     OperatorView<Real> view(std::size_t i) const;
     double mass_scale(std::size_t i) const;  // rho c_p L^3
     // Largest explicit sub-step, step_limits(...).explicit_step() (as the euler scheme).
-    double substep_limit(std::size_t i) const { return limit_[i]; }
-    double stable_dt(std::size_t i) const { return stable_[i]; }
+    double substep_limit(std::size_t i) const { return limits_[i].explicit_step(); }
+    double stable_dt(std::size_t i) const { return limits_[i].stable; }
+    // step_limits(metric, boundary(i), k, alpha, scale), kept current by the setters.
+    const StepLimits& limits(std::size_t i) const { return limits_[i]; }
     // Sub-step count and size for an advance by dt (the euler scheme's rule).
     long substeps(std::size_t i, double dt) const;
 
@@ -120,7 +136,8 @@ public:
     Ledger& ledger(std::size_t i) { return ledger_[i]; }
     const Ledger& ledger(std::size_t i) const { return ledger_[i]; }
 
-    // Migration / restart: field + ledger as doubles (same layout as ParticleSolver::pack).
+    // Migration / restart: field + ledger as doubles (the layout of ParticleSolver::pack, which
+    // calls these).
     std::size_t state_size() const { return cells_ + ParticleSolver::kLedgerDoubles; }
     void pack(std::size_t i, double* out) const;
     void unpack(std::size_t i, const double* in);
@@ -132,7 +149,7 @@ public:
     PoolPlan<Real> plan(double dt, const std::string& scheme = "euler") const;
 
     std::size_t field_bytes() const { return field_.size() * sizeof(Real); }
-    // Bytes held per particle (field + patch table + scalars), metric not included.
+    // Bytes held per particle (field + patch table + scalars), metric and sources not included.
     std::size_t bytes_per_particle() const;
 
 private:
@@ -144,11 +161,41 @@ private:
     std::size_t cells_;
     AlignedVector<Real> field_;  // 64-byte aligned: whole cache lines for the sweep
     std::vector<Real> patch_;  // [particle][patch_count * IBD_PATCH_STRIDE]
-    std::vector<double> scale_, limit_, stable_;
+    std::vector<double> scale_;
+    std::vector<StepLimits> limits_;
     std::vector<Material> material_;
-    std::vector<std::vector<PatchBc>> values_;
+    std::vector<Boundary> boundary_;  // map_ and the particle's patch values
     std::vector<std::vector<PointSource>> sources_;
     std::vector<Ledger> ledger_;
+    std::vector<std::size_t*> owner_;  // add's `owner` (may be null)
+    std::vector<char> on_host_;
+};
+
+// The pools of one owner (the fix): one per (metric, patch map, precision), made on first use.
+// Solvers made with a registry (ParticleSolver::create) live in its pools; a pool stays alive
+// while a solver of it does.
+class PoolRegistry {
+public:
+    template <class Real>
+    std::shared_ptr<ParticlePool<Real>> pool(const std::shared_ptr<const Metric>& metric,
+                                             const std::shared_ptr<const PatchMap>& map);
+    // Every pool of this precision, by (metric id, map id).
+    template <class Real> std::vector<std::shared_ptr<ParticlePool<Real>>> pools() const;
+    // `count` particles are about to be added (the fix's create_missing): a pool that must grow
+    // for one of them grows once for all that are still expected, so that no pool holds its old
+    // and its grown array at once per doubling (room not yet written is not resident).
+    void expect(std::size_t count) { expected_ = count; }
+    // Called by a solver before it adds itself to `pool`.
+    template <class Real> void before_add(ParticlePool<Real>& pool);
+    std::size_t field_bytes() const;  // every pool's fields
+
+private:
+    using Key = std::pair<std::uint64_t, std::uint64_t>;
+    template <class Real> std::map<Key, std::shared_ptr<ParticlePool<Real>>>& table();
+    template <class Real> const std::map<Key, std::shared_ptr<ParticlePool<Real>>>& table() const;
+    std::map<Key, std::shared_ptr<ParticlePool<double>>> double_;
+    std::map<Key, std::shared_ptr<ParticlePool<float>>> float_;
+    std::size_t expected_ = 0;
 };
 
 // What one advance of a whole pool did.
@@ -182,7 +229,8 @@ private:
 
 // The OpenMP CPU engine: forward Euler with each particle's own sub-cycling, OpenMP over
 // particles with per-thread scratch, the same kernel calls as ParticleSolver::advance (results
-// are bit-identical). threads <= 0: the OpenMP default. Updates each particle's ledger.
+// are bit-identical). threads <= 0: the OpenMP default. Updates each particle's ledger; leaves
+// particles on_host() as they are.
 template <class Real> class CpuPoolEngine final : public PoolEngine<Real> {
 public:
     explicit CpuPoolEngine(int threads = 0) : threads_(threads) {}

@@ -10,6 +10,7 @@
 #include "ibd/kernel.hpp"
 #include "ibd/lumped.hpp"
 #include "ibd/operator.hpp"
+#include "ibd/pool.hpp"
 #include "ibd/sweep.hpp"
 
 namespace ibd {
@@ -33,13 +34,13 @@ std::string StepEconomy::validate() const {
 
 const LumpedCoefficients& ParticleSolver::lumped() const {
     if (!lumped_valid_) {
-        lumped_cache_ = lumped_coefficients(*metric_, boundary_, scale_);
+        lumped_cache_ = lumped_coefficients(*metric_, boundary(), scale());
         lumped_valid_ = true;
     }
     return lumped_cache_;
 }
 
-double ParticleSolver::biot() const { return lumped().biot(material_.k); }
+double ParticleSolver::biot() const { return lumped().biot(material().k); }
 
 void ParticleSolver::set_generation(const HeatGeneration& g) {
     const std::string bad = g.validate();
@@ -48,8 +49,9 @@ void ParticleSolver::set_generation(const HeatGeneration& g) {
 }
 
 GenerationCoefficients ParticleSolver::generation_coefficients() const {
-    const double volume = metric_->total_volume() * scale_ * scale_ * scale_;
-    return ibd::generation_coefficients(generation_, material_.rho, volume);
+    const double s = scale();
+    const double volume = metric_->total_volume() * s * s * s;
+    return ibd::generation_coefficients(generation_, material().rho, volume);
 }
 
 bool parse_precision(const std::string& word, Precision& out) {
@@ -61,20 +63,21 @@ bool parse_precision(const std::string& word, Precision& out) {
 
 Vec3 ParticleSolver::cell_position(std::size_t cell) const {
     Vec3 x = metric_->cell_centre(cell);
-    for (double& v : x) v *= scale_;
+    for (double& v : x) v *= scale();
     return x;
 }
 
 double ParticleSolver::stable_dt() const {
-    return step_limits(*metric_, boundary_, material_.k, material_.diffusivity(), scale_).stable;
+    return step_limits(*metric_, boundary(), material().k, material().diffusivity(), scale()).stable;
 }
 
 double ParticleSolver::energy_rel_drift() const {
     const double stored = energy();
-    const double in = ledger_.heat_in();
-    const double ref = std::max({std::fabs(ledger_.initial_J), std::fabs(stored), std::fabs(in),
+    const Ledger& l = ledger();
+    const double in = l.heat_in();
+    const double ref = std::max({std::fabs(l.initial_J), std::fabs(stored), std::fabs(in),
                                  std::numeric_limits<double>::min()});
-    return (stored - ledger_.initial_J - in) / ref;
+    return (stored - l.initial_J - in) / ref;
 }
 
 namespace {
@@ -126,41 +129,57 @@ template double field_energy<float>(const Metric&, const float*, double);
 
 namespace {
 
+// A view of one slot of a ParticlePool<Real>: every per-particle number the pool stores (field,
+// ledger, scale, material, patch values, sources, step limits) is read and written there; the
+// solver keeps what only the host's advance uses (generation, economy, caches). The slot index
+// is kept current by the pool (ParticlePool::add's owner), and field pointers are taken fresh
+// from the pool at each use (its array may grow).
 template <class Real> class ParticleSolverT final : public ParticleSolver {
 public:
     ParticleSolverT(std::shared_ptr<const Metric> metric, double scale, const Material& material,
-                    const Boundary& boundary)
-        : ParticleSolver(std::move(metric), scale, material, boundary),
-          field_(metric_->cells(), Real(0)) {
-        set_boundary(boundary);
+                    const Boundary& boundary, std::shared_ptr<PoolRegistry> pools)
+        : ParticleSolver(std::move(metric)), pools_(std::move(pools)) {
+        check_grid(boundary);
+        join(pool_for(boundary.map), scale, material, boundary.values);
     }
+    ~ParticleSolverT() override { pool_->remove(slot_); }
 
     Precision precision() const override {
         return sizeof(Real) == sizeof(double) ? Precision::Double : Precision::Float;
     }
 
+    double scale() const override { return pool_->scale(slot_); }
+    const Material& material() const override { return pool_->material(slot_); }
+    const Boundary& boundary() const override { return pool_->boundary(slot_); }
+    const std::vector<PointSource>& sources() const override { return pool_->sources(slot_); }
+    const Ledger& ledger() const override { return pool_->ledger(slot_); }
+    void set_sources(std::vector<PointSource> s) override { pool_->set_sources(slot_, std::move(s)); }
+    void set_engine_steps(bool on) override { pool_->set_on_host(slot_, !on); }
+    void field_written() override { changed(kUnknown); }
+
+    void set_material(const Material& m) override {
+        pool_->set_material(slot_, m);
+        lumped_valid_ = false;
+    }
+
     void set_boundary(const Boundary& b) override {
-        if (b.map->n() != metric_->n())
-            throw std::invalid_argument("boundary map grid does not match the metric grid");
-        boundary_ = b;
-        patch_ = b.packed<Real>();
+        check_grid(b);
+        if (b.map->id() == pool_->map().id()) pool_->set_patch_values(slot_, b.values);
+        else move_to(pool_for(b.map), b.values);
         lumped_valid_ = false;
     }
 
     void fill(double t0) override {
-        std::fill(field_.begin(), field_.end(), static_cast<Real>(t0));
+        pool_->fill(slot_, t0);  // restarts the ledger
         changed(kUniform);
-        restart_ledger();
     }
 
     void set_field(const std::function<double(const Vec3&)>& f) override {
-        for (std::size_t c = 0; c < field_.size(); ++c)
-            field_[c] = static_cast<Real>(f(cell_position(c)));
+        pool_->set_field(slot_, f);  // restarts the ledger
         changed(kUnknown);
-        restart_ledger();
     }
 
-    double value(std::size_t cell) const override { return field_[cell]; }
+    double value(std::size_t cell) const override { return field()[cell]; }
 
     AdvanceResult advance(double dt, const std::string& scheme) override {
         return last_advance_ = advance_once(dt, scheme);
@@ -221,15 +240,16 @@ public:
     }
 
     AdvanceResult runaway(AdvanceResult total, double step_limit) const {
+        const Real* t = field();
         std::size_t hot = 0;
-        for (std::size_t c = 1; c < field_.size(); ++c)
-            if (field_[c] > field_[hot]) hot = c;
+        for (std::size_t c = 1; c < cells(); ++c)
+            if (t[c] > t[hot]) hot = c;
         total.ok = false;
         total.bad_cell = static_cast<long>(hot);
         total.bad_substep = total.substeps;
         std::ostringstream msg;
         msg << "thermal runaway: the heat source's step limit fell to " << step_limit << " s with "
-            << double(field_[hot]) << " K in cell " << hot << " after " << total.substeps
+            << double(t[hot]) << " K in cell " << hot << " after " << total.substeps
             << " sub-steps and " << total.sweeps << " sweeps (the limit is " << max_sweeps_ << " per step)";
         total.message = msg.str();
         return total;
@@ -243,9 +263,9 @@ public:
 
     Stats stats() const override {
         double src = 0;
-        for (const PointSource& p : sources_) src += p.watts;
+        for (const PointSource& p : sources()) src += p.watts;
         if (lumped_and_uniform()) return lumped_stats(src);
-        return field_stats(*metric_, view(), field_.data(), src, mass_scale());
+        return field_stats(*metric_, view(), field(), src, mass_scale());
     }
 
     // The cell sum, kept until the field or the material changes (a lumped particle asks for it
@@ -253,7 +273,7 @@ public:
     double energy() const override {
         const double scale = mass_scale();
         if (!(energy_valid_ && energy_scale_ == scale)) {
-            energy_ = field_energy(*metric_, field_.data(), scale);
+            energy_ = field_energy(*metric_, field(), scale);
             energy_scale_ = scale;
             energy_valid_ = true;
         }
@@ -263,55 +283,74 @@ public:
     double generated_rate() const override {
         const GenerationCoefficients g = generation_coefficients();
         if (!g.active()) return 0;
-        return ibd::generated_rate(g, field_.data(), metric_->inv_volume<Real>().data(), field_.size(),
-                                   scale_ * scale_ * scale_);
+        const double s = scale();
+        return ibd::generated_rate(g, field(), metric_->inv_volume<Real>().data(), cells(), s * s * s);
     }
 
-    void pack(double* out) const override {
-        for (std::size_t c = 0; c < field_.size(); ++c) out[c] = field_[c];
-        out[field_.size() + 0] = ledger_.initial_J;
-        out[field_.size() + 1] = ledger_.boundary_J;
-        out[field_.size() + 2] = ledger_.source_J;
-        out[field_.size() + 3] = ledger_.generated_J;
-    }
+    void pack(double* out) const override { pool_->pack(slot_, out); }
 
     void unpack(const double* in) override {
-        for (std::size_t c = 0; c < field_.size(); ++c) field_[c] = static_cast<Real>(in[c]);
+        pool_->unpack(slot_, in);
         changed(kUnknown);
-        ledger_.initial_J = in[field_.size() + 0];
-        ledger_.boundary_J = in[field_.size() + 1];
-        ledger_.source_J = in[field_.size() + 2];
-        ledger_.generated_J = in[field_.size() + 3];
     }
 
     std::size_t bytes() const override {
-        return field_.size() * sizeof(Real) + patch_.size() * sizeof(Real) +
-               sources_.size() * sizeof(PointSource) + sizeof(*this);
-    }
-
-    Real* data() {
-        changed(kUnknown);
-        return field_.data();
+        return pool_->bytes_per_particle() + sources().size() * sizeof(PointSource) + sizeof(*this);
     }
 
 private:
+    Real* field() { return pool_->field(slot_); }
+    const Real* field() const { return pool_->field(slot_); }
+
+    void check_grid(const Boundary& b) const {
+        if (b.map->n() != metric_->n())
+            throw std::invalid_argument("boundary map grid does not match the metric grid");
+    }
+
+    // The registry's pool for this metric and `map`, or a pool of its own without a registry.
+    std::shared_ptr<ParticlePool<Real>> pool_for(const std::shared_ptr<const PatchMap>& map) const {
+        if (pools_) return pools_->pool<Real>(metric_, map);
+        return std::make_shared<ParticlePool<Real>>(metric_, map);
+    }
+
+    void join(std::shared_ptr<ParticlePool<Real>> pool, double scale, const Material& material,
+              const std::vector<PatchBc>& values) {
+        if (pools_) pools_->before_add(*pool);
+        slot_ = pool->add(scale, material, values, &slot_);
+        pool_ = std::move(pool);
+    }
+
+    // To the pool of another patch map: the slot's state is copied once, the old slot freed.
+    void move_to(std::shared_ptr<ParticlePool<Real>> to, const std::vector<PatchBc>& values) {
+        const std::shared_ptr<ParticlePool<Real>> from = pool_;
+        const std::size_t old = slot_;
+        join(std::move(to), from->scale(old), from->material(old), values);
+        std::copy(from->field(old), from->field(old) + cells(), field());
+        pool_->ledger(slot_) = from->ledger(old);
+        pool_->set_sources(slot_, from->sources(old));
+        pool_->set_on_host(slot_, from->on_host(old));
+        from->remove(old);
+    }
+
     // No sources, a spread of at most `tol` and a boundary that drives nothing beyond `tol`
     // (StepEconomy). With tol = 0: a uniform field whose boundary exchanges nothing stays
     // exactly as it is (every flux is zero to the bit), so skipping it changes nothing.
     bool quiescent(double tol) const {
-        for (const PointSource& p : sources_)
+        for (const PointSource& p : sources())
             if (p.watts != 0) return false;
         if (generation_.active()) return false;
+        const Boundary& b = boundary();
+        const Real* t = field();
         // Necessary (lo <= front <= hi), and it spares the pass over a field in a driving boundary.
-        if (!boundary_.holds_within(field_.front(), field_.front(), tol)) return false;
-        Real lo = field_.front(), hi = lo;
-        if (uniform_ == kUniform) return boundary_.holds_within(lo, hi, tol);  // spread 0, no pass
-        for (const Real v : field_) {
-            lo = std::min(lo, v);
-            hi = std::max(hi, v);
+        if (!b.holds_within(t[0], t[0], tol)) return false;
+        Real lo = t[0], hi = lo;
+        if (uniform_ == kUniform) return b.holds_within(lo, hi, tol);  // spread 0, no pass
+        for (std::size_t c = 0; c < cells(); ++c) {
+            lo = std::min(lo, t[c]);
+            hi = std::max(hi, t[c]);
             if (!(hi - lo <= tol)) return false;  // also false on NaN
         }
-        return boundary_.holds_within(lo, hi, tol);
+        return b.holds_within(lo, hi, tol);
     }
 
     // Lumped capacitance (ibd/lumped.hpp): the field is made uniform at its energy-equivalent
@@ -326,7 +365,7 @@ private:
         const LumpedCoefficients& c = lumped();
         const double capacity = heat_capacity();
         double src = 0;
-        for (const PointSource& p : sources_) src += p.watts;
+        for (const PointSource& p : sources()) src += p.watts;
         const double e0 = energy();
         AdvanceResult r;
         r.lumped = true;
@@ -347,11 +386,12 @@ private:
             r.message = "non-finite lumped temperature";
             return r;
         }
-        std::fill(field_.begin(), field_.end(), static_cast<Real>(t1));
+        std::fill(field(), field() + cells(), static_cast<Real>(t1));
         changed(kUniform);
-        ledger_.source_J += src * dt;
-        ledger_.generated_J += generated;
-        ledger_.boundary_J += energy() - e0 - src * dt - generated;
+        Ledger& ledger = pool_->ledger(slot_);
+        ledger.source_J += src * dt;
+        ledger.generated_J += generated;
+        ledger.boundary_J += energy() - e0 - src * dt - generated;
         return r;
     }
 
@@ -363,7 +403,8 @@ private:
     bool lumped_with_source(const LumpedCoefficients& c, double capacity, double src, double dt,
                             double& t, double& generated, AdvanceResult& r) const {
         const GenerationCoefficients g = generation_coefficients();
-        const double volume = metric_->total_volume() * scale_ * scale_ * scale_;
+        const double s = scale();
+        const double volume = metric_->total_volume() * s * s * s;
         double done = 0;
         while (done < dt) {
             const double rate = volume * Kernel<double>::generation_rate(g.q0, g.rho_qa, g.e_over_r, t);
@@ -399,9 +440,10 @@ private:
         if (!lumps()) return false;
         if (uniform_ == kUnknown) {
             uniform_ = kUniform;
-            const Real t0 = field_.front();
-            for (const Real v : field_)
-                if (v != t0) {
+            const Real* t = field();
+            const Real t0 = t[0];
+            for (std::size_t c = 0; c < cells(); ++c)
+                if (t[c] != t0) {
                     uniform_ = kNotUniform;
                     break;
                 }
@@ -422,7 +464,7 @@ private:
     // is T and the heat rate is the lumped model's own, D + S - G T (ibd/lumped.hpp).
     Stats lumped_stats(double source_watts) const {
         Stats st;
-        const double t = field_.front();
+        const double t = field()[0];
         st.mean_T = st.min_T = st.max_T = st.center_T = st.surface_T = t;
         const LumpedCoefficients& c = lumped();
         st.heat_rate_W = c.drive + source_watts - c.conductance * t;
@@ -430,35 +472,26 @@ private:
         return st;
     }
 
-    double mass_scale() const {
-        return material_.rho * material_.cp * scale_ * scale_ * scale_;
-    }
+    double mass_scale() const { return pool_->mass_scale(slot_); }
 
-    void restart_ledger() {
-        ledger_ = Ledger{};
-        ledger_.initial_J = energy();
-    }
-
-    OperatorView<Real> view() const {
-        return make_view<Real>(*metric_, *boundary_.map, patch_.data(), material_.k, scale_);
-    }
+    OperatorView<Real> view() const { return pool_->view(slot_); }
 
     Stepper<Real> stepper() {
         changed(kUnknown);  // the stepper writes the field
         Stepper<Real> s;
         s.op = view();
-        s.t = field_.data();
-        s.cells = field_.size();
+        s.t = field();
+        s.cells = cells();
         s.inv_vol = metric_->inv_volume<Real>().data();
         s.inv_mass_scale = 1.0 / mass_scale();
-        s.sources = &sources_;
-        s.ledger = &ledger_;
+        s.sources = &pool_->sources(slot_);
+        s.ledger = &pool_->ledger(slot_);
         s.generation = generation_coefficients();
-        s.volume_scale = scale_ * scale_ * scale_;
-        s.dt_source = source_step_limit(max_generation_slope(s.generation, field_.data(), field_.size()),
-                                        material_.rho * material_.cp);
-        const StepLimits lim =
-            step_limits(*metric_, boundary_, material_.k, material_.diffusivity(), scale_);
+        const double scale = this->scale();
+        s.volume_scale = scale * scale * scale;
+        s.dt_source = source_step_limit(max_generation_slope(s.generation, field(), cells()),
+                                        material().rho * material().cp);
+        const StepLimits& lim = pool_->limits(slot_);  // step_limits of this boundary and material
         s.dt_stable = lim.stable;
         s.dt_positive = lim.positive;
         s.parallel = parallel_inside_;
@@ -467,8 +500,9 @@ private:
         return s;
     }
 
-    AlignedVector<Real> field_;  // 64-byte aligned: whole cache lines for the sweep
-    std::vector<Real> patch_;
+    std::shared_ptr<PoolRegistry> pools_;   // null: pools of its own
+    std::shared_ptr<ParticlePool<Real>> pool_;
+    std::size_t slot_ = 0;                  // kept current by pool_ (remove moves slots)
     mutable Uniformity uniform_ = kUnknown;
     mutable double energy_ = 0, energy_scale_ = 0;
     mutable bool energy_valid_ = false;
@@ -476,26 +510,27 @@ private:
 
 }  // namespace
 
+// Material and scale are validated where they are stored (ParticlePool::add).
 std::unique_ptr<ParticleSolver> ParticleSolver::create(Precision precision,
                                                        std::shared_ptr<const Metric> metric,
                                                        double scale, const Material& material,
-                                                       const Boundary& boundary) {
-    const std::string bad = material.validate();
-    if (!bad.empty()) throw std::invalid_argument(bad);
-    if (!(scale > 0)) throw std::invalid_argument("particle scale must be > 0");
+                                                       const Boundary& boundary,
+                                                       std::shared_ptr<PoolRegistry> pools) {
     if (precision == Precision::Float)
-        return std::make_unique<ParticleSolverT<float>>(std::move(metric), scale, material, boundary);
-    return std::make_unique<ParticleSolverT<double>>(std::move(metric), scale, material, boundary);
+        return std::make_unique<ParticleSolverT<float>>(std::move(metric), scale, material, boundary,
+                                                        std::move(pools));
+    return std::make_unique<ParticleSolverT<double>>(std::move(metric), scale, material, boundary,
+                                                     std::move(pools));
 }
 
 std::unique_ptr<ParticleSolver> make_solver(const Shape& shape, int n, const Material& material,
                                             const Boundary& boundary, Precision precision,
-                                            const Mat3& k_ratio) {
+                                            const Mat3& k_ratio, std::shared_ptr<PoolRegistry> pools) {
     const std::string bad = shape.validate();
     if (!bad.empty()) throw std::invalid_argument(bad);
     const ScaledShape s = normalise(shape);
     return ParticleSolver::create(precision, MetricCache::global().get(s.unit, n, k_ratio), s.scale,
-                                  material, boundary);
+                                  material, boundary, std::move(pools));
 }
 
 }  // namespace ibd

@@ -1,4 +1,5 @@
-// One particle's temperature field and its time stepping.
+// One particle's temperature field and its time stepping. The state lives in one slot of a
+// ParticlePool (pool.hpp): the solver is a view of that slot.
 #pragma once
 #include <functional>
 #include <memory>
@@ -89,35 +90,42 @@ struct StepEconomy {
 enum class Precision { Double, Float };
 bool parse_precision(const std::string& word, Precision& out);
 
+class PoolRegistry;
+
+// A particle: one slot of a ParticlePool (pool.hpp), which holds its field, ledger, scale,
+// material, patch values and sources. Made with a registry (the fix), the slot is in the
+// registry's pool of its (metric, patch map, precision), so that a pool engine advances the
+// particles where they are; without one, in a pool of its own (ibd-solo, tests, copies).
 class ParticleSolver {
 public:
     static std::unique_ptr<ParticleSolver> create(Precision precision,
                                                   std::shared_ptr<const Metric> metric,
                                                   double scale, const Material& material,
-                                                  const Boundary& boundary);
+                                                  const Boundary& boundary,
+                                                  std::shared_ptr<PoolRegistry> pools = nullptr);
     virtual ~ParticleSolver() = default;
+    ParticleSolver(const ParticleSolver&) = delete;
+    ParticleSolver& operator=(const ParticleSolver&) = delete;
 
     virtual Precision precision() const = 0;
     const Metric& metric() const { return *metric_; }
     const std::shared_ptr<const Metric>& metric_ptr() const { return metric_; }
-    double scale() const { return scale_; }
-    const Material& material() const { return material_; }
-    const Boundary& boundary() const { return boundary_; }
+    virtual double scale() const = 0;
+    virtual const Material& material() const = 0;
+    virtual const Boundary& boundary() const = 0;
     std::size_t cells() const { return metric_->cells(); }
 
+    // A boundary on another patch map moves the particle to that map's pool (one copy).
     virtual void set_boundary(const Boundary& b) = 0;
-    void set_material(const Material& m) {
-        material_ = m;
-        lumped_valid_ = false;
-    }
+    virtual void set_material(const Material& m) = 0;
     void set_economy(const StepEconomy& e) { economy_ = e; }
     // Lumped view of the current boundary (cached until the boundary or material changes).
     const LumpedCoefficients& lumped() const;
     const StepEconomy& economy() const { return economy_; }
     // Biot number of the particle's current boundary (infinite with a Dirichlet face).
     double biot() const;
-    void set_sources(std::vector<PointSource> s) { sources_ = std::move(s); }
-    const std::vector<PointSource>& sources() const { return sources_; }
+    virtual void set_sources(std::vector<PointSource> s) = 0;
+    virtual const std::vector<PointSource>& sources() const = 0;
     // Heat generated inside (generation.hpp); booked in Ledger::generated_J. Throws
     // std::invalid_argument on invalid values (HeatGeneration::validate).
     void set_generation(const HeatGeneration& g);
@@ -142,6 +150,11 @@ public:
     // How advance() will treat the particle now (pool engines stage only `Resolved` ones).
     using StepPlan = ibd::StepPlan;
     virtual StepPlan plan() const = 0;
+    // A pool engine advancing this particle's pool (the fix's backend opencl) steps it only when
+    // `on`; otherwise the host advances it with advance() (ParticlePool::set_on_host).
+    virtual void set_engine_steps(bool on) = 0;
+    // A pool engine wrote the field: what is known of it without a pass is dropped.
+    virtual void field_written() = 0;
 
     // OpenMP over the cells of this one particle (ibd-solo); the fix parallelises over
     // particles instead and leaves this off.
@@ -154,7 +167,7 @@ public:
 
     virtual Stats stats() const = 0;
     virtual double energy() const = 0;
-    const Ledger& ledger() const { return ledger_; }
+    virtual const Ledger& ledger() const = 0;
     // (stored - initial - boundary - source - generated) / scale, scale = max(|initial|, |stored|, heat in).
     double energy_rel_drift() const;
 
@@ -163,20 +176,13 @@ public:
     static constexpr std::size_t kLedgerDoubles = 4;  // initial, boundary, source, generated
     virtual void pack(double* out) const = 0;
     virtual void unpack(const double* in) = 0;
-    // Bytes this particle owns (field + its small tables), metric not included.
+    // Bytes this particle owns (its pool slot, sources, the solver itself), metric not included.
     virtual std::size_t bytes() const = 0;
 
 protected:
-    ParticleSolver(std::shared_ptr<const Metric> metric, double scale, const Material& material,
-                   const Boundary& boundary)
-        : metric_(std::move(metric)), scale_(scale), material_(material), boundary_(boundary) {}
+    explicit ParticleSolver(std::shared_ptr<const Metric> metric) : metric_(std::move(metric)) {}
     std::shared_ptr<const Metric> metric_;
-    double scale_;
-    Material material_;
-    Boundary boundary_;
-    std::vector<PointSource> sources_;
     HeatGeneration generation_;
-    Ledger ledger_;
     StepEconomy economy_;
     mutable LumpedCoefficients lumped_cache_;
     mutable bool lumped_valid_ = false;  // cleared by set_boundary / set_material
@@ -195,9 +201,11 @@ template <class Real> double field_energy(const Metric& metric, const Real* t, d
 
 // Solver for a shape (any size): finds or builds the shared metric. `k_ratio`: an anisotropic
 // conductivity K / material.k in the body frame (anisotropy.hpp), identity when isotropic.
+// `pools`: the registry whose pools hold the particle (null: a pool of its own).
 std::unique_ptr<ParticleSolver> make_solver(const Shape& shape, int n, const Material& material,
                                             const Boundary& boundary,
                                             Precision precision = Precision::Double,
-                                            const Mat3& k_ratio = identity3());
+                                            const Mat3& k_ratio = identity3(),
+                                            std::shared_ptr<PoolRegistry> pools = nullptr);
 
 }  // namespace ibd
