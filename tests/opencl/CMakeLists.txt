@@ -30,4 +30,11 @@ if(TARGET ibd_opencl AND TARGET liggghts-ibd)
     set_tests_properties(opencl.fix_backend_poured_${scheme}_np${np} PROPERTIES LABELS opencl TIMEOUT 300
                          SKIP_RETURN_CODE 77)
   endforeach()
+  # One particle store: f_heat[10] of in.scaling (27 particles, grid 32, float) within 1.05 x
+  # the field on backend cpu and opencl (the field lives once, in the fix's pool slot).
+  add_test(NAME opencl.fix_resident_bytes
+           COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/resident_bytes.py
+                   --exe $<TARGET_FILE:liggghts-ibd> --deck ${PROJECT_SOURCE_DIR}/liggghts_inputs/in.scaling
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/fix_resident_bytes)
+  set_tests_properties(opencl.fix_resident_bytes PROPERTIES LABELS "opencl;liggghts" TIMEOUT 120)
 endif()
