@@ -67,10 +67,6 @@ Vec3 ParticleSolver::cell_position(std::size_t cell) const {
     return x;
 }
 
-double ParticleSolver::stable_dt() const {
-    return step_limits(*metric_, boundary(), material().k, material().diffusivity(), scale()).stable;
-}
-
 double ParticleSolver::energy_rel_drift() const {
     const double stored = energy();
     const Ledger& l = ledger();
@@ -153,6 +149,7 @@ public:
     const Boundary& boundary() const override { return pool_->boundary(slot_); }
     const std::vector<PointSource>& sources() const override { return pool_->sources(slot_); }
     const Ledger& ledger() const override { return pool_->ledger(slot_); }
+    double stable_dt() const override { return pool_->stable_dt(slot_); }
     void set_sources(std::vector<PointSource> s) override { pool_->set_sources(slot_, std::move(s)); }
     void set_engine_steps(bool on) override { pool_->set_on_host(slot_, !on); }
     void field_written() override { changed(kUnknown); }

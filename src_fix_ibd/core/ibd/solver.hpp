@@ -143,7 +143,7 @@ public:
     Vec3 cell_position(std::size_t cell) const;
 
     // Forward Euler stability limit 2 / (Gershgorin bound), seconds.
-    double stable_dt() const;
+    virtual double stable_dt() const = 0;
     // Advance by dt with the named scheme (see integrator.hpp), sub-cycling as the scheme needs.
     // Quiescent particles are left as they are and low-Biot ones lumped (StepEconomy, plan()).
     virtual AdvanceResult advance(double dt, const std::string& scheme = "euler") = 0;
