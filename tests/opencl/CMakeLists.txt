@@ -20,7 +20,7 @@ if(TARGET ibd_opencl AND TARGET liggghts-ibd)
                          SKIP_RETURN_CODE 77)
   endforeach()
   # rkl2 and euler-fct run on the engine too: the same per-atom columns as backend cpu.
-  foreach(case "rkl2;1" "rkl2;2" "euler-fct;1")
+  foreach(case "rkl2;1" "rkl2;2" "euler-fct;1" "auto;1")
     list(GET case 0 scheme)
     list(GET case 1 np)
     add_test(NAME opencl.fix_backend_poured_${scheme}_np${np}
@@ -30,8 +30,9 @@ if(TARGET ibd_opencl AND TARGET liggghts-ibd)
     set_tests_properties(opencl.fix_backend_poured_${scheme}_np${np} PROPERTIES LABELS opencl TIMEOUT 300
                          SKIP_RETURN_CODE 77)
   endforeach()
-  # Contacts, insertions and lost atoms (in.discharge): rkl2, np 1 and 2.
-  foreach(case "rkl2;1" "rkl2;2")
+  # Contacts, insertions and lost atoms (in.discharge): rkl2 and auto (whose trbdf2 / implicit-be
+  # particles the fix advances on the host), np 1 and 2.
+  foreach(case "rkl2;1" "rkl2;2" "auto;1" "auto;2")
     list(GET case 0 scheme)
     list(GET case 1 np)
     add_test(NAME opencl.fix_backend_discharge_${scheme}_np${np}
@@ -48,4 +49,11 @@ if(TARGET ibd_opencl AND TARGET liggghts-ibd)
                    --exe $<TARGET_FILE:liggghts-ibd> --deck ${PROJECT_SOURCE_DIR}/liggghts_inputs/in.contact_restart
                    --work ${CMAKE_CURRENT_BINARY_DIR}/fix_backend_restart --restart --tol 1e-12)
   set_tests_properties(opencl.fix_backend_restart PROPERTIES LABELS opencl TIMEOUT 300 SKIP_RETURN_CODE 77)
+  # One particle store: f_heat[10] of in.scaling (27 particles, grid 32, float) within 1.05 x
+  # the field on backend cpu and opencl (the field lives once, in the fix's pool slot).
+  add_test(NAME opencl.fix_resident_bytes
+           COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/resident_bytes.py
+                   --exe $<TARGET_FILE:liggghts-ibd> --deck ${PROJECT_SOURCE_DIR}/liggghts_inputs/in.scaling
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/fix_resident_bytes)
+  set_tests_properties(opencl.fix_resident_bytes PROPERTIES LABELS "opencl;liggghts" TIMEOUT 120)
 endif()

@@ -73,11 +73,12 @@ def compare_backends(a):
             print("FAIL: the ledger of backend %s is open beyond %g" % (backend, a.ledger_tol))
             fails += 1
     # The end-of-run traffic line of a pool engine: bytes per thermal step and their ratio to the
-    # fields advanced on the device (2 while every field goes up and down each thermal step).
+    # fields advanced on the device (2 while every field goes up and down each thermal step; 0
+    # when the host advances every particle, e.g. `auto` choosing implicit schemes).
     traffic = re.findall(r"host<->device per thermal step over \d+ thermal steps, (\S+) x the fields",
                          logs["opencl"])
     print("host<->device traffic per run, x the fields advanced: %s" % ", ".join(traffic))
-    if not traffic or not all(0 < float(x) < 10 for x in traffic):
+    if not traffic or not all(0 <= float(x) < 10 for x in traffic):
         print("FAIL: no end-of-run traffic line of backend opencl in the log")
         fails += 1
     print("fix backend: %d passed, %d failed" % ((1, 0) if fails == 0 else (0, 1)))
@@ -128,7 +129,7 @@ def main():
     p.add_argument("--dump", default="poured.dump")
     p.add_argument("--restart", action="store_true")
     a = p.parse_args()
-    a.deck = os.path.abspath(a.deck)
+    a.deck, a.exe = os.path.abspath(a.deck), os.path.abspath(a.exe)
     return restart_across_backends(a) if a.restart else compare_backends(a)
 
 
