@@ -40,6 +40,7 @@
 #include "liggghts/contact_pairs.hpp"
 #include "liggghts/restart_record.hpp"
 #include "liggghts/wall_keys.hpp"
+#include "ibd/integrator.hpp"
 #include "ibd/memory.hpp"
 
 using namespace LAMMPS_NS;
@@ -785,6 +786,10 @@ const double* FixIbdSuperquadric::partner_slot(int j, long tag) const {
 // out of the other. A pair counts only when each side lists the other.
 void FixIbdSuperquadric::evaluate_contacts(double dt) {
     auto side = [](const double* s) { return ibd::ContactSide{s[2], s[3], s[1], s[4], s[5], s[8], s[9]}; };
+    // Crank-Nicolson answers a held rate with up to twice forward Euler's change: the exchange
+    // bound widens with it (docs/contacts.md, "Explicit coupling and the scheme").
+    const ibd::SchemeEntry* scheme = ibd::find_scheme(cfg_.scheme);
+    const double response = scheme ? scheme->contact_response : 1.0;
     for (int i = 0; i < atom->nlocal; ++i) {
         if (!solvers_[i]) continue;
         std::vector<ibd::PointSource> sources;
@@ -792,7 +797,7 @@ void FixIbdSuperquadric::evaluate_contacts(double dt) {
             const double* own = slots_[i] + 1 + c * kSlotDoubles;
             if (ibd::lig::is_wall_key(contacts_[i][c].partner)) {  // a wall surface: side 2
                 const long key = contacts_[i][c].partner;
-                const ibd::ContactHeat h = model_->evaluate({own[6], own[7], dt}, side(own), wall_side(key, own));
+                const ibd::ContactHeat h = model_->evaluate({own[6], own[7], dt, response}, side(own), wall_side(key, own));
                 ibd::add_patch_sources(patches_[i][c], h.q1, sources);
                 wall_J_[ibd::lig::decode_wall_key(key).wall] += h.q1 * dt;
                 continue;
@@ -802,7 +807,7 @@ void FixIbdSuperquadric::evaluate_contacts(double dt) {
             const bool first = atom->tag[i] < contacts_[i][c].partner;
             const double* s1 = first ? own : other;
             const double* s2 = first ? other : own;
-            const ibd::ContactHeat h = model_->evaluate({s1[6], s1[7], dt}, side(s1), side(s2));
+            const ibd::ContactHeat h = model_->evaluate({s1[6], s1[7], dt, response}, side(s1), side(s2));
             ibd::add_patch_sources(patches_[i][c], first ? h.q1 : -h.q1, sources);
         }
         add_property_sources(i, sources, dt);

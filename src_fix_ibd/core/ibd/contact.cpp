@@ -616,7 +616,7 @@ ContactHeat exchange(double r1, double r2, const ContactGeometry& g, const Conta
     double r = r1 + r2;
     if (g.dt > 0 && s1.heat_capacity > 0 && s2.heat_capacity > 0) {
         const double c_pair = s1.heat_capacity * s2.heat_capacity / (s1.heat_capacity + s2.heat_capacity);
-        const double r_min = g.dt / c_pair;
+        const double r_min = g.response * g.dt / c_pair;
         if (r < r_min) {
             const double stretch = r_min / r;
             r1 *= stretch;

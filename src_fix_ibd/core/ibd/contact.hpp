@@ -105,6 +105,9 @@ struct ContactGeometry {
     double area = 0;  // contact area A, m^2 (contact radius a = sqrt(A / pi))
     double age = 0;   // time since the contact began, s (at the middle of the step)
     double dt = 0;    // the thermal step the rate is applied over, s
+    // The receiving scheme's SchemeEntry::contact_response (2 for Crank-Nicolson): the exchange
+    // bound holds for its response to the held rate, not only forward Euler's.
+    double response = 1;
 };
 
 struct ContactHeat {
