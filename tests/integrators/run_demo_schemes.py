@@ -3,12 +3,16 @@
 
   run_demo_schemes.py --exe liggghts-ibd --work DIR [--grids 8 12 16 24]
                       [--schemes implicit implicit-be trbdf2 rkl2 auto] [--nsettle N] [--nheat N]
+                      [--settle-without-fix]
 
 Each run must end with exit status 0 at its last step, with heat entering from the floor
 (f_heat[2] > 0) and the fix's ledger closed: max |f_heat[6]| (imbalance / largest term) over the
 thermo rows <= --tol (1e-10). Prints one line per run and PASS/FAIL; exit status 1 on any FAIL.
 The deck is run as run_demo.sh runs it (from liggghts_inputs/, -var out, -log), with
-OMP_NUM_THREADS as set by the caller (default 1).
+OMP_NUM_THREADS as set by the caller (default 1). --settle-without-fix runs a copy of the deck
+whose settling run has no ibd/superquadric fix: that fix only holds every particle at 300 K and
+never touches the mechanics, and the heating run defines its own, so the heating run is the same
+while the settling costs only the DEM.
 """
 import argparse
 import os
@@ -21,17 +25,36 @@ from liggghts_io import log_errors, run_deck, thermo_rows  # noqa: E402
 DECKS = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "liggghts_inputs")
 
 
+def deck_without_settling_fix(work):
+    """A copy of the main deck (in `work`, run from DECKS) whose settling run has no thermal fix."""
+    text = open(os.path.join(DECKS, "in.demo_heated_bed")).read()
+    first = text.index("fix heat all ibd/superquadric")
+    settle = text.index("\nrun             ${nsettle}", first)
+    thermo = text.index("thermo_style", first)
+    style = text[thermo:text.index("\n", thermo)]  # the thermo columns, kept for the heating run
+    heating_thermo = text.index("\nthermo ", settle)
+    text = (text[:first] + "thermo_style    custom step atoms ke\nthermo          5000" +
+            text[settle:heating_thermo] + "\n" + style + text[heating_thermo:])
+    text = text.replace("unfix           heat\n", "", 1)
+    assert thermo < settle and text.count("ibd/superquadric") == 1, "unexpected layout of in.demo_heated_bed"
+    os.makedirs(work, exist_ok=True)
+    path = os.path.join(work, "in.demo_heated_bed_no_settling_fix")
+    open(path, "w").write(text)
+    return path
+
+
 def run(a, grid, scheme):
     work = os.path.join(a.work, "grid%d_%s" % (grid, scheme))
     variables = [("grid", grid), ("scheme", scheme), ("nsettle", a.nsettle), ("nheat", a.nheat)]
+    deck = deck_without_settling_fix(work) if a.settle_without_fix else "in.demo_heated_bed"
     start = time.time()
-    rc, log = run_deck(a.exe, "in.demo_heated_bed", work, "demo", variables=variables, check=False,
+    rc, log = run_deck(a.exe, deck, work, "demo", variables=variables, check=False,
                        cwd=DECKS, threads=os.environ.get("OMP_NUM_THREADS", "1"))
     wall = time.time() - start
     errors = log_errors(log)
     rows = thermo_rows(log) if os.path.exists(log) else []
     last_step = rows[-1]["Step"] if rows else -1
-    heating = [r for r in rows if r["Step"] >= a.nsettle]
+    heating = [r for r in rows if r["Step"] >= a.nsettle and "heat[6]" in r]
     worst = max((abs(r["heat[6]"]) for r in heating), default=float("nan"))
     heat_in = heating[-1]["heat[2]"] if heating else float("nan")
     fails = []
@@ -58,6 +81,7 @@ def main():
     p.add_argument("--nsettle", type=int, default=40000)
     p.add_argument("--nheat", type=int, default=1500)
     p.add_argument("--tol", type=float, default=1e-10)
+    p.add_argument("--settle-without-fix", action="store_true")
     a = p.parse_args()
     a.exe = os.path.abspath(a.exe)
     a.work = os.path.abspath(a.work)

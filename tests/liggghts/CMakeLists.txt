@@ -168,6 +168,17 @@ foreach(grid 8 12)
                          TIMEOUT 120)
   endforeach()
 endforeach()
+# Grid 16, the packing of the full settling run (its DEM only: --settle-without-fix), 60 heating
+# steps: Crank-Nicolson diverged here at the 39th thermal step before the exchange bound took its
+# response into account (docs/contacts.md, "Explicit coupling and the scheme"); rkl2 (67 s) is
+# left to the full run (docs/hardening.md).
+foreach(scheme implicit implicit-be trbdf2 auto)
+  add_test(NAME liggghts.demo_heated_bed_grid16_${scheme}
+           COMMAND ${IBD_NUMPY_PYTHON} ${PROJECT_SOURCE_DIR}/tests/integrators/run_demo_schemes.py
+                   --exe $<TARGET_FILE:liggghts-ibd> --work ${work}/demo_schemes16 --grids 16
+                   --schemes ${scheme} --nheat 60 --settle-without-fix)
+  set_tests_properties(liggghts.demo_heated_bed_grid16_${scheme} PROPERTIES LABELS liggghts TIMEOUT 180)
+endforeach()
 
 # Heat generated inside particles (heat_generation; docs/sources.md): a constant volumetric
 # source in an adiabatic bed raises every mean temperature by q t / (rho c_p) (1e-9) and
