@@ -765,10 +765,17 @@ void FixIbdSuperquadric::fill_slot(int i, int c, Contact& contact, const std::ar
     patches_[i].push_back(contact.patch.patch(body, {p[0], p[1], p[2]}, std::sqrt(area / ibd::lig::kPairPi),
                                               model_->patch_rule(), cfg_.contact_reuse));
     const ibd::ContactPatch& patch = patches_[i].back();
+    // Under Crank-Nicolson a held rate swings the patch cells by up to twice forward Euler's
+    // change, and an extrapolating probe reads more than the cells swing: the exchange bound sees
+    // the capacity per unit of what the probe reads (docs/contacts.md, "Explicit coupling and the
+    // scheme").
+    const ibd::SchemeEntry* scheme = ibd::find_scheme(cfg_.scheme);
+    const double swing = scheme && scheme->rings ? 2 * ibd::probe_gain(patch) : 1.0;
+    const double capacity = contact.patch.heat_capacity() / swing;
     double* s = slots_[i] + 1 + c * kSlotDoubles;
     const double v[kSlotDoubles] = {static_cast<double>(contact.partner), ibd::patch_temperature(body, patch),
                                     body.material().k, body.material().diffusivity(),
-                                    patch.equivalent_radius, contact.patch.heat_capacity(), area, age,
+                                    patch.equivalent_radius, capacity, area, age,
                                     patch.inverse_area, patch.cell_depth};
     std::copy(v, v + kSlotDoubles, s);
     slots_[i][0] = c + 1;
@@ -786,10 +793,6 @@ const double* FixIbdSuperquadric::partner_slot(int j, long tag) const {
 // out of the other. A pair counts only when each side lists the other.
 void FixIbdSuperquadric::evaluate_contacts(double dt) {
     auto side = [](const double* s) { return ibd::ContactSide{s[2], s[3], s[1], s[4], s[5], s[8], s[9]}; };
-    // Crank-Nicolson answers a held rate with up to twice forward Euler's change: the exchange
-    // bound widens with it (docs/contacts.md, "Explicit coupling and the scheme").
-    const ibd::SchemeEntry* scheme = ibd::find_scheme(cfg_.scheme);
-    const double response = scheme ? scheme->contact_response : 1.0;
     for (int i = 0; i < atom->nlocal; ++i) {
         if (!solvers_[i]) continue;
         std::vector<ibd::PointSource> sources;
@@ -797,7 +800,7 @@ void FixIbdSuperquadric::evaluate_contacts(double dt) {
             const double* own = slots_[i] + 1 + c * kSlotDoubles;
             if (ibd::lig::is_wall_key(contacts_[i][c].partner)) {  // a wall surface: side 2
                 const long key = contacts_[i][c].partner;
-                const ibd::ContactHeat h = model_->evaluate({own[6], own[7], dt, response}, side(own), wall_side(key, own));
+                const ibd::ContactHeat h = model_->evaluate({own[6], own[7], dt}, side(own), wall_side(key, own));
                 ibd::add_patch_sources(patches_[i][c], h.q1, sources);
                 wall_J_[ibd::lig::decode_wall_key(key).wall] += h.q1 * dt;
                 continue;
@@ -807,7 +810,7 @@ void FixIbdSuperquadric::evaluate_contacts(double dt) {
             const bool first = atom->tag[i] < contacts_[i][c].partner;
             const double* s1 = first ? own : other;
             const double* s2 = first ? other : own;
-            const ibd::ContactHeat h = model_->evaluate({s1[6], s1[7], dt, response}, side(s1), side(s2));
+            const ibd::ContactHeat h = model_->evaluate({s1[6], s1[7], dt}, side(s1), side(s2));
             ibd::add_patch_sources(patches_[i][c], first ? h.q1 : -h.q1, sources);
         }
         add_property_sources(i, sources, dt);
@@ -893,9 +896,11 @@ std::string FixIbdSuperquadric::from_owner(long tag, long local, const std::stri
 }
 
 void FixIbdSuperquadric::rotate_orientations() {
+    // A lumped particle's orientation is not integrated: its field is uniform and its contacts
+    // take heat as a whole, so nothing reads it (it resumes when the particle is resolved again).
     for (int i = 0; i < atom->nlocal; ++i)
         if (solvers_[i] && sq_) quat_[i] = ibd::lig::sq::atom_quaternion(atom, i);  // fix nve/superquadric's
-        else if (solvers_[i]) rotate_by(quat_[i], atom->omega[i], update->dt);
+        else if (solvers_[i] && !solvers_[i]->lumps()) rotate_by(quat_[i], atom->omega[i], update->dt);
 }
 
 void FixIbdSuperquadric::refresh_stats(int i) {

@@ -121,6 +121,42 @@ TEST(Economy, LumpedSphereFollowsTheExactExponentialAndClosesTheLedger) {
     EXPECT_NEAR(c.volume, 4.0 / 3 * kPi * R * R * R, 1e-2 * 4.0 / 3 * kPi * R * R * R);
 }
 
+// A lumped step defers writing its uniform temperature into the cells until something reads
+// them: every reader (value, pack, statistics, a resolved step after the lumped ones) sees the
+// same numbers as a particle whose cells are read after every step.
+TEST(Economy, DeferredLumpedFieldReadsAsIfWritten) {
+    const double R = 0.01, k = 2, rho = 2500, cp = 800;
+    const Boundary b = Boundary::from_rules(12, {{PatchSelector::All, PatchBc::robin(20, 400)}});
+    auto deferred = make_solver({R, R, R, 2}, 12, {k, rho, cp}, b);
+    auto read = make_solver({R, R, R, 2}, 12, {k, rho, cp}, b);
+    for (auto* s : {deferred.get(), read.get()}) {
+        s->set_economy({true, 0, 0.1});
+        s->fill(300);
+    }
+    for (int step = 0; step < 5; ++step) {
+        ASSERT_TRUE(deferred->advance(2.0).lumped);
+        ASSERT_TRUE(read->advance(2.0).lumped);
+        read->value(0);  // writes the cells now
+        EXPECT_EQ(deferred->stats().mean_T, read->stats().mean_T);
+        EXPECT_EQ(deferred->energy(), read->energy());
+    }
+    std::vector<double> a(deferred->state_size()), c(read->state_size());
+    deferred->pack(a.data());
+    read->pack(c.data());
+    EXPECT_EQ(a, c);
+    const double t = read->value(0);
+    EXPECT_GT(t, 300.0);
+    for (std::size_t cell = 0; cell < deferred->cells(); ++cell) ASSERT_EQ(deferred->value(cell), t);
+    // Resolved from here on: the same field after an euler step.
+    deferred->advance(2.0);  // lumped once more, deferred again
+    read->advance(2.0);
+    for (auto* s : {deferred.get(), read.get()}) s->set_economy({true, 0, 0});
+    deferred->advance(0.01, "euler");
+    read->advance(0.01, "euler");
+    for (std::size_t cell = 0; cell < deferred->cells(); ++cell) ASSERT_EQ(deferred->value(cell), read->value(cell));
+    EXPECT_LE(std::fabs(deferred->energy_rel_drift()), 1e-12);
+}
+
 TEST(Economy, LumpedModeIsOnlyBelowTheThresholdAndNeverWithHeldTemperatures) {
     const double R = 0.01, k = 2;
     auto s = make_solver({R, R, R, 2}, 8, {k, 2500, 800},

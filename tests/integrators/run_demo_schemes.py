@@ -3,7 +3,7 @@
 
   run_demo_schemes.py --exe liggghts-ibd --work DIR [--grids 8 12 16 24]
                       [--schemes implicit implicit-be trbdf2 rkl2 auto] [--nsettle N] [--nheat N]
-                      [--settle-without-fix]
+                      [--settle-without-fix] [--model slab_pointsource|liggghts]
 
 Each run must end with exit status 0 at its last step, with heat entering from the floor
 (f_heat[2] > 0) and the fix's ledger closed: max |f_heat[6]| (imbalance / largest term) over the
@@ -46,6 +46,8 @@ def deck_without_settling_fix(work):
 def run(a, grid, scheme):
     work = os.path.join(a.work, "grid%d_%s" % (grid, scheme))
     variables = [("grid", grid), ("scheme", scheme), ("nsettle", a.nsettle), ("nheat", a.nheat)]
+    if a.model:
+        variables.append(("model", a.model))
     deck = deck_without_settling_fix(work) if a.settle_without_fix else "in.demo_heated_bed"
     start = time.time()
     rc, log = run_deck(a.exe, deck, work, "demo", variables=variables, check=False,
@@ -82,6 +84,7 @@ def main():
     p.add_argument("--nheat", type=int, default=1500)
     p.add_argument("--tol", type=float, default=1e-10)
     p.add_argument("--settle-without-fix", action="store_true")
+    p.add_argument("--model", help="contact_model of the deck (default: the deck's, slab_pointsource)")
     a = p.parse_args()
     a.exe = os.path.abspath(a.exe)
     a.work = os.path.abspath(a.work)

@@ -383,6 +383,12 @@ double patch_temperature(const ParticleSolver& body, const ContactPatch& p) {
     return t;
 }
 
+double probe_gain(const ContactPatch& p) {
+    double gain = 0;
+    for (const double w : p.probe) gain += std::fabs(w);
+    return std::max(gain, 1.0);
+}
+
 double patch_heat_capacity(const ParticleSolver& body, const ContactPatch& p) {
     if (p.whole_body) return body.heat_capacity();
     const Material& mat = body.material();
@@ -616,7 +622,7 @@ ContactHeat exchange(double r1, double r2, const ContactGeometry& g, const Conta
     double r = r1 + r2;
     if (g.dt > 0 && s1.heat_capacity > 0 && s2.heat_capacity > 0) {
         const double c_pair = s1.heat_capacity * s2.heat_capacity / (s1.heat_capacity + s2.heat_capacity);
-        const double r_min = g.response * g.dt / c_pair;
+        const double r_min = g.dt / c_pair;
         if (r < r_min) {
             const double stretch = r_min / r;
             r1 *= stretch;

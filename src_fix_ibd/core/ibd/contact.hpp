@@ -86,6 +86,13 @@ private:
 double patch_temperature(const ParticleSolver& body, const ContactPatch& p);
 double patch_heat_capacity(const ParticleSolver& body, const ContactPatch& p);
 
+// How far the patch temperature swings per unit swing of its cells: the sum of |probe weights|
+// (1 for an area-weighted probe or a whole body, > 1 where the isothermal probe extrapolates to
+// the surface). Under a scheme whose stiff modes flip sign (SchemeEntry::rings) the fix divides
+// the side's heat capacity by it for the exchange bound (docs/contacts.md, "Explicit coupling
+// and the scheme").
+double probe_gain(const ContactPatch& p);
+
 // Adds the patch's share of `watts` to `sources`.
 void add_patch_sources(const ContactPatch& p, double watts, std::vector<PointSource>& sources);
 
@@ -105,9 +112,6 @@ struct ContactGeometry {
     double area = 0;  // contact area A, m^2 (contact radius a = sqrt(A / pi))
     double age = 0;   // time since the contact began, s (at the middle of the step)
     double dt = 0;    // the thermal step the rate is applied over, s
-    // The receiving scheme's SchemeEntry::contact_response (2 for Crank-Nicolson): the exchange
-    // bound holds for its response to the held rate, not only forward Euler's.
-    double response = 1;
 };
 
 struct ContactHeat {

@@ -68,10 +68,10 @@ struct SchemeEntry {
     // data (initial field, boundary values, source heating) the scheme may legitimately go, as a
     // fraction of that range. Beyond it the advance stops with ok = false: divergence.
     double excursion;
-    // How far a held heat rate can carry a boundary cell in one step, in units of forward
-    // Euler's: 2 for Crank-Nicolson, whose stiff modes flip sign (amplification -> -1), 1 for
-    // the others. The explicit contact exchange bound scales with it (contact.cpp, exchange()).
-    double contact_response = 1;
+    // Stiff modes flip sign from step to step (amplification -> -1): Crank-Nicolson. A cell
+    // driven by a held heat rate then swings; the fix's contact exchange bound allows for the
+    // swing the patch temperature reads (probe_gain, contact.hpp).
+    bool rings = false;
 };
 
 const std::vector<SchemeEntry>& scheme_table();

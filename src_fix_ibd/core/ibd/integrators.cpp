@@ -237,7 +237,7 @@ struct RawScheme {
     AdvanceFn<double> run_double;
     AdvanceFn<float> run_float;
     double excursion;
-    double contact_response = 1;  // SchemeEntry::contact_response
+    bool rings = false;  // SchemeEntry::rings
 };
 
 // Every scheme goes through here: the step is checked (dt, sweep count inside the scheme), the
@@ -273,7 +273,7 @@ const RawScheme kRaw[] = {
     {"rkl2", "RKL2 super-time-stepping (Meyer et al. 2014), s <= 32 stages per super-step",
      &advance_rkl2<double>, &advance_rkl2<float>, 0.6},
     {"implicit", "Crank-Nicolson, BiCGSTAB + ILUT on the assembled matrix, one step of dt",
-     &advance_cn<double>, &advance_cn<float>, 1.5, 2.0},
+     &advance_cn<double>, &advance_cn<float>, 1.5, true},
     {"implicit-be", "backward Euler, BiCGSTAB + ILUT on the assembled matrix, one step of dt",
      &advance_be<double>, &advance_be<float>, 0.05},
     {"trbdf2", "TR-BDF2 (L-stable, second order): CN stage + BDF2 stage, BiCGSTAB + ILUT",
@@ -334,17 +334,17 @@ template <class Real> AdvanceResult advance_auto(Stepper<Real>& s, double dt) {
 
 const std::vector<SchemeEntry> kSchemes = {
     {kRaw[0].name, kRaw[0].summary, &run_guarded<double, 0>, &run_guarded<float, 0>, kRaw[0].excursion,
-     kRaw[0].contact_response},
+     kRaw[0].rings},
     {kRaw[1].name, kRaw[1].summary, &run_guarded<double, 1>, &run_guarded<float, 1>, kRaw[1].excursion,
-     kRaw[1].contact_response},
+     kRaw[1].rings},
     {kRaw[2].name, kRaw[2].summary, &run_guarded<double, 2>, &run_guarded<float, 2>, kRaw[2].excursion,
-     kRaw[2].contact_response},
+     kRaw[2].rings},
     {kRaw[3].name, kRaw[3].summary, &run_guarded<double, 3>, &run_guarded<float, 3>, kRaw[3].excursion,
-     kRaw[3].contact_response},
+     kRaw[3].rings},
     {kRaw[4].name, kRaw[4].summary, &run_guarded<double, 4>, &run_guarded<float, 4>, kRaw[4].excursion,
-     kRaw[4].contact_response},
+     kRaw[4].rings},
     {kRaw[5].name, kRaw[5].summary, &run_guarded<double, 5>, &run_guarded<float, 5>, kRaw[5].excursion,
-     kRaw[5].contact_response},
+     kRaw[5].rings},
     // auto's excursion is that of the scheme it picks; listed here: the largest of its choices.
     {"auto", "cheapest of euler / rkl2 / trbdf2 / implicit-be meeting 1e-3 at this dt",
      &advance_auto<double>, &advance_auto<float>, kRaw[2].excursion},

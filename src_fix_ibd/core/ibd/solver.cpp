@@ -156,7 +156,10 @@ public:
         return pool_->stable_dt(slot_);
     }
     void set_sources(std::vector<PointSource> s) override { pool_->set_sources(slot_, std::move(s)); }
-    void set_engine_steps(bool on) override { pool_->set_on_host(slot_, !on); }
+    void set_engine_steps(bool on) override {
+        if (on) materialize();  // the engine reads the cells from the pool
+        pool_->set_on_host(slot_, !on);
+    }
     const char* auto_choice(double dt) const override { return pool_->auto_choice(slot_, dt); }
     void field_written() override { changed(kUnknown); }
 
@@ -173,12 +176,14 @@ public:
     }
 
     void fill(double t0) override {
+        deferred_ = false;
         pool_->fill(slot_, t0);  // restarts the ledger
         changed(kUniform);
         book_initial_energy();
     }
 
     void set_field(const std::function<double(const Vec3&)>& f) override {
+        deferred_ = false;
         pool_->set_field(slot_, f);  // restarts the ledger
         changed(kUnknown);
         book_initial_energy();
@@ -296,7 +301,7 @@ public:
         if (!(energy_valid_ && energy_scale_ == scale)) {
             energy_ = properties_  // [properties hook] rho V H(T) with a c_p table
                           ? property_energy(*metric_, field(), scale, material().rho * this->scale() * this->scale() * this->scale(), *properties_)
-                      : uniform_ == kUniform && lumps() ? static_cast<double>(field()[0]) * heat_capacity()
+                      : uniform_ == kUniform && lumps() ? static_cast<double>(front()) * heat_capacity()
                                                         : field_energy(*metric_, field(), scale);
             energy_scale_ = scale;
             energy_valid_ = true;
@@ -317,9 +322,13 @@ public:
         return ibd::generated_rate(g, field(), metric_->inv_volume<Real>().data(), cells(), s * s * s);
     }
 
-    void pack(double* out) const override { pool_->pack(slot_, out); }
+    void pack(double* out) const override {
+        materialize();
+        pool_->pack(slot_, out);
+    }
 
     void unpack(const double* in) override {
+        deferred_ = false;
         pool_->unpack(slot_, in);
         changed(kUnknown);
     }
@@ -329,8 +338,27 @@ public:
     }
 
 private:
-    Real* field() { return pool_->field(slot_); }
-    const Real* field() const { return pool_->field(slot_); }
+    // Every access to the cells goes through here: a deferred uniform value is written first.
+    Real* field() {
+        materialize();
+        return pool_->field(slot_);
+    }
+    const Real* field() const {
+        materialize();
+        return pool_->field(slot_);
+    }
+
+    // A lumped step leaves its uniform temperature in deferred_value_ instead of writing every
+    // cell at every step (the step costs no pass then); the cells are written once something
+    // reads or writes them (field(), pack, a move to another pool, an engine stepping it).
+    void materialize() const {
+        if (!deferred_) return;
+        deferred_ = false;
+        Real* t = pool_->field(slot_);
+        std::fill(t, t + cells(), deferred_value_);
+    }
+    // The first cell, without writing a deferred field.
+    Real front() const { return deferred_ ? deferred_value_ : pool_->field(slot_)[0]; }
 
     void check_grid(const Boundary& b) const {
         if (b.map->n() != metric_->n())
@@ -352,6 +380,7 @@ private:
 
     // To the pool of another patch map: the slot's state is copied once, the old slot freed.
     void move_to(std::shared_ptr<ParticlePool<Real>> to, const std::vector<PatchBc>& values) {
+        materialize();
         const std::shared_ptr<ParticlePool<Real>> from = pool_;
         const std::size_t old = slot_;
         join(std::move(to), from->scale(old), from->material(old), values);
@@ -370,11 +399,11 @@ private:
             if (p.watts != 0) return false;
         if (generation_.active()) return false;
         const Boundary& b = boundary();
-        const Real* t = field();
         // Necessary (lo <= front <= hi), and it spares the pass over a field in a driving boundary.
-        if (!b.holds_within(t[0], t[0], tol)) return false;
-        Real lo = t[0], hi = lo;
+        Real lo = front(), hi = lo;
+        if (!b.holds_within(lo, lo, tol)) return false;
         if (uniform_ == kUniform) return b.holds_within(lo, hi, tol);  // spread 0, no pass
+        const Real* t = field();
         for (std::size_t c = 0; c < cells(); ++c) {
             lo = std::min(lo, t[c]);
             hi = std::max(hi, t[c]);
@@ -410,7 +439,8 @@ private:
             r.message = "non-finite lumped temperature";
             return r;
         }
-        std::fill(field(), field() + cells(), static_cast<Real>(t1));
+        deferred_value_ = static_cast<Real>(t1);  // the cells are written when read (materialize)
+        deferred_ = true;
         changed(kUniform);
         Ledger& ledger = pool_->ledger(slot_);
         ledger.source_J += src * dt;
@@ -488,7 +518,7 @@ private:
     // is T and the heat rate is the lumped model's own, D + S - G T (ibd/lumped.hpp).
     Stats lumped_stats(double source_watts) const {
         Stats st;
-        const double t = field()[0];
+        const double t = front();
         st.mean_T = st.min_T = st.max_T = st.center_T = st.surface_T = t;
         const LumpedCoefficients& c = lumped();
         st.heat_rate_W = c.drive + source_watts - c.conductance * t;
@@ -528,6 +558,8 @@ private:
     std::shared_ptr<ParticlePool<Real>> pool_;
     std::size_t slot_ = 0;                  // kept current by pool_ (remove moves slots)
     mutable Uniformity uniform_ = kUnknown;
+    mutable bool deferred_ = false;  // the cells still have to be set to deferred_value_
+    Real deferred_value_ = 0;
     mutable double energy_ = 0, energy_scale_ = 0;
     mutable bool energy_valid_ = false;
 };
