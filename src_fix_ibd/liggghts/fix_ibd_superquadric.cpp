@@ -262,7 +262,33 @@ void FixIbdSuperquadric::post_run() {
     fold_tallies();
     report_estimates();
     report_engine_traffic();
+    report_contact_bound();
     timing_.report(world, id, screen, logfile);
+}
+
+void FixIbdSuperquadric::ContactBound::add(const ibd::ContactHeat& h) {
+    evaluations += 1;
+    if (h.stretch > 1 && h.q1 != 0) bounded += 1, worst = std::max(worst, h.stretch);
+}
+
+// Where the bound binds, a contact's rate follows the thermal step, not the model: said once per
+// run so that a user sees it (shorter thermal steps, or for Crank-Nicolson an L-stable scheme).
+void FixIbdSuperquadric::report_contact_bound() {
+    const double local[2] = {contact_bound_.evaluations, contact_bound_.bounded};
+    double sum[2] = {0, 0}, worst = 1;
+    MPI_Reduce(local, sum, 2, MPI_DOUBLE, MPI_SUM, 0, world);
+    MPI_Reduce(&contact_bound_.worst, &worst, 1, MPI_DOUBLE, MPI_MAX, 0, world);
+    contact_bound_ = ContactBound{};
+    if (comm->me != 0 || sum[1] == 0) return;
+    char line[400];
+    std::snprintf(line, sizeof line,
+                  "fix %s: the contact exchange bound limited %.3g %% of %.0f contact evaluations this run "
+                  "(rate cut by up to %.3gx): there the contact heat follows the thermal step (every x timestep), "
+                  "not contact_model %s; shorten it%s (docs/contacts.md)\n",
+                  id, 100.0 * sum[1] / sum[0], sum[0], worst, cfg_.contact_model.c_str(),
+                  cfg_.scheme == "implicit" ? " or use trbdf2 / implicit-be (Crank-Nicolson's bound is stricter)" : "");
+    if (screen) std::fputs(line, screen);
+    if (logfile) std::fputs(line, logfile);
 }
 
 // One DEM step: orientations every step; the thermal step every `every` steps; particles that
@@ -801,6 +827,7 @@ void FixIbdSuperquadric::evaluate_contacts(double dt) {
             if (ibd::lig::is_wall_key(contacts_[i][c].partner)) {  // a wall surface: side 2
                 const long key = contacts_[i][c].partner;
                 const ibd::ContactHeat h = model_->evaluate({own[6], own[7], dt}, side(own), wall_side(key, own));
+                contact_bound_.add(h);
                 ibd::add_patch_sources(patches_[i][c], h.q1, sources);
                 wall_J_[ibd::lig::decode_wall_key(key).wall] += h.q1 * dt;
                 continue;
@@ -811,6 +838,7 @@ void FixIbdSuperquadric::evaluate_contacts(double dt) {
             const double* s1 = first ? own : other;
             const double* s2 = first ? other : own;
             const ibd::ContactHeat h = model_->evaluate({s1[6], s1[7], dt}, side(s1), side(s2));
+            contact_bound_.add(h);
             ibd::add_patch_sources(patches_[i][c], first ? h.q1 : -h.q1, sources);
         }
         add_property_sources(i, sources, dt);

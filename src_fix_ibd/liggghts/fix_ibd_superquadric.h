@@ -253,6 +253,13 @@ private:
         long thermal_steps = 0;
     } engine_traffic_;
     void report_engine_traffic() const;
+    // This run's contact evaluations and those the exchange bound limited (ContactHeat::stretch),
+    // reported by post_run when any was (docs/contacts.md, "Explicit coupling and the scheme").
+    struct ContactBound {
+        double evaluations = 0, bounded = 0, worst = 1;
+        void add(const ibd::ContactHeat& h);
+    } contact_bound_;
+    void report_contact_bound();
     double resident_bytes_per_particle() const;
     // error_estimate (fix_ibd_error_estimate.cpp; docs/accuracy.md): f_ID[14 + walls ...] are
     // the last estimate's time max / mean and grid max / mean (K), after the wall entries.

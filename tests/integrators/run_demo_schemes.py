@@ -3,7 +3,7 @@
 
   run_demo_schemes.py --exe liggghts-ibd --work DIR [--grids 8 12 16 24]
                       [--schemes implicit implicit-be trbdf2 rkl2 auto] [--nsettle N] [--nheat N]
-                      [--settle-without-fix] [--model slab_pointsource|liggghts]
+                      [--settle-without-fix] [--model slab_pointsource|liggghts] [--expect-bound]
 
 Each run must end with exit status 0 at its last step, with heat entering from the floor
 (f_heat[2] > 0) and the fix's ledger closed: max |f_heat[6]| (imbalance / largest term) over the
@@ -68,6 +68,13 @@ def run(a, grid, scheme):
         fails.append("ledger |f_heat[6]| = %.3g > %g" % (worst, a.tol))
     if not heat_in > 0:
         fails.append("no heat entered (f_heat[2] = %s)" % heat_in)
+    # The fix says at the end of a run how often the contact exchange bound limited the rate.
+    bound = [l for l in open(log, errors="replace")] if os.path.exists(log) else []
+    bound = [l.strip() for l in bound if "contact exchange bound limited" in l]
+    if bound:
+        print("  " + bound[-1][:160])
+    if a.expect_bound and not bound:
+        fails.append("no contact exchange bound line in the log")
     print("grid %2d %-12s %s: steps %d, max |imbalance|/scale %.3g, heat in %.6g J, %.0f s%s"
           % (grid, scheme, "PASS" if not fails else "FAIL", last_step, worst, heat_in, wall,
              "" if not fails else " -- " + "; ".join(fails)), flush=True)
@@ -84,6 +91,8 @@ def main():
     p.add_argument("--nheat", type=int, default=1500)
     p.add_argument("--tol", type=float, default=1e-10)
     p.add_argument("--settle-without-fix", action="store_true")
+    p.add_argument("--expect-bound", action="store_true",
+                   help="require the fix's end-of-run line on the contact exchange bound")
     p.add_argument("--model", help="contact_model of the deck (default: the deck's, slab_pointsource)")
     a = p.parse_args()
     a.exe = os.path.abspath(a.exe)

@@ -176,7 +176,7 @@ foreach(scheme implicit implicit-be trbdf2 auto)
   add_test(NAME liggghts.demo_heated_bed_grid16_${scheme}
            COMMAND ${IBD_NUMPY_PYTHON} ${PROJECT_SOURCE_DIR}/tests/integrators/run_demo_schemes.py
                    --exe $<TARGET_FILE:liggghts-ibd> --work ${work}/demo_schemes16 --grids 16
-                   --schemes ${scheme} --nheat 60 --settle-without-fix)
+                   --schemes ${scheme} --nheat 60 --settle-without-fix --expect-bound)
   set_tests_properties(liggghts.demo_heated_bed_grid16_${scheme} PROPERTIES LABELS liggghts TIMEOUT 180)
 endforeach()
 

@@ -624,9 +624,9 @@ ContactHeat exchange(double r1, double r2, const ContactGeometry& g, const Conta
         const double c_pair = s1.heat_capacity * s2.heat_capacity / (s1.heat_capacity + s2.heat_capacity);
         const double r_min = g.dt / c_pair;
         if (r < r_min) {
-            const double stretch = r_min / r;
-            r1 *= stretch;
-            r2 *= stretch;
+            h.stretch = r_min / r;
+            r1 *= h.stretch;
+            r2 *= h.stretch;
             r = r_min;
         }
     }

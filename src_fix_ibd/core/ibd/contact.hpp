@@ -118,6 +118,9 @@ struct ContactHeat {
     double q1 = 0;         // heat rate into body 1, W (body 2 receives -q1)
     double t_contact = 0;  // contact-face temperature, K
     double r1 = 0, r2 = 0; // resistances contact-to-patch, K/W
+    // > 1 where the exchange bound (exchange() in contact.cpp) stretched the model's resistance:
+    // the rate is then the thermal step's, not the model's.
+    double stretch = 1;
 };
 
 class ContactModel {
