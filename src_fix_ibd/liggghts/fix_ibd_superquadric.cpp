@@ -115,6 +115,7 @@ FixIbdSuperquadric::FixIbdSuperquadric(LAMMPS* lammps, int narg, char** arg) : F
     if (const std::string bad = ibd::lig::parse_fix_args(words, atom->ntypes, cfg_); !bad.empty())
         fail(bad);
     if (cfg_.contact_model != "none") model_ = ibd::make_contact_model(cfg_.contact_model);
+    if (const ibd::SchemeEntry* scheme = ibd::find_scheme(cfg_.scheme)) scheme_rings_ = scheme->rings;
     if (cfg_.density == ibd::lig::DensitySource::Atom && !atom->density_flag)
         fail("keyword 'density atom' needs per-atom density (atom_style granular)");
     resolve_regions();
@@ -286,7 +287,7 @@ void FixIbdSuperquadric::report_contact_bound() {
                   "(rate cut by up to %.3gx): there the contact heat follows the thermal step (every x timestep), "
                   "not contact_model %s; shorten it%s (docs/contacts.md)\n",
                   id, 100.0 * sum[1] / sum[0], sum[0], worst, cfg_.contact_model.c_str(),
-                  cfg_.scheme == "implicit" ? " or use trbdf2 / implicit-be (Crank-Nicolson's bound is stricter)" : "");
+                  scheme_rings_ ? " or use trbdf2 / implicit-be (Crank-Nicolson's bound is stricter)" : "");
     if (screen) std::fputs(line, screen);
     if (logfile) std::fputs(line, logfile);
 }
@@ -795,8 +796,7 @@ void FixIbdSuperquadric::fill_slot(int i, int c, Contact& contact, const std::ar
     // change, and an extrapolating probe reads more than the cells swing: the exchange bound sees
     // the capacity per unit of what the probe reads (docs/contacts.md, "Explicit coupling and the
     // scheme").
-    const ibd::SchemeEntry* scheme = ibd::find_scheme(cfg_.scheme);
-    const double swing = scheme && scheme->rings ? 2 * ibd::probe_gain(patch) : 1.0;
+    const double swing = scheme_rings_ ? 2 * ibd::probe_gain(patch) : 1.0;
     const double capacity = contact.patch.heat_capacity() / swing;
     double* s = slots_[i] + 1 + c * kSlotDoubles;
     const double v[kSlotDoubles] = {static_cast<double>(contact.partner), ibd::patch_temperature(body, patch),

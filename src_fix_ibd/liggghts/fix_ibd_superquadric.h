@@ -260,6 +260,7 @@ private:
         void add(const ibd::ContactHeat& h);
     } contact_bound_;
     void report_contact_bound();
+    bool scheme_rings_ = false;  // the scheme's stiff modes flip sign (SchemeEntry::rings: CN)
     double resident_bytes_per_particle() const;
     // error_estimate (fix_ibd_error_estimate.cpp; docs/accuracy.md): f_ID[14 + walls ...] are
     // the last estimate's time max / mean and grid max / mean (K), after the wall entries.
