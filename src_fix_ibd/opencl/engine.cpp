@@ -7,6 +7,7 @@
 #include <cstring>
 #include <iostream>
 #include <limits>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -94,6 +95,22 @@ template <class Real> struct OpenClEngine<Real>::Impl {
     std::vector<cl::Buffer> resident_scratch;
     std::size_t packet = 0, chunk = 0, local = 0;
     double bytes = 0;  // host <-> device this advance
+    // Resident mode on a device that shares host memory (CL_DEVICE_HOST_UNIFIED_MEMORY, e.g.
+    // pocl): each pool's field buffer wraps the pool's own storage (CL_MEM_USE_HOST_PTR), so no
+    // second copy of the fields exists. Between advances the buffer is mapped (the host owns the
+    // cells); an advance unmaps it, runs the kernels and maps it again. Keyed by the pool's id();
+    // rebuilt when its storage_generation() or size changes.
+    struct InPlace {
+        cl::Buffer buffer;
+        std::uint64_t generation = 0;
+        std::size_t values = 0;
+        Real* mapped = nullptr;  // the pool's storage while the host owns it
+    };
+    std::map<std::uint64_t, InPlace> in_place;
+    bool zero_copy = false;
+    InPlace& in_place_for(ParticlePool<Real>& pool);
+    void release_in_place();
+    void ensure_resident_scratch();
 
     void log(const std::string& s) const {
         if (opt.verbose) std::cerr << "ibd opencl: " << s << "\n";
@@ -160,6 +177,9 @@ template <class Real> OpenClEngine<Real>::OpenClEngine(const EngineOptions& o) :
         for (Slot<Real>& s : m.slots) s.queue = cl::CommandQueue(m.dev.context, m.dev.device);
         // CPU devices (pocl): one work-item per particle measured fastest (docs/opencl.md).
         m.local = o.local_size ? o.local_size : (m.dev.is_gpu ? 128 : 1);
+        // Poison NaN-fills the host copy while the device works: that needs a separate copy.
+        m.zero_copy = o.zero_copy && !o.poison &&
+                      m.dev.device.template getInfo<CL_DEVICE_HOST_UNIFIED_MEMORY>() == CL_TRUE;
         m.log("device " + m.dev.platform_name + " / " + m.dev.device_name + ", options " +
               m.options);
     } catch (const cl::Error& e) {
@@ -170,6 +190,7 @@ template <class Real> OpenClEngine<Real>::OpenClEngine(const EngineOptions& o) :
 template <class Real> OpenClEngine<Real>::~OpenClEngine() {
     if (!impl_) return;
     try {
+        impl_->release_in_place();
         for (Slot<Real>& s : impl_->slots) {
             if (s.host) s.queue.enqueueUnmapMemObject(s.pinned, s.host);
             s.queue.finish();
@@ -192,8 +213,11 @@ template <class Real> EngineInfo OpenClEngine<Real>::info() const {
     i.residency_substeps = m.opt.residency_substeps;
     i.build_options = m.options;
     i.fixed_device_bytes = m.fixed_bytes;
+    i.zero_copy = m.zero_copy && m.opt.mode == "resident";
     if (m.opt.mode == "swapped")
         for (const Slot<Real>& s : m.slots) i.field_device_bytes += s.capacity * sizeof(Real);
+    else if (i.zero_copy)
+        for (const auto& entry : m.in_place) i.field_device_bytes += entry.second.values * sizeof(Real);
     else
         i.field_device_bytes = m.resident_cap * sizeof(Real);
     return i;
@@ -377,29 +401,79 @@ void OpenClEngine<Real>::Impl::launch_one(cl::CommandQueue& q, const ParticlePoo
     q.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(count * local), cl::NDRange(local));
 }
 
-template <class Real>
-void OpenClEngine<Real>::Impl::run_resident(ParticlePool<Real>& pool, const PoolPlan<Real>& plan) {
-    const std::size_t cells = pool.cells(), total = pool.size() * cells;
-    if (total > resident_cap) {
-        resident = device_buffer<Real>(dev.context, total);
-        resident_cap = total;
-    }
+template <class Real> void OpenClEngine<Real>::Impl::ensure_resident_scratch() {
     resident_scratch.resize(slots.size());
     for (cl::Buffer& b : resident_scratch)
         if (b() == nullptr || b.getInfo<CL_MEM_SIZE>() < scratch_values() * sizeof(Real))
             b = device_buffer<Real>(dev.context, scratch_values());
-    slots[0].queue.enqueueWriteBuffer(resident, CL_TRUE, 0, total * sizeof(Real), pool.data());
-    if (opt.poison) nan_fill(pool.data(), total, threads());
+}
+
+// The buffer over `pool`'s own storage, mapped to the host (a new one after the pool's storage
+// moved or its size changed: the old buffer wraps memory the pool no longer uses, and unmapping
+// it moves nothing on a unified device).
+template <class Real>
+typename OpenClEngine<Real>::Impl::InPlace& OpenClEngine<Real>::Impl::in_place_for(ParticlePool<Real>& pool) {
+    const std::size_t values = pool.size() * pool.cells();
+    InPlace& f = in_place[pool.id()];
+    if (f.buffer() != nullptr && f.generation == pool.storage_generation() && f.values == values) return f;
+    if (f.mapped) slots[0].queue.enqueueUnmapMemObject(f.buffer, f.mapped);
+    slots[0].queue.finish();
+    f = InPlace{};
+    f.buffer = cl::Buffer(dev.context, CL_MEM_READ_WRITE | CL_MEM_USE_HOST_PTR, values * sizeof(Real),
+                          pool.data());
+    f.generation = pool.storage_generation();
+    f.values = values;
+    f.mapped = static_cast<Real*>(slots[0].queue.enqueueMapBuffer(
+        f.buffer, CL_TRUE, CL_MAP_READ | CL_MAP_WRITE, 0, values * sizeof(Real)));
+    if (f.mapped != pool.data())
+        throw std::runtime_error("opencl: device '" + dev.device_name +
+                                 "' mapped a host-pointer buffer elsewhere than the pool's fields; "
+                                 "use backend_option zero_copy no");
+    return f;
+}
+
+template <class Real> void OpenClEngine<Real>::Impl::release_in_place() {
+    for (auto& entry : in_place)
+        if (entry.second.mapped) slots[0].queue.enqueueUnmapMemObject(entry.second.buffer, entry.second.mapped);
+    if (!slots.empty()) slots[0].queue.finish();
+    in_place.clear();
+}
+
+template <class Real>
+void OpenClEngine<Real>::Impl::run_resident(ParticlePool<Real>& pool, const PoolPlan<Real>& plan) {
+    const std::size_t cells = pool.cells(), total = pool.size() * cells;
+    ensure_resident_scratch();
+    InPlace* wrap = zero_copy ? &in_place_for(pool) : nullptr;
+    if (wrap) {  // the host hands the cells to the device (a discrete device would copy them)
+        slots[0].queue.enqueueUnmapMemObject(wrap->buffer, wrap->mapped);
+        wrap->mapped = nullptr;
+    } else {
+        if (total > resident_cap) {
+            resident = device_buffer<Real>(dev.context, total);
+            resident_cap = total;
+        }
+        slots[0].queue.enqueueWriteBuffer(resident, CL_TRUE, 0, total * sizeof(Real), pool.data());
+        if (opt.poison) nan_fill(pool.data(), total, threads());
+    }
+    const cl::Buffer& fields = wrap ? wrap->buffer : resident;
+    slots[0].queue.finish();  // the other queues' kernels follow the unmap / upload
     if (opt.on_device) opt.on_device(0, pool.size());
     // Chunks round-robin over the queues (each queue has its own scratch).
     std::size_t k = 0;
     for (std::size_t first = 0; first < pool.size(); first += chunk, ++k) {
         const std::size_t count = std::min(chunk, pool.size() - first);
-        launch(slots[k % slots.size()].queue, pool, resident, resident_scratch[k % slots.size()],
+        launch(slots[k % slots.size()].queue, pool, fields, resident_scratch[k % slots.size()],
                first, count, first, 0, plan.max_substeps, plan.param_stride);
     }
     for (Slot<Real>& s : slots) s.queue.finish();
-    slots[0].queue.enqueueReadBuffer(resident, CL_TRUE, 0, total * sizeof(Real), pool.data());
+    if (wrap) {
+        wrap->mapped = static_cast<Real*>(slots[0].queue.enqueueMapBuffer(
+            wrap->buffer, CL_TRUE, CL_MAP_READ | CL_MAP_WRITE, 0, total * sizeof(Real)));
+        if (wrap->mapped != pool.data()) throw std::runtime_error("opencl: the pool's fields were mapped elsewhere");
+    } else {
+        slots[0].queue.enqueueReadBuffer(resident, CL_TRUE, 0, total * sizeof(Real), pool.data());
+    }
+    // Counted as a discrete device would move them: every field up and down.
     bytes += 2.0 * static_cast<double>(total * sizeof(Real));
 }
 
@@ -533,7 +607,7 @@ namespace ibd::ocl {
 
 const char* const kOptionKeywords =
     "mode resident|swapped, device SPEC, packet P, queues Q, swap_memory BYTES, residency K, "
-    "chunk C, local L, poison yes|no, contract yes|no, threads T, verbose yes|no";
+    "chunk C, local L, poison yes|no, contract yes|no, threads T, verbose yes|no, zero_copy yes|no";
 
 namespace {
 
@@ -576,6 +650,7 @@ void set_option(EngineOptions& o, const std::string& key, const std::string& v) 
     else if (key == "poison") o.poison = yes_no(key, v);
     else if (key == "contract") o.contract = yes_no(key, v);
     else if (key == "verbose") o.verbose = yes_no(key, v);
+    else if (key == "zero_copy") o.zero_copy = yes_no(key, v);
     else throw std::invalid_argument("opencl: unknown keyword '" + key + "' (" + kOptionKeywords + ")");
 }
 

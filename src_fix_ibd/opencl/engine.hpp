@@ -43,6 +43,8 @@ struct EngineOptions {
     bool contract = false;            // allow fused multiply-add in the kernels
     int host_threads = 0;             // OpenMP threads for host copies; 0: default
     bool verbose = false;             // progress and choices on stderr
+    bool zero_copy = true;            // resident mode on a host-unified device (pocl): the
+                                      // device buffer wraps the pool's storage, no second copy
     // Debug/test hook: called after particles [first, first + count) were handed to the
     // device (staged and, with poison, NaN-filled in the pool) and before they come back.
     std::function<void(std::size_t first, std::size_t count)> on_device;
@@ -55,6 +57,7 @@ struct EngineInfo {
                 fixed_device_bytes = 0;
     int queues = 0;
     long residency_substeps = 0;
+    bool zero_copy = false;  // resident fields in the pool's own storage (no device copy)
     std::string build_options;
 };
 
@@ -80,7 +83,7 @@ template <class Real> std::unique_ptr<OpenClEngine<Real>> make_engine(const Engi
 }
 
 // Sets one option from a keyword (mode, device, packet, queues, swap_memory, residency, chunk,
-// local, poison, contract, threads, verbose: values as text, yes/no for switches). Throws
+// local, poison, contract, threads, verbose, zero_copy: values as text, yes/no for switches). Throws
 // std::invalid_argument naming the keyword and the accepted ones.
 void set_option(EngineOptions& o, const std::string& key, const std::string& value);
 extern const char* const kOptionKeywords;

@@ -150,6 +150,72 @@ TEST(OpenClEngine, SwappedWithOneQueueAndOnePacketPerRound) {
 }
 
 // While a packet is on the device its host copy is NaN in poison mode (and intact without it).
+// A pool's identity survives growth (its storage generation changes instead) and a copy is a
+// new pool: what an engine keys its per-pool state by.
+TEST(PoolIdentity, GrowthChangesTheGenerationCopiesGetANewId) {
+    auto pool = make_pool<double>(kGrid, 3);
+    const std::uint64_t id = pool->id(), gen = pool->storage_generation();
+    pool->reserve(pool->size() + 100);
+    EXPECT_EQ(pool->id(), id);
+    EXPECT_GT(pool->storage_generation(), gen);
+    const std::uint64_t reserved = pool->storage_generation();
+    const ParticleCase c = ibd::test::particle_case(3, kGrid, ibd::test::mixed_boundary(kGrid));
+    pool->add(c.scale, c.material, c.values);  // within the reserve: the storage stays
+    EXPECT_EQ(pool->storage_generation(), reserved);
+    ibd::ParticlePool<double> copy(*pool);
+    EXPECT_NE(copy.id(), pool->id());
+    copy = *pool;
+    EXPECT_NE(copy.id(), pool->id());
+}
+
+// Resident mode on a host-unified device (pocl) runs the kernels in the pool's own storage: no
+// second copy of the fields. Particles added (storage grows: the buffer is rebuilt) and removed
+// between advances, and a field set on the host between advances, give the CPU engine's
+// fields; zero_copy no (a device copy) gives the same bits.
+template <class Real> void expect_zero_copy_follows_the_pool(double tol) {
+    ibd::CpuPoolEngine<Real> cpu_engine(2);
+    ibd::ocl::EngineOptions in_place, copied;
+    copied.zero_copy = false;
+    ibd::ocl::OpenClEngine<Real> zc(in_place), dc(copied);
+    auto cpu = make_pool<Real>(kGrid, 6), a = make_pool<Real>(kGrid, 6), b = make_pool<Real>(kGrid, 6);
+    const ibd::Boundary bnd = ibd::test::mixed_boundary(kGrid);
+    const double dt = 10.0 * cpu->substep_limit(0) * 0.999;
+    for (int step = 0; step < 6; ++step) {
+        for (ibd::ParticlePool<Real>* p : {cpu.get(), a.get(), b.get()}) {
+            if (step == 2 || step == 3) {  // growth, more than once (new storage each time)
+                for (std::size_t k = 0; k < 5; ++k) {
+                    const ParticleCase c = ibd::test::particle_case(p->size() + k, kGrid, bnd);
+                    const std::size_t i = p->add(c.scale, c.material, c.values);
+                    p->set_field(i, [&](const ibd::Vec3& x) { return ibd::test::initial_field(c, x); });
+                    p->set_sources(i, c.sources);
+                }
+            }
+            if (step == 4) p->remove(1);  // the last particle moves into slot 1
+            if (step == 5) p->fill(0, 333.0);  // written on the host between advances
+        }
+        ASSERT_TRUE(cpu_engine.advance(*cpu, dt).ok);
+        ASSERT_TRUE(zc.advance(*a, dt).ok);
+        ASSERT_TRUE(dc.advance(*b, dt).ok);
+        EXPECT_LT(max_rel_diff(*a, *cpu), tol) << "step " << step;
+        EXPECT_EQ(max_rel_diff(*a, *b), 0.0) << "step " << step;
+    }
+    EXPECT_FALSE(dc.info().zero_copy);
+    std::printf("zero copy: %s (device %s)\n", zc.info().zero_copy ? "yes" : "no", zc.info().device.c_str());
+    if (zc.info().platform.find("Portable Computing Language") != std::string::npos)
+        EXPECT_TRUE(zc.info().zero_copy);  // pocl's CPU device shares host memory
+    if (zc.info().zero_copy) EXPECT_EQ(zc.info().field_device_bytes, a->field_bytes());
+}
+
+TEST(OpenClEngine, ZeroCopyFollowsThePoolDouble) {
+    SKIP_WITHOUT_OPENCL();
+    expect_zero_copy_follows_the_pool<double>(1e-12);
+}
+
+TEST(OpenClEngine, ZeroCopyFollowsThePoolFloat) {
+    SKIP_WITHOUT_OPENCL();
+    expect_zero_copy_follows_the_pool<float>(1e-5);
+}
+
 TEST(OpenClEngine, PoisonModeInvalidatesHostCopiesWhileOnDevice) {
     SKIP_WITHOUT_OPENCL();
     for (const char* mode : {"resident", "swapped"}) {

@@ -1,6 +1,7 @@
 #include "ibd/pool.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -20,6 +21,11 @@
 #endif
 
 namespace ibd {
+
+std::uint64_t next_pool_id() {
+    static std::atomic<std::uint64_t> next{1};
+    return next.fetch_add(1);
+}
 
 template <class Real>
 ParticlePool<Real>::ParticlePool(std::shared_ptr<const Metric> metric,
@@ -42,7 +48,9 @@ std::size_t ParticlePool<Real>::add(double scale, const Material& material,
                                     " patch values given, the map has " +
                                     std::to_string(patch_count()) + " (adiabatic + one per rule)");
     const std::size_t i = size();
+    const Real* before = field_.data();
     field_.resize((i + 1) * cells_, Real(0));
+    note_storage(before);
     patch_.resize((i + 1) * patch_count() * IBD_PATCH_STRIDE, Real(0));
     scale_.push_back(scale);
     limits_.emplace_back();
@@ -73,7 +81,9 @@ template <class Real> std::size_t ParticlePool<Real>::remove(std::size_t i) {
         on_host_[i] = on_host_[last];
         if (owner_[i]) *owner_[i] = i;
     }
+    const Real* before = field_.data();
     field_.resize(last * cells_);
+    note_storage(before);
     patch_.resize(last * patch_count() * IBD_PATCH_STRIDE);
     scale_.pop_back();
     limits_.pop_back();

@@ -41,6 +41,9 @@ namespace ibd {
 enum class PoolScheme : int { Euler = 0, Rkl2 = 1, EulerFct = 2 };
 const char* pool_scheme_name(PoolScheme s);
 
+// Process-wide counter behind ParticlePool::id() (never returns the same value twice).
+std::uint64_t next_pool_id();
+
 // Per-particle parameters the kernels read, one row of `param_stride` numbers per particle
 // (layout constants of kernels/ibd_kernel.h):
 //   [0] flux_scale = k L h, [1] area_scale = L^2, [2] step_scale = h_sub / (rho c_p L^3),
@@ -85,8 +88,10 @@ public:
     // Room for `particles` fields in place: adding up to that many then never reallocates (a
     // reallocation holds the old and the new array at once, up to twice the fields).
     void reserve(std::size_t particles) {
+        const Real* before = field_.data();
         field_.reserve(particles * cells_);
         patch_.reserve(particles * patch_count() * IBD_PATCH_STRIDE);
+        note_storage(before);
     }
     std::size_t capacity() const { return field_.capacity() / cells_; }
     // Moves the last particle into slot i (and tells its owner); returns the index that moved
@@ -152,12 +157,34 @@ public:
     PoolPlan<Real> plan(double dt, const std::string& scheme = "euler") const;
 
     std::size_t field_bytes() const { return field_.size() * sizeof(Real); }
+
+    // An engine that keeps state for this pool between advances (a device buffer over the
+    // fields) keys it by id() and storage_generation(): id() is unique for the process (a copy
+    // gets a new one) and the generation changes whenever the field array moves (growth), so
+    // neither is ever confused with a reused address.
+    std::uint64_t id() const { return id_.value; }
+    std::uint64_t storage_generation() const { return generation_; }
     // Bytes held per particle (field + patch table + scalars), metric and sources not included.
     std::size_t bytes_per_particle() const;
 
 private:
     void refresh_limits(std::size_t i);
     void restart_ledger(std::size_t i);
+    void note_storage(const Real* before) {
+        if (field_.data() != before) ++generation_;
+    }
+
+    struct UniqueId {  // a fresh value for every pool, copies and assigned pools included
+        std::uint64_t value;
+        UniqueId() : value(next_pool_id()) {}
+        UniqueId(const UniqueId&) : UniqueId() {}
+        UniqueId& operator=(const UniqueId&) {
+            value = next_pool_id();
+            return *this;
+        }
+    };
+    UniqueId id_;
+    std::uint64_t generation_ = 0;
 
     std::shared_ptr<const Metric> metric_;
     std::shared_ptr<const PatchMap> map_;
