@@ -225,6 +225,7 @@ template <class Real> ibd::JsonObject run(const Settings& s) {
             .add("local_size", static_cast<long>(info.local_size))
             .add("swap_memory", s.swap_memory)
             .add("field_device_bytes", static_cast<double>(info.field_device_bytes))
+            .add("zero_copy", info.zero_copy)
             .add("poison", s.poison)
             .add("build_options", info.build_options);
 #endif

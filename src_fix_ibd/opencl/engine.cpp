@@ -89,27 +89,29 @@ template <class Real> struct OpenClEngine<Real>::Impl {
                 acc_cap = 0;
     unsigned schemes = 0;            // PoolPlan::schemes of the advance in progress
     std::size_t scratch_per = 0;     // scratch reals per particle of the advance in progress
-    // Resident mode.
-    cl::Buffer resident;
-    std::size_t resident_cap = 0;
-    std::vector<cl::Buffer> resident_scratch;
+    std::vector<cl::Buffer> resident_scratch;  // resident mode, one per queue
     std::size_t packet = 0, chunk = 0, local = 0;
     double bytes = 0;  // host <-> device this advance
-    // Resident mode on a device that shares host memory (CL_DEVICE_HOST_UNIFIED_MEMORY, e.g.
-    // pocl): each pool's field buffer wraps the pool's own storage (CL_MEM_USE_HOST_PTR), so no
-    // second copy of the fields exists. Between advances the buffer is mapped (the host owns the
-    // cells); an advance unmaps it, runs the kernels and maps it again. Keyed by the pool's id();
-    // rebuilt when its storage_generation() or size changes.
-    struct InPlace {
+    // Resident mode: each pool's fields stay in a device buffer between advances, keyed by the
+    // pool's id() and rebuilt (everything uploaded) when its storage_generation() changes. Per
+    // advance only the slots written on the host since the last one go up, and the slots the
+    // engine stepped come down, so the host copy is current after every advance. On a device
+    // that shares host memory (CL_DEVICE_HOST_UNIFIED_MEMORY, pocl) the buffer wraps the pool's
+    // own storage (CL_MEM_USE_HOST_PTR, zero copy): the same region writes and reads then name
+    // the buffer's own host memory, which the driver need not copy (clEnqueueReadBuffer /
+    // clEnqueueWriteBuffer on host_ptr + offset, all commands on the buffer finished), and no
+    // second copy of the fields exists. Bytes are counted as a discrete device moves them.
+    struct Resident {
         cl::Buffer buffer;
         std::uint64_t generation = 0;
-        std::size_t values = 0;
-        Real* mapped = nullptr;  // the pool's storage while the host owns it
+        std::size_t values = 0;         // the buffer covers the pool's capacity
+        std::uint64_t synced_epoch = 0; // host writes stamped from here on are not uploaded yet
     };
-    std::map<std::uint64_t, InPlace> in_place;
+    std::map<std::uint64_t, Resident> residents;
     bool zero_copy = false;
-    InPlace& in_place_for(ParticlePool<Real>& pool);
-    void release_in_place();
+    Resident& resident_for(ParticlePool<Real>& pool);
+    void upload_written(ParticlePool<Real>& pool, Resident& r);
+    void download_stepped(ParticlePool<Real>& pool, Resident& r);
     void ensure_resident_scratch();
 
     void log(const std::string& s) const {
@@ -190,7 +192,6 @@ template <class Real> OpenClEngine<Real>::OpenClEngine(const EngineOptions& o) :
 template <class Real> OpenClEngine<Real>::~OpenClEngine() {
     if (!impl_) return;
     try {
-        impl_->release_in_place();
         for (Slot<Real>& s : impl_->slots) {
             if (s.host) s.queue.enqueueUnmapMemObject(s.pinned, s.host);
             s.queue.finish();
@@ -216,10 +217,8 @@ template <class Real> EngineInfo OpenClEngine<Real>::info() const {
     i.zero_copy = m.zero_copy && m.opt.mode == "resident";
     if (m.opt.mode == "swapped")
         for (const Slot<Real>& s : m.slots) i.field_device_bytes += s.capacity * sizeof(Real);
-    else if (i.zero_copy)
-        for (const auto& entry : m.in_place) i.field_device_bytes += entry.second.values * sizeof(Real);
     else
-        i.field_device_bytes = m.resident_cap * sizeof(Real);
+        for (const auto& entry : m.residents) i.field_device_bytes += entry.second.values * sizeof(Real);
     return i;
 }
 
@@ -408,73 +407,86 @@ template <class Real> void OpenClEngine<Real>::Impl::ensure_resident_scratch() {
             b = device_buffer<Real>(dev.context, scratch_values());
 }
 
-// The buffer over `pool`'s own storage, mapped to the host (a new one after the pool's storage
-// moved or its size changed: the old buffer wraps memory the pool no longer uses, and unmapping
-// it moves nothing on a unified device).
-template <class Real>
-typename OpenClEngine<Real>::Impl::InPlace& OpenClEngine<Real>::Impl::in_place_for(ParticlePool<Real>& pool) {
-    const std::size_t values = pool.size() * pool.cells();
-    InPlace& f = in_place[pool.id()];
-    if (f.buffer() != nullptr && f.generation == pool.storage_generation() && f.values == values) return f;
-    if (f.mapped) slots[0].queue.enqueueUnmapMemObject(f.buffer, f.mapped);
-    slots[0].queue.finish();
-    f = InPlace{};
-    f.buffer = cl::Buffer(dev.context, CL_MEM_READ_WRITE | CL_MEM_USE_HOST_PTR, values * sizeof(Real),
-                          pool.data());
-    f.generation = pool.storage_generation();
-    f.values = values;
-    f.mapped = static_cast<Real*>(slots[0].queue.enqueueMapBuffer(
-        f.buffer, CL_TRUE, CL_MAP_READ | CL_MAP_WRITE, 0, values * sizeof(Real)));
-    if (f.mapped != pool.data())
-        throw std::runtime_error("opencl: device '" + dev.device_name +
-                                 "' mapped a host-pointer buffer elsewhere than the pool's fields; "
-                                 "use backend_option zero_copy no");
-    return f;
+namespace {
+
+// Runs [first, first + count) of consecutive slots i < n with keep(i).
+template <class Keep> std::vector<std::pair<std::size_t, std::size_t>> runs_of(std::size_t n, Keep keep) {
+    std::vector<std::pair<std::size_t, std::size_t>> runs;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!keep(i)) continue;
+        if (!runs.empty() && runs.back().first + runs.back().second == i) ++runs.back().second;
+        else runs.push_back({i, 1});
+    }
+    return runs;
 }
 
-template <class Real> void OpenClEngine<Real>::Impl::release_in_place() {
-    for (auto& entry : in_place)
-        if (entry.second.mapped) slots[0].queue.enqueueUnmapMemObject(entry.second.buffer, entry.second.mapped);
-    if (!slots.empty()) slots[0].queue.finish();
-    in_place.clear();
+}  // namespace
+
+// The device buffer of `pool` (a new one, every slot to be uploaded, after the pool's storage
+// moved: a wrapped buffer would name memory the pool no longer uses).
+template <class Real>
+typename OpenClEngine<Real>::Impl::Resident& OpenClEngine<Real>::Impl::resident_for(ParticlePool<Real>& pool) {
+    Resident& r = residents[pool.id()];
+    const std::size_t values = std::max<std::size_t>(pool.capacity(), 1) * pool.cells();
+    if (r.buffer() != nullptr && r.generation == pool.storage_generation() && r.values >= pool.size() * pool.cells())
+        return r;
+    r = Resident{};
+    r.buffer = zero_copy ? cl::Buffer(dev.context, CL_MEM_READ_WRITE | CL_MEM_USE_HOST_PTR, values * sizeof(Real),
+                                      pool.storage())
+                         : device_buffer<Real>(dev.context, values);
+    r.generation = pool.storage_generation();
+    r.values = values;
+    return r;
+}
+
+// Host -> device: the slots written on the host since the last sync (all after a rebuild).
+template <class Real>
+void OpenClEngine<Real>::Impl::upload_written(ParticlePool<Real>& pool, Resident& r) {
+    const std::uint64_t since = r.synced_epoch;
+    r.synced_epoch = pool.next_write_epoch();
+    std::vector<char> up(pool.size(), 0);
+    for (std::size_t i = 0; i < pool.size(); ++i) {
+        if (!pool.written_since(i, since)) continue;
+        if (pool.on_host(i)) pool.mark_written(i);  // not stepped here: goes up when it is
+        else up[i] = 1;
+    }
+    const std::size_t row = pool.cells() * sizeof(Real);
+    for (const auto& [first, count] : runs_of(pool.size(), [&](std::size_t i) { return up[i] != 0; })) {
+        slots[0].queue.enqueueWriteBuffer(r.buffer, CL_TRUE, first * row, count * row,
+                                          pool.storage() + first * pool.cells());
+        bytes += static_cast<double>(count * row);
+    }
+}
+
+// Device -> host: the slots the engine stepped (the others' device copies did not change).
+template <class Real>
+void OpenClEngine<Real>::Impl::download_stepped(ParticlePool<Real>& pool, Resident& r) {
+    const std::size_t row = pool.cells() * sizeof(Real);
+    for (const auto& [first, count] : runs_of(pool.size(), [&](std::size_t i) { return !pool.on_host(i); })) {
+        slots[0].queue.enqueueReadBuffer(r.buffer, CL_TRUE, first * row, count * row,
+                                         pool.storage() + first * pool.cells());
+        bytes += static_cast<double>(count * row);
+    }
 }
 
 template <class Real>
 void OpenClEngine<Real>::Impl::run_resident(ParticlePool<Real>& pool, const PoolPlan<Real>& plan) {
-    const std::size_t cells = pool.cells(), total = pool.size() * cells;
     ensure_resident_scratch();
-    InPlace* wrap = zero_copy ? &in_place_for(pool) : nullptr;
-    if (wrap) {  // the host hands the cells to the device (a discrete device would copy them)
-        slots[0].queue.enqueueUnmapMemObject(wrap->buffer, wrap->mapped);
-        wrap->mapped = nullptr;
-    } else {
-        if (total > resident_cap) {
-            resident = device_buffer<Real>(dev.context, total);
-            resident_cap = total;
-        }
-        slots[0].queue.enqueueWriteBuffer(resident, CL_TRUE, 0, total * sizeof(Real), pool.data());
-        if (opt.poison) nan_fill(pool.data(), total, threads());
-    }
-    const cl::Buffer& fields = wrap ? wrap->buffer : resident;
-    slots[0].queue.finish();  // the other queues' kernels follow the unmap / upload
+    Resident& r = resident_for(pool);
+    upload_written(pool, r);
+    if (opt.poison)  // the stepped slots' host copies, which come back from the device
+        for (const auto& [first, count] : runs_of(pool.size(), [&](std::size_t i) { return !pool.on_host(i); }))
+            nan_fill(pool.storage() + first * pool.cells(), count * pool.cells(), threads());
     if (opt.on_device) opt.on_device(0, pool.size());
     // Chunks round-robin over the queues (each queue has its own scratch).
     std::size_t k = 0;
     for (std::size_t first = 0; first < pool.size(); first += chunk, ++k) {
         const std::size_t count = std::min(chunk, pool.size() - first);
-        launch(slots[k % slots.size()].queue, pool, fields, resident_scratch[k % slots.size()],
+        launch(slots[k % slots.size()].queue, pool, r.buffer, resident_scratch[k % slots.size()],
                first, count, first, 0, plan.max_substeps, plan.param_stride);
     }
     for (Slot<Real>& s : slots) s.queue.finish();
-    if (wrap) {
-        wrap->mapped = static_cast<Real*>(slots[0].queue.enqueueMapBuffer(
-            wrap->buffer, CL_TRUE, CL_MAP_READ | CL_MAP_WRITE, 0, total * sizeof(Real)));
-        if (wrap->mapped != pool.data()) throw std::runtime_error("opencl: the pool's fields were mapped elsewhere");
-    } else {
-        slots[0].queue.enqueueReadBuffer(resident, CL_TRUE, 0, total * sizeof(Real), pool.data());
-    }
-    // Counted as a discrete device would move them: every field up and down.
-    bytes += 2.0 * static_cast<double>(total * sizeof(Real));
+    download_stepped(pool, r);
 }
 
 template <class Real>

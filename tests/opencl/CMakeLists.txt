@@ -9,13 +9,15 @@ if(TARGET ibd_opencl)
                        DISCOVERY_TIMEOUT 30)
 endif()
 
-# The fix with backend opencl against backend cpu on the poured-bed deck (np 1 and 2).
+# The fix with backend opencl against backend cpu on the poured-bed deck (np 1 and 2). Resident
+# between thermal steps: the traffic line stays at most 1.2 x the fields advanced (2.08 when every
+# field went up and down; measured 1.08-1.11).
 if(TARGET ibd_opencl AND TARGET liggghts-ibd)
   foreach(np 1 2)
     add_test(NAME opencl.fix_backend_poured_np${np}
              COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fix_backend.py
                      --exe $<TARGET_FILE:liggghts-ibd> --deck ${PROJECT_SOURCE_DIR}/liggghts_inputs/in.poured_bed
-                     --work ${CMAKE_CURRENT_BINARY_DIR}/fix_backend_np${np} --np ${np})
+                     --work ${CMAKE_CURRENT_BINARY_DIR}/fix_backend_np${np} --np ${np} --traffic-max 1.2)
     set_tests_properties(opencl.fix_backend_poured_np${np} PROPERTIES LABELS opencl TIMEOUT 300
                          SKIP_RETURN_CODE 77)
   endforeach()
@@ -26,7 +28,8 @@ if(TARGET ibd_opencl AND TARGET liggghts-ibd)
     add_test(NAME opencl.fix_backend_poured_${scheme}_np${np}
              COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fix_backend.py
                      --exe $<TARGET_FILE:liggghts-ibd> --deck ${PROJECT_SOURCE_DIR}/liggghts_inputs/in.poured_bed
-                     --work ${CMAKE_CURRENT_BINARY_DIR}/fix_backend_${scheme}_np${np} --np ${np} --scheme ${scheme})
+                     --work ${CMAKE_CURRENT_BINARY_DIR}/fix_backend_${scheme}_np${np} --np ${np} --scheme ${scheme}
+                     --traffic-max 1.2)
     set_tests_properties(opencl.fix_backend_poured_${scheme}_np${np} PROPERTIES LABELS opencl TIMEOUT 300
                          SKIP_RETURN_CODE 77)
   endforeach()

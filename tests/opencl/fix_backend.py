@@ -3,6 +3,7 @@
 
   fix_backend.py --exe LIGGGHTS_IBD --deck in.poured_bed --work DIR [--tol 1e-10] [--np N]
                  [--scheme euler|rkl2|euler-fct|auto] [--dump poured.dump] [--ledger-tol 1e-10]
+                 [--traffic-max X]
   fix_backend.py --exe LIGGGHTS_IBD --deck in.contact_restart --work DIR --restart [--tol 1e-12]
 
 Default mode: runs the deck twice (-var backend cpu|opencl, -var scheme SCHEME on both), compares
@@ -73,13 +74,17 @@ def compare_backends(a):
             print("FAIL: the ledger of backend %s is open beyond %g" % (backend, a.ledger_tol))
             fails += 1
     # The end-of-run traffic line of a pool engine: bytes per thermal step and their ratio to the
-    # fields advanced on the device (2 while every field goes up and down each thermal step; 0
-    # when the host advances every particle, e.g. `auto` choosing implicit schemes).
+    # fields advanced on the device (resident: the stepped fields come down, the slots written on
+    # the host go up, about 1.1; 2 when every field went up and down each thermal step; 0 when the
+    # host advances every particle, e.g. `auto` choosing implicit schemes). --traffic-max bounds it.
     traffic = re.findall(r"host<->device per thermal step over \d+ thermal steps, (\S+) x the fields",
                          logs["opencl"])
     print("host<->device traffic per run, x the fields advanced: %s" % ", ".join(traffic))
     if not traffic or not all(0 <= float(x) < 10 for x in traffic):
         print("FAIL: no end-of-run traffic line of backend opencl in the log")
+        fails += 1
+    elif not all(float(x) <= a.traffic_max for x in traffic):
+        print("FAIL: host<->device traffic above %g x the fields advanced" % a.traffic_max)
         fails += 1
     print("fix backend: %d passed, %d failed" % ((1, 0) if fails == 0 else (0, 1)))
     return 0 if fails == 0 else 1
@@ -128,6 +133,8 @@ def main():
     p.add_argument("--scheme", default="euler")
     p.add_argument("--dump", default="poured.dump")
     p.add_argument("--restart", action="store_true")
+    p.add_argument("--traffic-max", type=float, default=10.0,
+                   help="largest allowed ratio of the traffic line (bytes / fields advanced)")
     a = p.parse_args()
     a.deck, a.exe = os.path.abspath(a.deck), os.path.abspath(a.exe)
     return restart_across_backends(a) if a.restart else compare_backends(a)

@@ -10,6 +10,7 @@
 #include <cstdlib>
 #include <fstream>
 
+#include "ibd/memory.hpp"
 #include "opencl/engine.hpp"
 #include "pool_fixture.hpp"
 
@@ -203,7 +204,8 @@ template <class Real> void expect_zero_copy_follows_the_pool(double tol) {
     std::printf("zero copy: %s (device %s)\n", zc.info().zero_copy ? "yes" : "no", zc.info().device.c_str());
     if (zc.info().platform.find("Portable Computing Language") != std::string::npos)
         EXPECT_TRUE(zc.info().zero_copy);  // pocl's CPU device shares host memory
-    if (zc.info().zero_copy) EXPECT_EQ(zc.info().field_device_bytes, a->field_bytes());
+    // The buffer spans the pool's capacity (growth within it keeps the buffer).
+    EXPECT_EQ(zc.info().field_device_bytes, a->capacity() * a->cells() * sizeof(Real));
 }
 
 TEST(OpenClEngine, ZeroCopyFollowsThePoolDouble) {
@@ -214,6 +216,82 @@ TEST(OpenClEngine, ZeroCopyFollowsThePoolDouble) {
 TEST(OpenClEngine, ZeroCopyFollowsThePoolFloat) {
     SKIP_WITHOUT_OPENCL();
     expect_zero_copy_follows_the_pool<float>(1e-5);
+}
+
+// Resident between advances: an advance uploads only the slots written on the host since the
+// last one (fill, add, a slot remove() filled) that the engine steps, and downloads only the
+// slots it stepped; a slot the host steps meanwhile goes up when the engine steps it again.
+// With zero_copy no (a separate device copy) a slot not uploaded would keep its old values, so
+// agreeing with the CPU engine shows that every write reached the device.
+TEST(OpenClEngine, ResidentMovesOnlyWrittenAndSteppedSlots) {
+    SKIP_WITHOUT_OPENCL();
+    for (const bool zero_copy : {false, true}) {
+        SCOPED_TRACE(zero_copy ? "zero copy" : "device copy");
+        auto cpu = make_pool<double>(kGrid, 10), ocl = make_pool<double>(kGrid, 10);
+        ibd::CpuPoolEngine<double> c(1);
+        ibd::ocl::EngineOptions o;
+        o.zero_copy = zero_copy;
+        ibd::ocl::OpenClEngine<double> e(o);
+        const double dt = 3.0 * cpu->substep_limit(0) * 0.999, row = kGrid * kGrid * kGrid * sizeof(double);
+        auto both = [&](auto&& change) {
+            change(*cpu);
+            change(*ocl);
+            EXPECT_TRUE(c.advance(*cpu, dt).ok);
+            const ibd::PoolAdvanceReport rep = e.advance(*ocl, dt);
+            EXPECT_TRUE(rep.ok);
+            EXPECT_LT(max_rel_diff(*ocl, *cpu), 1e-12);
+            return rep.bytes_host_device;
+        };
+        auto none = [](ibd::ParticlePool<double>&) {};
+        const double first = both(none), steady = both(none);
+        EXPECT_GE(first, 20 * row);  // every field up, every field down
+        EXPECT_GE(steady, 10 * row);  // every stepped field down ...
+        EXPECT_LT(steady, 11 * row);  // ... and nothing up but the plan tables
+        EXPECT_DOUBLE_EQ(both([](auto& p) { p.fill(3, 333.0); }) - steady, row);
+        // Slot 5 on the host: neither down nor up, though the host writes it meanwhile.
+        const double hosted = both([](auto& p) {
+            p.set_on_host(5, true);
+            p.fill(5, 320.0);
+        });
+        EXPECT_LE(hosted, steady - row);
+        const double back = both([](auto& p) { p.set_on_host(5, false); });  // goes up now
+        EXPECT_DOUBLE_EQ(back - steady, row);
+        both([](auto& p) { p.remove(2); });  // the last slot moves into slot 2
+        both(none);
+    }
+}
+
+// The memory a resident advance adds: with zero copy on a host-unified device (pocl) the fields
+// exist once (the resident set grows by far less than a copy of them); with zero_copy no the
+// device copy, which pocl keeps in host memory, shows up as a second set of fields.
+template <class Real> double resident_growth_per_field_byte(bool zero_copy, std::size_t particles) {
+    ibd::ocl::EngineOptions o;
+    o.zero_copy = zero_copy;
+    ibd::ocl::OpenClEngine<Real> engine(o);
+    auto warm = make_pool<Real>(16, 2), pool = make_pool<Real>(16, particles);
+    const double dt = pool->substep_limit(0) * 0.999;
+    EXPECT_TRUE(engine.advance(*warm, dt).ok);  // programs, geometry tables, queues
+    const double before = static_cast<double>(ibd::resident_memory_bytes());
+    EXPECT_TRUE(engine.advance(*pool, dt).ok);
+    EXPECT_TRUE(engine.advance(*pool, dt).ok);
+    const double grown = static_cast<double>(ibd::resident_memory_bytes()) - before;
+    std::printf("zero_copy %s: resident set grew by %.3g x the fields (%zu bytes)\n",
+                zero_copy ? "yes" : "no", grown / pool->field_bytes(), pool->field_bytes());
+    return grown / static_cast<double>(pool->field_bytes());
+}
+
+TEST(OpenClEngine, ZeroCopyHoldsNoSecondFieldCopy) {
+    SKIP_WITHOUT_OPENCL();
+    if (ibd::resident_memory_bytes() == 0) GTEST_SKIP() << "no /proc/self/statm here";
+    {
+        ibd::ocl::OpenClEngine<double> probe(ibd::ocl::EngineOptions{});
+        auto tiny = make_pool<double>(kGrid, 1);
+        probe.advance(*tiny, tiny->substep_limit(0) * 0.5);
+        if (!probe.info().zero_copy) GTEST_SKIP() << "device does not share host memory";
+    }
+    constexpr std::size_t kBig = 800;  // 800 x 16^3 doubles = 26 MB
+    EXPECT_LT(resident_growth_per_field_byte<double>(true, kBig), 0.15);
+    EXPECT_GT(resident_growth_per_field_byte<double>(false, kBig), 0.9);
 }
 
 TEST(OpenClEngine, PoisonModeInvalidatesHostCopiesWhileOnDevice) {

@@ -60,6 +60,7 @@ std::size_t ParticlePool<Real>::add(double scale, const Material& material,
     ledger_.emplace_back();
     owner_.push_back(owner);
     on_host_.push_back(0);
+    written_.push_back(write_epoch_);
     set_patch_values(i, values);  // also computes the limits
     return i;
 }
@@ -93,6 +94,7 @@ template <class Real> std::size_t ParticlePool<Real>::remove(std::size_t i) {
     ledger_.pop_back();
     owner_.pop_back();
     on_host_.pop_back();
+    written_.pop_back();
     return last;
 }
 

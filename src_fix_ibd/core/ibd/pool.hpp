@@ -20,6 +20,7 @@
 // Indices are dense: remove(i) moves the last particle into slot i (returns its old index) and
 // tells that particle's owner (add's `owner`) its new index.
 #pragma once
+#include <algorithm>
 #include <cstddef>
 #include <cstdint>
 #include <functional>
@@ -116,10 +117,28 @@ public:
     void set_on_host(std::size_t i, bool on) { on_host_[i] = on ? 1 : 0; }
     bool on_host(std::size_t i) const { return on_host_[i] != 0; }
 
-    Real* field(std::size_t i) { return field_.data() + i * cells_; }
+    // Writable access marks the slot written on the host (see written_since).
+    Real* field(std::size_t i) {
+        written_[i] = write_epoch_;
+        return field_.data() + i * cells_;
+    }
     const Real* field(std::size_t i) const { return field_.data() + i * cells_; }
-    Real* data() { return field_.data(); }
+    Real* data() {
+        std::fill(written_.begin(), written_.end(), write_epoch_);
+        return field_.data();
+    }
     const Real* data() const { return field_.data(); }
+
+    // Host writes, for an engine that keeps the fields on a device between advances: every
+    // writable access (field(i), data(), fill, set_field, unpack, add, the slot remove() fills)
+    // stamps the slot with the current write epoch. An engine syncing the device takes
+    // `since = its last epoch`, uploads the slots written_since(i, since) and keeps
+    // next_write_epoch() for the next sync; several engines may sync the same pool.
+    bool written_since(std::size_t i, std::uint64_t epoch) const { return written_[i] >= epoch; }
+    std::uint64_t next_write_epoch() { return ++write_epoch_; }
+    void mark_written(std::size_t i) { written_[i] = write_epoch_; }  // still to be uploaded
+    // The field array for an engine's own transfers: does not mark slots written.
+    Real* storage() { return field_.data(); }
 
     // Set a field (and restart its ledger).
     void fill(std::size_t i, double t0);
@@ -185,6 +204,8 @@ private:
     };
     UniqueId id_;
     std::uint64_t generation_ = 0;
+    std::vector<std::uint64_t> written_;  // per slot: write epoch of the last host write
+    std::uint64_t write_epoch_ = 1;
 
     std::shared_ptr<const Metric> metric_;
     std::shared_ptr<const PatchMap> map_;

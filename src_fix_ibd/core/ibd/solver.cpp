@@ -5,6 +5,7 @@
 #include <limits>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 
 #include "ibd/integrator.hpp"
 #include "ibd/kernel.hpp"
@@ -345,7 +346,7 @@ private:
     }
     const Real* field() const {
         materialize();
-        return pool_->field(slot_);
+        return std::as_const(*pool_).field(slot_);  // a read: the slot is not marked written
     }
 
     // A lumped step leaves its uniform temperature in deferred_value_ instead of writing every
@@ -358,7 +359,7 @@ private:
         std::fill(t, t + cells(), deferred_value_);
     }
     // The first cell, without writing a deferred field.
-    Real front() const { return deferred_ ? deferred_value_ : pool_->field(slot_)[0]; }
+    Real front() const { return deferred_ ? deferred_value_ : std::as_const(*pool_).field(slot_)[0]; }
 
     void check_grid(const Boundary& b) const {
         if (b.map->n() != metric_->n())
