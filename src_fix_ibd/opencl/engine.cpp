@@ -214,7 +214,7 @@ template <class Real> EngineInfo OpenClEngine<Real>::info() const {
     i.residency_substeps = m.opt.residency_substeps;
     i.build_options = m.options;
     i.fixed_device_bytes = m.fixed_bytes;
-    i.zero_copy = m.zero_copy && m.opt.mode == "resident";
+    i.zero_copy = m.zero_copy;
     if (m.opt.mode == "swapped")
         for (const Slot<Real>& s : m.slots) i.field_device_bytes += s.capacity * sizeof(Real);
     else
@@ -503,7 +503,8 @@ void OpenClEngine<Real>::Impl::ensure_slot(Slot<Real>& s, std::size_t particles,
     s.pinned = cl::Buffer(dev.context, CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR, need * sizeof(Real));
     s.host = static_cast<Real*>(s.queue.enqueueMapBuffer(
         s.pinned, CL_TRUE, CL_MAP_READ | CL_MAP_WRITE, 0, need * sizeof(Real)));
-    s.fields = device_buffer<Real>(dev.context, need);
+    // Zero copy: the kernels run on the pinned buffer itself (one host copy per way, not two).
+    s.fields = zero_copy ? s.pinned : device_buffer<Real>(dev.context, need);
     s.scratch = device_buffer<Real>(dev.context, scratch_values());
     s.capacity = need;
     s.scratch_capacity = scratch_values();
@@ -550,10 +551,16 @@ void OpenClEngine<Real>::Impl::run_swapped(ParticlePool<Real>& pool, const PoolP
             s.count = count;
             stage(s, pool);
             const std::size_t b = count * cells * sizeof(Real);
-            s.queue.enqueueWriteBuffer(s.fields, CL_FALSE, 0, b, s.host);
-            launch(s.queue, pool, s.fields, s.scratch, first, count, 0, round * k, k,
-                   plan.param_stride);
-            s.queue.enqueueReadBuffer(s.fields, CL_FALSE, 0, b, s.host, nullptr, &s.downloaded);
+            if (zero_copy) {  // hand the pinned buffer to the kernels and map it back after them
+                s.queue.enqueueUnmapMemObject(s.pinned, s.host);
+                launch(s.queue, pool, s.fields, s.scratch, first, count, 0, round * k, k, plan.param_stride);
+                s.host = static_cast<Real*>(s.queue.enqueueMapBuffer(s.pinned, CL_FALSE, CL_MAP_READ | CL_MAP_WRITE, 0,
+                                                                     s.capacity * sizeof(Real), nullptr, &s.downloaded));
+            } else {
+                s.queue.enqueueWriteBuffer(s.fields, CL_FALSE, 0, b, s.host);
+                launch(s.queue, pool, s.fields, s.scratch, first, count, 0, round * k, k, plan.param_stride);
+                s.queue.enqueueReadBuffer(s.fields, CL_FALSE, 0, b, s.host, nullptr, &s.downloaded);
+            }
             s.queue.flush();
             bytes += 2.0 * static_cast<double>(b);
             if (opt.on_device) opt.on_device(first, count);

@@ -43,8 +43,9 @@ struct EngineOptions {
     bool contract = false;            // allow fused multiply-add in the kernels
     int host_threads = 0;             // OpenMP threads for host copies; 0: default
     bool verbose = false;             // progress and choices on stderr
-    bool zero_copy = true;            // resident mode on a host-unified device (pocl): the
-                                      // device buffer wraps the pool's storage, no second copy
+    bool zero_copy = true;            // on a host-unified device (pocl): resident, the device
+                                      // buffer wraps the pool's storage (no second copy);
+                                      // swapped, the kernels run on the pinned buffers
     // Debug/test hook: called after particles [first, first + count) were handed to the
     // device (staged and, with poison, NaN-filled in the pool) and before they come back.
     std::function<void(std::size_t first, std::size_t count)> on_device;
@@ -57,7 +58,7 @@ struct EngineInfo {
                 fixed_device_bytes = 0;
     int queues = 0;
     long residency_substeps = 0;
-    bool zero_copy = false;  // resident fields in the pool's own storage (no device copy)
+    bool zero_copy = false;  // resident: the pool's own storage; swapped: the pinned buffers
     std::string build_options;
 };
 
