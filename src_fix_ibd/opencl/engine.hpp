@@ -7,14 +7,16 @@
 //     engine->advance(pool, dt);
 //
 // Modes (docs/opencl.md):
-//   resident  every particle's field is on the device during an advance: one upload, all
-//             sub-steps, one download.
+//   resident  each pool's fields stay in a device buffer between advances (keyed by the pool's
+//             id and storage generation); an advance uploads the slots written on the host since
+//             the last one (ParticlePool::written_since) and downloads the slots it stepped. On a
+//             host-unified device the buffer wraps the pool's own storage (zero_copy).
 //   swapped   packets of `packet` particles are staged through pinned host buffers
 //             (CL_MEM_ALLOC_HOST_PTR, mapped once) on `queues` in-order queues, so the upload of
 //             one packet, the compute of another and the download of a third overlap. Each
 //             residency runs `residency_substeps` sub-steps (0: all of the advance). Device
 //             memory for fields is bounded by `swap_memory` bytes.
-// The host pool is the master copy between advances. Ledger: source heat exactly as the CPU
+// The host copy is current after every advance (stepped slots come down at once). Ledger: source heat exactly as the CPU
 // engine; boundary heat from the energy balance (stored-heat change minus source heat, exact to
 // round-off for the conservative operator), so energy_rel_drift carries no information for this
 // engine -- check conservation with the CPU engine.
