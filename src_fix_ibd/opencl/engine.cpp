@@ -179,8 +179,13 @@ template <class Real> OpenClEngine<Real>::OpenClEngine(const EngineOptions& o) :
         for (Slot<Real>& s : m.slots) s.queue = cl::CommandQueue(m.dev.context, m.dev.device);
         // CPU devices (pocl): one work-item per particle measured fastest (docs/opencl.md).
         m.local = o.local_size ? o.local_size : (m.dev.is_gpu ? 128 : 1);
-        // Poison NaN-fills the host copy while the device works: that needs a separate copy.
-        m.zero_copy = o.zero_copy && !o.poison &&
+        // Poison NaN-fills the host copy while the device works: that needs a separate copy. So
+        // does IBD_OPENCL_ZERO_COPY=no, which lets the fix's tests run a separate device buffer
+        // (the path of a discrete device) on a host-unified one.
+        const char* env = std::getenv("IBD_OPENCL_ZERO_COPY");
+        const bool env_off = env && (std::strcmp(env, "no") == 0 || std::strcmp(env, "0") == 0 ||
+                                     std::strcmp(env, "off") == 0);
+        m.zero_copy = o.zero_copy && !o.poison && !env_off &&
                       m.dev.device.template getInfo<CL_DEVICE_HOST_UNIFIED_MEMORY>() == CL_TRUE;
         m.log("device " + m.dev.platform_name + " / " + m.dev.device_name + ", options " +
               m.options);

@@ -46,6 +46,21 @@ if(TARGET ibd_opencl AND TARGET liggghts-ibd)
     set_tests_properties(opencl.fix_backend_discharge_${scheme}_np${np} PROPERTIES LABELS opencl TIMEOUT 300
                          SKIP_RETURN_CODE 77)
   endforeach()
+  # The same with a separate device buffer (the path of a discrete device; on pocl zero copy
+  # would hide a slot that was written on the host but not uploaded): insertions, deletions, lost
+  # atoms and a restart read into the pools must all reach the device.
+  add_test(NAME opencl.fix_backend_discharge_rkl2_np1_device_copy
+           COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fix_backend.py
+                   --exe $<TARGET_FILE:liggghts-ibd> --deck ${PROJECT_SOURCE_DIR}/liggghts_inputs/in.discharge
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/fix_backend_discharge_device_copy --np 1
+                   --scheme rkl2 --dump discharge.dump --traffic-max 1.2)
+  add_test(NAME opencl.fix_backend_restart_device_copy
+           COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fix_backend.py
+                   --exe $<TARGET_FILE:liggghts-ibd> --deck ${PROJECT_SOURCE_DIR}/liggghts_inputs/in.contact_restart
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/fix_backend_restart_device_copy --restart --tol 1e-12)
+  set_tests_properties(opencl.fix_backend_discharge_rkl2_np1_device_copy opencl.fix_backend_restart_device_copy
+                       PROPERTIES LABELS opencl TIMEOUT 300 SKIP_RETURN_CODE 77
+                       ENVIRONMENT IBD_OPENCL_ZERO_COPY=no)
   # A restart written with one backend and read with the other continues to the same values.
   add_test(NAME opencl.fix_backend_restart
            COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fix_backend.py

@@ -202,7 +202,8 @@ template <class Real> void expect_zero_copy_follows_the_pool(double tol) {
     }
     EXPECT_FALSE(dc.info().zero_copy);
     std::printf("zero copy: %s (device %s)\n", zc.info().zero_copy ? "yes" : "no", zc.info().device.c_str());
-    if (zc.info().platform.find("Portable Computing Language") != std::string::npos)
+    if (zc.info().platform.find("Portable Computing Language") != std::string::npos &&
+        !std::getenv("IBD_OPENCL_ZERO_COPY"))
         EXPECT_TRUE(zc.info().zero_copy);  // pocl's CPU device shares host memory
     // The buffer spans the pool's capacity (growth within it keeps the buffer).
     EXPECT_EQ(zc.info().field_device_bytes, a->capacity() * a->cells() * sizeof(Real));
