@@ -125,8 +125,8 @@ template <class Real> std::unique_ptr<ibd::ParticlePool<Real>> build_pool(const 
     const ibd::Boundary b = ibd::Boundary::from_rules(
         n, {{PatchSelector::MinusX, PatchBc::dirichlet(400.0)},
             {PatchSelector::PlusX, PatchBc::robin(50.0, 300.0)}});
-    auto pool = std::make_unique<ibd::ParticlePool<Real>>(
-        ibd::MetricCache::global().get(ss.unit, n), b.map);
+    // The bench builds one pool of one shape: its metric is the pool's own.
+    auto pool = std::make_unique<ibd::ParticlePool<Real>>(std::make_shared<const ibd::Metric>(ss.unit, n), b.map);
     const ibd::Material mat{2.0, 2500.0, 800.0};
     const std::size_t cells = pool->cells();
     pool->reserve(static_cast<std::size_t>(s.particles));

@@ -257,7 +257,8 @@ int run_solo(int argc, char** argv) {
         return 4;
     }
 
-    auto solver = make_solver(shape, n, mat, Boundary::from_rules(n, rules, corner_width), precision,
+    MetricCache metrics;  // this run's: the one particle's metric and the tables derived from it
+    auto solver = make_solver(metrics, shape, n, mat, Boundary::from_rules(n, rules, corner_width), precision,
                               conductivity.ratio);
     solver->set_parallel_inside(n >= 24);  // below that, thread start-up costs more than it saves
     solver->set_max_sweeps(args.integer("--max-sweeps", kDefaultMaxSweeps, 1, kDefaultMaxSweeps));

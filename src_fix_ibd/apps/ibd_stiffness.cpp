@@ -96,12 +96,8 @@ Row measure(int n, double m, double a, double b, double c, int power_max, int sp
     using namespace ibd;
     Row row{n, m, a, b, c};
     const ScaledShape s = normalise(Shape{a, b, c, m});
-    // rate_bounds_unit caches by metric and patch-map address: keep both alive for the run.
-    static std::vector<std::pair<std::shared_ptr<const Metric>, Boundary>> keep;
-    keep.emplace_back(std::make_shared<const Metric>(s.unit, n),
-                      Boundary::from_rules(n, {{PatchSelector::All, PatchBc::dirichlet(0)}}));
-    const Metric& metric = *keep.back().first;
-    const Boundary& bc = keep.back().second;
+    const Metric metric(s.unit, n);
+    const Boundary bc = Boundary::from_rules(n, {{PatchSelector::All, PatchBc::dirichlet(0)}});
     const double h = 2.0 / n, uniform = h * h / 6.0;
     row.gershgorin_ratio = 2.0 / rate_bounds_unit(metric, bc, 1.0).gershgorin / uniform;
     if (n > power_max && n > spectrum_max) return row;

@@ -81,12 +81,12 @@ void rotate_by(std::array<double, 4>& q, const double* w, double dt) {
 // What `count` new particles on this rank add (ibd/memory.hpp): their fields, and while no
 // metric exists yet the tables of every shape, the stable-step assembly, the scheme's scratch per
 // thread; for an implicit scheme the systems of `sizes` particle sizes.
-ibd::MemoryRun memory_run(const ibd::lig::FixConfig& cfg, bool sq_atoms, int count, double sizes) {
+ibd::MemoryRun memory_run(const ibd::lig::FixConfig& cfg, const ibd::MetricCache& metrics, bool sq_atoms, int count, double sizes) {
     ibd::MemoryRun m;
     m.grid = cfg.grid;
     m.real_size = cfg.precision == ibd::Precision::Double ? sizeof(double) : sizeof(float);
     m.particles = count;
-    const bool first = ibd::MetricCache::global().size() == 0;
+    const bool first = metrics.size() == 0;
     m.shapes = first ? (sq_atoms ? std::min<double>(count, 16) : static_cast<double>(cfg.shapes.size())) : 0;
     m.scheme = cfg.scheme;
 #ifdef _OPENMP
@@ -328,7 +328,7 @@ std::unique_ptr<ibd::ParticleSolver> FixIbdSuperquadric::build_solver(int i) {
             ibd::split_conductivity(k->second, tensor);  // validated by the parser
             material.k = tensor.k;
         }
-        auto solver = ibd::make_solver(shape, cfg_.grid, material, boundary_for(region_mask(i)).boundary,
+        auto solver = ibd::make_solver(metrics_, shape, cfg_.grid, material, boundary_for(region_mask(i)).boundary,
                                        cfg_.precision, tensor.ratio, pools_);
         solver->set_economy(cfg_.economy);
         if (const auto g = cfg_.generation.find(atom->type[i]); g != cfg_.generation.end())
@@ -380,11 +380,11 @@ void FixIbdSuperquadric::check_memory(int count) {
     for (int i = 0; i < atom->nlocal && sizes.size() < 16; ++i)
         if ((atom->mask[i] & groupbit) && !solvers_[i]) sizes.insert({atom->type[i], atom->radius[i]});
     const double nsizes = static_cast<double>(std::max<std::size_t>(sizes.size(), 1));
-    const std::string mine = ibd::check_fits(memory_run(cfg_, sq_, count, nsizes), "");
+    const std::string mine = ibd::check_fits(memory_run(cfg_, metrics_, sq_, count, nsizes), "");
     int worst[2] = {mine.empty() ? 0 : count, comm->me}, global[2];
     MPI_Allreduce(worst, global, 1, MPI_2INT, MPI_MAXLOC, world);
     if (!global[0]) return;
-    const std::string why = ibd::check_fits(memory_run(cfg_, sq_, global[0], nsizes), "");
+    const std::string why = ibd::check_fits(memory_run(cfg_, metrics_, sq_, global[0], nsizes), "");
     fail("keyword 'grid " + std::to_string(cfg_.grid) + "'" +
          (why.empty() ? ": too little memory on rank " + std::to_string(global[1]) : why) +
          " (on rank " + std::to_string(global[1]) + ")");

@@ -195,6 +195,7 @@ private:
     std::vector<double> conductivity_, capacity_;  // per atom type (index type - 1)
     class FixPropertyAtom *fix_h_ = nullptr, *fix_tinf_ = nullptr;
     // The particles' state lives in these pools; solvers_ are views of their slots.
+    ibd::MetricCache metrics_;  // this fix's metrics; the tables derived from each live in it
     std::shared_ptr<ibd::PoolRegistry> pools_ = std::make_shared<ibd::PoolRegistry>();
     std::vector<std::unique_ptr<ibd::ParticleSolver>> solvers_;
     std::vector<std::array<double, 4>> quat_;

@@ -7,6 +7,7 @@
 
 #include "ibd/lumped.hpp"
 #include "ibd/solver.hpp"
+#include "test_metrics.hpp"
 
 namespace ibd {
 namespace {

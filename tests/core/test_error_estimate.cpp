@@ -12,6 +12,7 @@
 #include "ibd/error_estimate.hpp"
 #include "ibd/reference.hpp"
 #include "ibd/solver.hpp"
+#include "test_metrics.hpp"
 
 namespace ibd {
 namespace {

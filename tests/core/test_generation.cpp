@@ -11,6 +11,7 @@
 #include "ibd/generation.hpp"
 #include "ibd/integrator.hpp"
 #include "ibd/solver.hpp"
+#include "test_metrics.hpp"
 
 namespace ibd {
 namespace {

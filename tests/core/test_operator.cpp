@@ -10,6 +10,7 @@
 #include "ibd/kernel.hpp"
 #include "ibd/operator.hpp"
 #include "ibd/solver.hpp"
+#include "test_metrics.hpp"
 
 namespace ibd {
 namespace {

@@ -12,6 +12,7 @@
 
 #include "ibd/properties.hpp"
 #include "ibd/solver.hpp"
+#include "test_metrics.hpp"
 
 namespace ibd {
 namespace {

@@ -14,6 +14,7 @@
 #include "ibd/pool.hpp"
 #include "ibd/solver.hpp"
 #include "ibd/sweep.hpp"
+#include "test_metrics.hpp"
 
 namespace ibd {
 namespace {
@@ -62,7 +63,7 @@ void expect_close(const std::vector<Real>& a, const std::vector<Real>& b, double
 template <class Real> double tolerance() { return sizeof(Real) == 8 ? 1e-13 : 1e-6; }
 
 template <class Real> void residual_case(const Case& cs) {
-    const auto metric = MetricCache::global().get(normalise(cs.shape).unit, cs.n);
+    const auto metric = test::metrics().get(normalise(cs.shape).unit, cs.n);
     const Boundary b = mixed_boundary(cs.n);
     const std::vector<Real> patch = b.packed<Real>();
     const OperatorView<Real> op = make_view<Real>(*metric, *b.map, patch.data(), 2.0, 1.3e-3);
@@ -90,7 +91,7 @@ TEST(Sweep, ResidualEqualsReferenceFloat) {
 template <class Real> struct EulerSetup {
     static constexpr double k = 2.0, scale = 1.3e-3, rho_cp = 2500.0 * 800.0;
     explicit EulerSetup(const Case& cs)
-        : metric(MetricCache::global().get(normalise(cs.shape).unit, cs.n)),
+        : metric(test::metrics().get(normalise(cs.shape).unit, cs.n)),
           b(mixed_boundary(cs.n)),
           patch(b.packed<Real>()),
           op(make_view<Real>(*metric, *b.map, patch.data(), k, scale)),
@@ -212,7 +213,7 @@ TEST(Sweep, SolverEulerMatchesReferencePath) {
 
 // The table is one per live metric, rebuilt for a new metric.
 TEST(Sweep, TableIsSharedPerMetric) {
-    const auto m = MetricCache::global().get(normalise({1, 1, 1, 3}).unit, 6);
+    const auto m = test::metrics().get(normalise({1, 1, 1, 3}).unit, 6);
     EXPECT_EQ(sweep_table<double>(m).get(), sweep_table<double>(m).get());
     const auto other = std::make_shared<const Metric>(normalise({1, 1, 1, 3}).unit, 6);
     EXPECT_NE(sweep_table<double>(m).get(), sweep_table<double>(other).get());

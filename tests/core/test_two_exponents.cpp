@@ -10,6 +10,7 @@
 #include "ibd/geometry.hpp"
 #include "ibd/metric.hpp"
 #include "ibd/solver.hpp"
+#include "test_metrics.hpp"
 
 namespace ibd {
 namespace {

@@ -6,6 +6,7 @@
 
 #include "ibd/reference.hpp"
 #include "ibd/solver.hpp"
+#include "test_metrics.hpp"
 
 namespace ibd {
 namespace {

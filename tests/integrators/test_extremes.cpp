@@ -9,6 +9,7 @@
 #include <cstdlib>
 
 #include "ibd_test.hpp"
+#include "test_metrics.hpp"
 
 namespace ibd {
 namespace {

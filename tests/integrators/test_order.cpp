@@ -6,6 +6,7 @@
 #include <cstdio>
 
 #include "ibd_test.hpp"
+#include "test_metrics.hpp"
 
 namespace ibd {
 namespace {

@@ -8,6 +8,7 @@
 #include "ibd_test.hpp"
 #include "ibd/operator.hpp"
 #include "ibd/schemes.hpp"
+#include "test_metrics.hpp"
 
 namespace ibd {
 namespace {

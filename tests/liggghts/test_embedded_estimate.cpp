@@ -17,6 +17,7 @@
 #include "ibd/error_estimate.hpp"
 #include "embedded_liggghts.hpp"
 #include "liggghts/ibd_liggghts.hpp"
+#include "test_metrics.hpp"
 
 namespace {
 

@@ -14,6 +14,7 @@
 #include "ibd/contact.hpp"
 #include "ibd/solver.hpp"
 #include "liggghts/restart_record.hpp"
+#include "test_metrics.hpp"
 
 namespace rec = ibd::lig::record;
 

@@ -9,6 +9,7 @@
 #include "ibd/metric.hpp"
 #include "ibd/pool.hpp"
 #include "ibd/solver.hpp"
+#include "test_metrics.hpp"
 
 namespace ibd::test {
 
@@ -22,7 +23,7 @@ inline ibd::Boundary mixed_boundary(int n) {
 
 inline std::shared_ptr<const ibd::Metric> test_metric(int n) {
     const ibd::Shape shape{1.0, 0.8, 0.6, 4.0};
-    return ibd::MetricCache::global().get(ibd::normalise(shape).unit, n);
+    return ibd::test::metrics().get(ibd::normalise(shape).unit, n);
 }
 
 // Particle i's parameters (deterministic variety).

@@ -4,7 +4,6 @@
 #include <array>
 #include <cmath>
 #include <limits>
-#include <mutex>
 #include <numeric>
 
 #include "ibd/kernel.hpp"
@@ -68,16 +67,11 @@ FaceCorners build_face_corners(const Metric& m) {
     return fc;
 }
 
+// Kept by the metric (DerivedTables): freed with it, never handed to another.
 const FaceCorners& face_corners(const std::shared_ptr<const Metric>& metric) {
-    static std::mutex mutex;
-    static std::vector<std::pair<std::weak_ptr<const Metric>, std::unique_ptr<FaceCorners>>> cache;
-    std::lock_guard<std::mutex> lock(mutex);
-    cache.erase(std::remove_if(cache.begin(), cache.end(), [](const auto& e) { return e.first.expired(); }),
-                cache.end());
-    for (const auto& e : cache)
-        if (e.first.lock() == metric) return *e.second;
-    cache.emplace_back(metric, std::make_unique<FaceCorners>(build_face_corners(*metric)));
-    return *cache.back().second;
+    const Metric& m = *metric;
+    return *m.derived().get<const FaceCorners>(
+        [&m] { return std::make_shared<const FaceCorners>(build_face_corners(m)); });
 }
 
 // Gauss-Legendre nodes and weights on [-1, 1], 16 points.

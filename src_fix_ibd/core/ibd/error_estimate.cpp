@@ -88,17 +88,20 @@ bool failed(const AdvanceResult& r, const char* what, StepErrors& out) {
     return true;
 }
 
-// The patch map of the copies on other grids, one per (grid, rules, corner width), kept for the run:
-// the step bounds are cached by map address (operator.cpp), so a map made per estimate would be
-// bounded anew each time, and a freed one's address could come back with other rules.
-std::shared_ptr<const PatchMap> grid_map(int n, const PatchMap& fine) {
-    using Key = std::tuple<int, std::vector<PatchSelector>, double>;
-    static std::mutex mutex;
-    static std::map<Key, std::shared_ptr<const PatchMap>> maps;
-    const Key key{n, fine.rules(), fine.corner_width()};
-    std::lock_guard<std::mutex> lock(mutex);
-    auto& map = maps[key];
-    if (!map) map = std::make_shared<const PatchMap>(n, fine.rules(), fine.corner_width());
+// The patch map of the copies on `metric` (another grid), one per (rules, corner width), kept by
+// that metric (DerivedTables): the step bounds are cached by map (operator.cpp), so a map made
+// per estimate would be bounded anew each time.
+std::shared_ptr<const PatchMap> grid_map(const Metric& metric, const PatchMap& fine) {
+    using Key = std::tuple<std::vector<PatchSelector>, double>;
+    struct Maps {
+        std::mutex mutex;
+        std::map<Key, std::shared_ptr<const PatchMap>> by_rules;
+    };
+    Maps& maps = metric.derived().get<Maps>();
+    const Key key{fine.rules(), fine.corner_width()};
+    std::lock_guard<std::mutex> lock(maps.mutex);
+    auto& map = maps.by_rules[key];
+    if (!map) map = std::make_shared<const PatchMap>(metric.n(), fine.rules(), fine.corner_width());
     return map;
 }
 
@@ -156,8 +159,7 @@ namespace {
 // cells, `sources` already on its cells, a fresh ledger (the copy's field is its initial heat).
 std::unique_ptr<ParticleSolver> copy_on_grid(const ParticleSolver& solver, std::shared_ptr<const Metric> metric,
                                              std::vector<double> field, std::vector<PointSource> sources) {
-    const int n = metric->n();
-    Boundary boundary{grid_map(n, *solver.boundary().map), solver.boundary().values};
+    Boundary boundary{grid_map(*metric, *solver.boundary().map), solver.boundary().values};
     auto copy = ParticleSolver::create(solver.precision(), std::move(metric), solver.scale(), solver.material(),
                                        boundary);
     copy_setup(solver, *copy);
@@ -175,7 +177,7 @@ std::unique_ptr<ParticleSolver> copy_on_grid(const ParticleSolver& solver, std::
 
 std::unique_ptr<ParticleSolver> coarse_copy(const ParticleSolver& solver) {
     const Metric& fine = solver.metric();
-    auto metric = MetricCache::global().get(fine.unit_shape(), fine.n() / 2, fine.k_ratio());
+    auto metric = fine.on_grid(fine.n() / 2);
     std::vector<PointSource> sources = solver.sources();
     for (PointSource& s : sources) s.cell = parent_cell(s.cell, fine.n());
     return copy_on_grid(solver, std::move(metric), restrict_field(fine, field_of(solver)), std::move(sources));
@@ -200,7 +202,7 @@ std::vector<double> prolong_field(int n, const std::vector<double>& field) {
 std::unique_ptr<ParticleSolver> fine_copy(const ParticleSolver& solver) {
     const Metric& coarse = solver.metric();
     const int n = coarse.n(), m = 2 * n;
-    auto metric = MetricCache::global().get(coarse.unit_shape(), m, coarse.k_ratio());
+    auto metric = coarse.on_grid(m);
     std::vector<PointSource> sources;
     for (const PointSource& s : solver.sources()) {
         const std::size_t nn = static_cast<std::size_t>(n);

@@ -55,7 +55,7 @@ constexpr double kLinearTolerance = 1e-10;  // relative residual ||r|| / ||rhs||
 constexpr double kAcceptTolerance = 1e-7;   // above this a solve counts as failed
 constexpr int kMaxIterations = 500;         // per BiCGSTAB call (1-10 are typical)
 constexpr int kMaxRestarts = 8;             // breakdown restarts within one call
-constexpr std::size_t kCacheEntries = 16;   // ~30 MB each at grid 32 (ILUT fill 4)
+constexpr std::size_t kCacheEntries = 16;   // per metric; ~30 MB each at grid 32 (ILUT fill 4)
 constexpr int kSplitFactor = 4;             // sub-steps per split of a failed step
 constexpr int kMaxSplits = 2;               // at most kSplitFactor^kMaxSplits sub-steps
 
@@ -167,11 +167,18 @@ std::shared_ptr<const LinearSystem> build_system(const Stepper<Real>& s, const D
 template <class Real>
 std::shared_ptr<const LinearSystem> cached_system(const Stepper<Real>& s, const DoubleOperator& d,
                                                   double tau, int level) {
-    static std::mutex mutex;
-    static std::map<Key, std::shared_ptr<const LinearSystem>> cache;
-    static std::deque<Key> order;
-    // A view not made by make_view has no serial numbers: it is built, never cached.
-    if (s.op.metric_id == 0 || s.op.map_id == 0) return build_system(s, d, tau, level);
+    // A view not made by make_view has no metric: it is built, never cached.
+    if (!s.op.metric || s.op.map_id == 0) return build_system(s, d, tau, level);
+    // Kept by the metric (DerivedTables), the latest kCacheEntries of it.
+    struct Systems {
+        std::mutex mutex;
+        std::map<Key, std::shared_ptr<const LinearSystem>> by_key;
+        std::deque<Key> order;
+    };
+    Systems& store = s.op.metric->derived().template get<Systems>();
+    std::mutex& mutex = store.mutex;
+    std::map<Key, std::shared_ptr<const LinearSystem>>& cache = store.by_key;
+    std::deque<Key>& order = store.order;
     const Key key = make_key(s, d.patch, tau, level);
     {
         std::lock_guard<std::mutex> lock(mutex);

@@ -150,9 +150,17 @@ ScaledShape normalise(const Shape& s) {
     return {Shape{s.a / l, s.b / l, s.c / l, s.m, s.n2}, l};
 }
 
-MetricCache& MetricCache::global() {
-    static MetricCache cache;
-    return cache;
+std::shared_ptr<const Metric> Metric::on_grid(int m) const {
+    if (m == n_) throw std::invalid_argument("Metric::on_grid: grid " + std::to_string(m) + " is this metric's");
+    struct Siblings {
+        std::mutex mutex;
+        std::map<int, std::shared_ptr<const Metric>> by_grid;
+    };
+    Siblings& s = derived_.get<Siblings>();
+    std::lock_guard<std::mutex> lock(s.mutex);
+    std::shared_ptr<const Metric>& sibling = s.by_grid[m];
+    if (!sibling) sibling = std::make_shared<const Metric>(unit_, m, k_ratio_);
+    return sibling;
 }
 
 std::shared_ptr<const Metric> MetricCache::get(const Shape& unit, int n, const Mat3& k_ratio) {

@@ -3,14 +3,50 @@
 // kernels/ibd_kernel.h). docs/method.md section 2.
 #pragma once
 #include <cstdint>
+#include <functional>
+#include <map>
 #include <memory>
 #include <mutex>
+#include <type_traits>
+#include <typeindex>
 #include <vector>
 
 #include "ibd/geometry.hpp"
 #include "ibd/object_id.hpp"
 
 namespace ibd {
+
+// Tables derived from one metric alone (sweep tables, contact face corners, step bounds, implicit
+// systems, the metric on half or twice the grid), one per type, built on first use and freed with
+// the metric: a table can never be handed to another metric (docs/method.md, "State and caches").
+// Thread-safe (OpenMP steps particles in parallel); a copied metric starts with none.
+class DerivedTables {
+public:
+    DerivedTables() = default;
+    DerivedTables(const DerivedTables&) {}
+    DerivedTables& operator=(const DerivedTables&) { return *this; }
+
+    // The table of type T, made by build() the first time (under the lock: a builder may ask
+    // for other tables of the same metric, never for T itself).
+    template <class T> std::shared_ptr<T> get(const std::function<std::shared_ptr<T>()>& build) {
+        std::lock_guard<std::recursive_mutex> lock(mutex_);
+        std::shared_ptr<void>& slot = tables_[std::type_index(typeid(T))];
+        if (!slot) slot = std::const_pointer_cast<std::remove_const_t<T>>(build());
+        return std::static_pointer_cast<T>(slot);
+    }
+    // A default-constructed T (a keyed store with its own lock, say).
+    template <class T> T& get() {
+        return *get<T>([] { return std::make_shared<T>(); });
+    }
+    std::size_t size() const {
+        std::lock_guard<std::recursive_mutex> lock(mutex_);
+        return tables_.size();
+    }
+
+private:
+    mutable std::recursive_mutex mutex_;
+    std::map<std::type_index, std::shared_ptr<void>> tables_;
+};
 
 class Metric {
 public:
@@ -47,6 +83,12 @@ public:
     double total_boundary_area() const;  // unit shape
     std::size_t bytes() const;
 
+    // Tables derived from this metric (DerivedTables); they live and die with it.
+    DerivedTables& derived() const { return derived_; }
+    // The metric of the same shape and conductivity ratio on grid m (the error estimate's copies
+    // on half or twice the grid), built once and kept by this metric.
+    std::shared_ptr<const Metric> on_grid(int m) const;
+
 private:
     Shape unit_;
     int n_;
@@ -58,6 +100,7 @@ private:
     std::vector<std::uint32_t> bcell_;  // the cell behind each boundary face
     double total_volume_ = 0;
     std::uint64_t id_ = next_object_id();
+    mutable DerivedTables derived_;
 };
 
 template <> inline const std::vector<double>& Metric::kface<double>() const { return kface_d_; }
@@ -83,10 +126,10 @@ struct ScaledShape {
 };
 ScaledShape normalise(const Shape& s);
 
-// Thread-safe cache: one Metric per (normalised shape, grid, conductivity ratio).
+// Thread-safe cache: one Metric per (normalised shape, grid, conductivity ratio). Owned by whoever
+// runs (the fix, ibd-solo, ibd-bench, a test) and passed down; there is no process-wide one.
 class MetricCache {
 public:
-    static MetricCache& global();
     std::shared_ptr<const Metric> get(const Shape& unit, int n, const Mat3& k_ratio = identity3());
     std::size_t size() const;
     void clear();

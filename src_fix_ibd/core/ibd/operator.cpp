@@ -23,6 +23,7 @@ OperatorView<Real> make_view(const Metric& metric, const PatchMap& map, const Re
     v.area_scale = static_cast<Real>(scale * scale);
     v.metric_id = metric.id();
     v.map_id = map.id();
+    v.metric = &metric;
     return v;
 }
 
@@ -179,18 +180,23 @@ SparseOperator assemble(const OperatorView<double>& op) {
 }
 
 RateBounds rate_bounds_unit(const Metric& metric, const Boundary& boundary, double h_scale) {
-    // Keyed by the patch types and the rounded Biot numbers: everything else scales exactly
-    // with k / (rho c_p L^2).
+    // Kept by the metric (DerivedTables), keyed by the patch map's serial number, the patch
+    // types and the rounded Biot numbers: everything else scales exactly with k / (rho c_p L^2).
     const std::vector<double> patch = boundary.packed_for_bound(h_scale);
-    using Key = std::tuple<std::uint64_t, std::uint64_t, std::vector<double>>;
-    static std::mutex mutex;
-    static std::map<Key, RateBounds> cache;
+    using Key = std::tuple<std::uint64_t, std::vector<double>>;
+    struct Bounds {
+        std::mutex mutex;
+        std::map<Key, RateBounds> by_boundary;
+    };
+    Bounds& store = metric.derived().get<Bounds>();
+    std::mutex& mutex = store.mutex;
+    std::map<Key, RateBounds>& cache = store.by_boundary;
     std::vector<double> types;
     for (std::size_t p = 0; p < boundary.values.size(); ++p) {
         types.push_back(patch[p * IBD_PATCH_STRIDE]);
         types.push_back(patch[p * IBD_PATCH_STRIDE + 2]);
     }
-    Key key{metric.id(), boundary.map->id(), types};
+    Key key{boundary.map->id(), types};
     {
         std::lock_guard<std::mutex> lock(mutex);
         auto it = cache.find(key);

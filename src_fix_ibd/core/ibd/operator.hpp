@@ -21,6 +21,9 @@ template <class Real> struct OperatorView {
     Real flux_scale = 0;  // k L h
     Real area_scale = 0;  // L^2
     std::uint64_t metric_id = 0, map_id = 0;  // Metric::id(), PatchMap::id() (cache keys)
+    // The metric the view was made from (make_view; null otherwise): the owner of the tables
+    // derived from it (implicit systems, Metric::derived).
+    const Metric* metric = nullptr;
 };
 
 template <class Real>

@@ -579,13 +579,14 @@ std::unique_ptr<ParticleSolver> ParticleSolver::create(Precision precision,
                                                      std::move(pools));
 }
 
-std::unique_ptr<ParticleSolver> make_solver(const Shape& shape, int n, const Material& material,
-                                            const Boundary& boundary, Precision precision,
-                                            const Mat3& k_ratio, std::shared_ptr<PoolRegistry> pools) {
+std::unique_ptr<ParticleSolver> make_solver(MetricCache& metrics, const Shape& shape, int n,
+                                            const Material& material, const Boundary& boundary,
+                                            Precision precision, const Mat3& k_ratio,
+                                            std::shared_ptr<PoolRegistry> pools) {
     const std::string bad = shape.validate();
     if (!bad.empty()) throw std::invalid_argument(bad);
     const ScaledShape s = normalise(shape);
-    return ParticleSolver::create(precision, MetricCache::global().get(s.unit, n, k_ratio), s.scale,
+    return ParticleSolver::create(precision, metrics.get(s.unit, n, k_ratio), s.scale,
                                   material, boundary, std::move(pools));
 }
 

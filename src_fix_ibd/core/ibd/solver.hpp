@@ -220,11 +220,12 @@ Stats field_stats(const Metric& metric, const OperatorView<Real>& op, const Real
                   double source_watts, double mass_scale);
 template <class Real> double field_energy(const Metric& metric, const Real* t, double mass_scale);
 
-// Solver for a shape (any size): finds or builds the shared metric. `k_ratio`: an anisotropic
-// conductivity K / material.k in the body frame (anisotropy.hpp), identity when isotropic.
-// `pools`: the registry whose pools hold the particle (null: a pool of its own).
-std::unique_ptr<ParticleSolver> make_solver(const Shape& shape, int n, const Material& material,
-                                            const Boundary& boundary,
+// Solver for a shape (any size): finds or builds the shared metric in `metrics` (the caller's
+// cache). `k_ratio`: an anisotropic conductivity K / material.k in the body frame
+// (anisotropy.hpp), identity when isotropic. `pools`: the registry whose pools hold the
+// particle (null: a pool of its own).
+std::unique_ptr<ParticleSolver> make_solver(MetricCache& metrics, const Shape& shape, int n,
+                                            const Material& material, const Boundary& boundary,
                                             Precision precision = Precision::Double,
                                             const Mat3& k_ratio = identity3(),
                                             std::shared_ptr<PoolRegistry> pools = nullptr);

@@ -13,8 +13,6 @@
 
 #include <algorithm>
 #include <atomic>
-#include <map>
-#include <mutex>
 #include <utility>
 
 #include "ibd/kernel.hpp"
@@ -68,20 +66,10 @@ template <class Real> SweepTable<Real>::SweepTable(const Metric& metric) : n_(me
 
 template <class Real>
 std::shared_ptr<const SweepTable<Real>> sweep_table(const std::shared_ptr<const Metric>& metric) {
-    // Keyed by address, checked through the weak pointer: a metric freed and another allocated
-    // at the same address gets a new table.
-    using Entry = std::pair<std::weak_ptr<const Metric>, std::shared_ptr<const SweepTable<Real>>>;
-    static std::mutex mutex;
-    static std::map<const Metric*, Entry> cache;
-    std::lock_guard<std::mutex> lock(mutex);
-    for (auto it = cache.begin(); it != cache.end();)  // drop the tables of freed metrics
-        it = it->second.first.expired() ? cache.erase(it) : std::next(it);
-    Entry& e = cache[metric.get()];
-    if (!e.second || e.first.lock() != metric) {
-        e.first = metric;
-        e.second = std::make_shared<const SweepTable<Real>>(*metric);
-    }
-    return e.second;
+    // Kept by the metric (DerivedTables): freed with it, never handed to another.
+    const Metric& m = *metric;
+    return m.derived().get<const SweepTable<Real>>(
+        [&m] { return std::make_shared<const SweepTable<Real>>(m); });
 }
 
 namespace {
