@@ -124,8 +124,8 @@ std::shared_ptr<ibd::PropertyTables> tables_from(const ibd::cli::Args& args, con
     if (args.has("--k-table") && (args.has("--k") || args.has("--k-tensor")))
         args.fail("--k-table", "replaces --k and --k-tensor: give one of them");
     if (args.has("--cp-table") && args.has("--cp")) args.fail("--cp-table", "replaces --cp: give one of them");
-    if (ibd::find_scheme(scheme))  // an unknown name is --scheme's own error
-        if (const std::string bad = ibd::property_scheme_error(scheme); !bad.empty()) args.fail("--scheme", bad);
+    if (ibd::Scheme id; ibd::parse_scheme(scheme, id))  // an unknown name is --scheme's own error
+        if (const std::string bad = ibd::property_scheme_error(id); !bad.empty()) args.fail("--scheme", bad);
     return tables;
 }
 
@@ -219,8 +219,9 @@ int run_solo(int argc, char** argv) {
     if (t_end / dt_out > kMaxIntervals)
         args.fail("--dt", "--t-end / --dt = " + number_text(t_end / dt_out) +
                               " output intervals, more than " + number_text(kMaxIntervals));
-    const std::string scheme = args.text("--scheme", "euler");
-    if (!find_scheme(scheme)) args.fail("--scheme", "'" + scheme + "' is not one of " + scheme_names());
+    const std::string scheme = args.text("--scheme", "euler");  // the user's word (messages, output)
+    Scheme scheme_id = Scheme::Euler;
+    if (!parse_scheme(scheme, scheme_id)) args.fail("--scheme", "'" + scheme + "' is not one of " + scheme_names());
     Precision precision = Precision::Double;
     if (!parse_precision(args.text("--precision", "double"), precision))
         args.fail("--precision", "'" + args.text("--precision", "") + "' is not double|float");
@@ -250,7 +251,7 @@ int run_solo(int argc, char** argv) {
     MemoryRun memory_run;
     memory_run.grid = n;
     memory_run.real_size = precision == Precision::Double ? sizeof(double) : sizeof(float);
-    memory_run.scheme = scheme;
+    memory_run.scheme = scheme_id;
     const MemoryEstimate memory = estimate_memory(memory_run);
     if (const std::string why = check_fits(memory_run, "--grid " + std::to_string(n)); !why.empty()) {
         std::fprintf(stderr, "ERROR: %s\n", why.c_str());
@@ -300,7 +301,7 @@ int run_solo(int argc, char** argv) {
     while (t < t_end) {
         double dt = std::min(dt_out, t_end - t);
         if (next_slice < slice_times.size()) dt = std::min(dt, slice_times[next_slice] - t);
-        const AdvanceResult r = solver->advance(dt, scheme);
+        const AdvanceResult r = solver->advance(dt, scheme_id);
         steps += r.substeps;
         sweeps += r.sweeps;
         dt_used = r.dt_sub;

@@ -545,6 +545,7 @@ std::string parse_fix_args(const std::vector<std::string>& args, int ntypes, Fix
     if ((cfg.vtk_every > 0) != !cfg.vtk_prefix.empty())
         return "keywords 'vtk_every' and 'vtk_prefix' must be given together";
     if (cfg.scheme.empty()) cfg.scheme = cfg.backend == "cpu" ? "auto" : "euler";
+    parse_scheme(cfg.scheme, cfg.scheme_id);  // a name of the table: checked where it was read
     if (cfg.estimate_every > 0 && !estimate_grid_problem(cfg.grid).empty())
         return "keyword 'error_estimate' " + estimate_grid_problem(cfg.grid) + " (got grid " +
                std::to_string(cfg.grid) + ")";
@@ -556,7 +557,7 @@ std::string parse_fix_args(const std::vector<std::string>& args, int ntypes, Fix
         return "keyword 'scheme': '" + cfg.scheme + "' is an implicit scheme and runs on the CPU only; backend " +
                cfg.backend + " runs euler, rkl2, euler-fct or auto (or use backend cpu)";
     if (!cfg.property_tables.empty())  // particles with tables run the explicit schemes
-        if (const std::string bad = property_scheme_error(cfg.scheme); !bad.empty())
+        if (const std::string bad = property_scheme_error(cfg.scheme_id); !bad.empty())
             return "keyword '" + std::string(cfg.property_tables.begin()->second->k.empty() ? "cp_table" : "k_table") +
                    "': " + bad;
     if (cfg.backend == "cpu" && !cfg.backend_options.empty())

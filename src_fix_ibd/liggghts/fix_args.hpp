@@ -36,6 +36,7 @@ struct FixConfig {
     // Empty until parsed: `auto` on backend cpu (the stable, cheapest scheme for the step),
     // `euler` on a pool engine (the only scheme it runs).
     std::string scheme;
+    Scheme scheme_id = Scheme::Euler;  // `scheme` parsed (validate): what the library is given
     Precision precision = Precision::Double;
     ShapeUnits shape_units = ShapeUnits::Absolute;
     DensitySource density = DensitySource::Mass;

@@ -69,7 +69,7 @@ void FixIbdSuperquadric::estimate_errors(double dt) {
         const int i = members[k];
         local[3 * k] = static_cast<double>(atom->tag[i]);
         try {
-            const ibd::StepErrors e = ibd::estimate_step_errors(*solvers_[i], dt, cfg_.scheme);
+            const ibd::StepErrors e = ibd::estimate_step_errors(*solvers_[i], dt, cfg_.scheme_id);
             ok[k] = e.ok;
             local[3 * k + 1] = e.time_K;
             local[3 * k + 2] = e.grid_K;

@@ -88,7 +88,7 @@ ibd::MemoryRun memory_run(const ibd::lig::FixConfig& cfg, const ibd::MetricCache
     m.particles = count;
     const bool first = metrics.size() == 0;
     m.shapes = first ? (sq_atoms ? std::min<double>(count, 16) : static_cast<double>(cfg.shapes.size())) : 0;
-    m.scheme = cfg.scheme;
+    m.scheme = cfg.scheme_id;
 #ifdef _OPENMP
     m.threads = first ? omp_get_max_threads() : 0;
 #else
@@ -115,7 +115,7 @@ FixIbdSuperquadric::FixIbdSuperquadric(LAMMPS* lammps, int narg, char** arg) : F
     if (const std::string bad = ibd::lig::parse_fix_args(words, atom->ntypes, cfg_); !bad.empty())
         fail(bad);
     if (cfg_.contact_model != "none") model_ = ibd::make_contact_model(cfg_.contact_model);
-    if (const ibd::SchemeEntry* scheme = ibd::find_scheme(cfg_.scheme)) scheme_rings_ = scheme->rings;
+    scheme_rings_ = ibd::scheme_entry(cfg_.scheme_id).rings;
     if (cfg_.density == ibd::lig::DensitySource::Atom && !atom->density_flag)
         fail("keyword 'density atom' needs per-atom density (atom_style granular)");
     resolve_regions();
@@ -448,7 +448,7 @@ void FixIbdSuperquadric::thermal_step() {
         std::vector<ibd::AdvanceResult> results(n);
 #pragma omp parallel for schedule(dynamic, 4) if (n >= 16)
         for (int i = 0; i < n; ++i)
-            if (solvers_[i]) results[i] = solvers_[i]->advance(dt, cfg_.scheme);
+            if (solvers_[i]) results[i] = solvers_[i]->advance(dt, cfg_.scheme_id);
         for (int i = 0; i < n; ++i) {
             if (!solvers_[i]) continue;
             if (!results[i].ok) bad_cell[i] = std::max(results[i].bad_cell, 0L);
@@ -527,11 +527,11 @@ void FixIbdSuperquadric::advance_on_engine(ibd::PoolEngine<Real>& engine, double
         // for which `auto` picks a scheme the engine does not run (trbdf2, implicit-be): `auto`
         // then gives the same results on both backends.
         const bool generates = s.generation().active() || s.properties();  // [properties hook]
-        const bool host_scheme = generates || (cfg_.scheme == "auto" && !engine.runs(s.auto_choice(dt)));
+        const bool host_scheme = generates || (cfg_.scheme_id == ibd::Scheme::Auto && !engine.runs(s.auto_choice(dt)));
         const bool on_host = host_scheme || s.plan() != ibd::StepPlan::Resolved;
         s.set_engine_steps(!on_host);
         if (on_host) {
-            const ibd::AdvanceResult r = s.advance(dt, host_scheme ? cfg_.scheme : "euler");
+            const ibd::AdvanceResult r = s.advance(dt, host_scheme ? cfg_.scheme_id : ibd::Scheme::Euler);
             if (!r.ok) bad_cell[i] = 0;
             count_plan(r, i);
             continue;

@@ -56,6 +56,8 @@ ProgramCache& ProgramCache::global() {
 cl::Program ProgramCache::get(const DeviceChoice& dev, const std::string& file,
                               const std::string& options) {
     const std::string source = read_kernel_file(file);
+    // The context's handle is a safe key: every cached program holds a reference to its context
+    // (OpenCL retains it), so no context of a cached program is freed and its handle reused.
     std::ostringstream key;
     key << reinterpret_cast<std::uintptr_t>(dev.context()) << '\0' << options << '\0' << source;
     std::lock_guard<std::mutex> lock(mutex_);

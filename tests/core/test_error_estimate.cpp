@@ -69,8 +69,8 @@ Ratios report(const char* what, int n, double factor, const StepErrors& est, con
 
 // Both grid estimates of the step (the half copy only for comparison with the default).
 std::pair<StepErrors, StepErrors> estimates(const ParticleSolver& s, double dt) {
-    const StepErrors finer = estimate_step_errors(s, dt, "auto", GridCopy::Finer);
-    const StepErrors half = estimate_step_errors(s, dt, "auto", GridCopy::Half);
+    const StepErrors finer = estimate_step_errors(s, dt, Scheme::Auto, GridCopy::Finer);
+    const StepErrors half = estimate_step_errors(s, dt, Scheme::Auto, GridCopy::Half);
     EXPECT_TRUE(finer.ok) << finer.message;
     EXPECT_TRUE(half.ok) << half.message;
     EXPECT_EQ(finer.time_K, half.time_K);
@@ -261,18 +261,18 @@ TEST(ErrorEstimate, GridsFromFourTo512) {
 TEST(ErrorEstimate, HalfCopyRefusesSmallGrids) {
     auto s = make_solver({1, 1, 1, 2}, 6, {1, 1, 1}, cold_surface(6));
     s->fill(1);
-    const StepErrors e = estimate_step_errors(*s, 0.1 * s->stable_dt(), "auto", GridCopy::Half);
+    const StepErrors e = estimate_step_errors(*s, 0.1 * s->stable_dt(), Scheme::Auto, GridCopy::Half);
     EXPECT_FALSE(e.ok);
     EXPECT_NE(e.message.find("even grid >= 8"), std::string::npos);
-    EXPECT_TRUE(estimate_step_errors(*s, 0.1 * s->stable_dt(), "auto").ok);
+    EXPECT_TRUE(estimate_step_errors(*s, 0.1 * s->stable_dt(), Scheme::Auto).ok);
 }
 
 TEST(ErrorEstimate, TimeOrders) {
-    EXPECT_EQ(scheme_time_order("euler"), 1);
-    EXPECT_EQ(scheme_time_order("implicit-be"), 1);
-    EXPECT_EQ(scheme_time_order("trbdf2"), 2);
-    EXPECT_EQ(scheme_time_order("rkl2"), 2);
-    EXPECT_EQ(scheme_time_order("auto"), 0);
+    EXPECT_EQ(scheme_time_order(Scheme::Euler), 1);
+    EXPECT_EQ(scheme_time_order(Scheme::ImplicitBe), 1);
+    EXPECT_EQ(scheme_time_order(Scheme::Trbdf2), 2);
+    EXPECT_EQ(scheme_time_order(Scheme::Rkl2), 2);
+    EXPECT_EQ(scheme_time_order(Scheme::Auto), 0);
 }
 
 // Each rank keeps the first `count` of its own tags, all ranks' picks are pooled and the first

@@ -1,10 +1,11 @@
-// Explicit state (docs/method.md, "State and caches"): the tables derived from a metric live and
+// Explicit state (docs/method.md section 8): the tables derived from a metric live and
 // die with it and cannot be handed to another metric; two cache owners share nothing.
 #include <gtest/gtest.h>
 
 #include <memory>
 #include <new>
 
+#include "ibd/integrator.hpp"
 #include "ibd/metric.hpp"
 #include "ibd/operator.hpp"
 #include "ibd/solver.hpp"
@@ -101,6 +102,53 @@ TEST(State, SolversOfTwoCachesGiveTheSameField) {
     EXPECT_EQ(run(a), run(b));
     EXPECT_EQ(a.size(), 1u);
     EXPECT_EQ(b.size(), 1u);
+}
+
+// The enum the library carries and the user's words: every name of the table parses to its own
+// entry and back; an unknown or differently spelt name is refused (the caller's message names it).
+TEST(State, SchemeEnumRoundTripsEveryNameOfTheTable) {
+    const std::vector<SchemeEntry>& table = scheme_table();
+    ASSERT_EQ(table.size(), 7u);
+    for (std::size_t i = 0; i < table.size(); ++i) {
+        const Scheme id = table[i].id;
+        EXPECT_EQ(static_cast<std::size_t>(id), i) << table[i].name;
+        Scheme parsed = id == Scheme::Euler ? Scheme::Auto : Scheme::Euler;
+        ASSERT_TRUE(parse_scheme(table[i].name, parsed)) << table[i].name;
+        EXPECT_EQ(parsed, id);
+        EXPECT_STREQ(scheme_name(id), table[i].name);
+        EXPECT_EQ(&scheme_entry(id), &table[i]);
+        EXPECT_EQ(find_scheme(table[i].name), &table[i]);
+    }
+    EXPECT_EQ(scheme_names(), "euler|euler-fct|rkl2|implicit|implicit-be|trbdf2|auto");
+    for (const char* bad : {"", "Euler", "implicit_be", "crank-nicolson", "auto "}) {
+        Scheme untouched = Scheme::Trbdf2;
+        EXPECT_FALSE(parse_scheme(bad, untouched)) << bad;
+        EXPECT_EQ(untouched, Scheme::Trbdf2);
+    }
+}
+
+// The overload by name (tests, tools) steps exactly as the enum and refuses an unknown name.
+TEST(State, AdvanceByNameEqualsAdvanceByEnum) {
+    MetricCache cache;
+    for (const SchemeEntry& e : scheme_table()) {
+        auto by_name = make_solver(cache, {1, 0.8, 0.6, 4}, 8, {1.5, 2500, 800}, cold(8));
+        auto by_enum = make_solver(cache, {1, 0.8, 0.6, 4}, 8, {1.5, 2500, 800}, cold(8));
+        by_name->fill(400.0);
+        by_enum->fill(400.0);
+        const AdvanceResult a = by_name->advance(5e-3, std::string(e.name));
+        const AdvanceResult b = by_enum->advance(5e-3, e.id);
+        EXPECT_TRUE(a.ok && b.ok) << e.name;
+        EXPECT_EQ(a.message, b.message) << e.name;
+        for (std::size_t c = 0; c < by_name->cells(); ++c)
+            ASSERT_EQ(by_name->value(c), by_enum->value(c)) << e.name << " cell " << c;
+    }
+    auto s = make_solver(cache, {1, 1, 1, 2}, 8, {1, 1, 1}, cold(8));
+    try {
+        s->advance(1e-3, "bogus");
+        ADD_FAILURE() << "no exception";
+    } catch (const std::invalid_argument& e) {
+        EXPECT_STREQ(e.what(), "unknown scheme 'bogus'");
+    }
 }
 
 }  // namespace

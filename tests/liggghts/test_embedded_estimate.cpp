@@ -74,7 +74,7 @@ TEST(EmbeddedEstimate, DeckEqualsCoreAndTimeWithinFactorTwo) {
             LAMMPS_NS::Fix* fix = lmp->modify->fix[lmp->modify->find_fix("heat")];
             // The estimate of thermal step 20 is taken before it advances: from the state after 19.
             for (int k = 0; k < 19; ++k) ASSERT_TRUE(s->advance(dt, "auto").ok);
-            const ibd::StepErrors est = ibd::estimate_step_errors(*s, dt, "auto");
+            const ibd::StepErrors est = ibd::estimate_step_errors(*s, dt, ibd::Scheme::Auto);
             ASSERT_TRUE(est.ok) << est.message;
             EXPECT_EQ(fix->compute_vector(13), est.time_K);  // no walls: f_heat[14..17]
             EXPECT_EQ(fix->compute_vector(14), est.time_K);  // sample of 1: max = mean

@@ -354,3 +354,21 @@ TEST(FixArgs, ErrorEstimate) {
             << grid;
     }
 }
+
+// The keyword's word is parsed once into the enum the library gets; an unknown name is refused
+// with the keyword, the value and the names of the table.
+TEST(FixArgs, SchemeIsParsedOnceIntoTheEnum) {
+    for (const ibd::SchemeEntry& e : ibd::scheme_table()) {
+        FixConfig c;
+        ASSERT_EQ(parse(std::string("grid 6 shape 1 1 1 1 2 initial_temperature 300 scheme ") + e.name, c), "");
+        EXPECT_EQ(c.scheme, e.name);
+        EXPECT_EQ(c.scheme_id, e.id) << e.name;
+    }
+    FixConfig cpu, pool, bad;
+    ASSERT_EQ(parse("grid 6 shape 1 1 1 1 2 initial_temperature 300", cpu), "");
+    ASSERT_EQ(parse("grid 6 shape 1 1 1 1 2 initial_temperature 300 backend opencl", pool), "");
+    EXPECT_EQ(cpu.scheme_id, ibd::Scheme::Auto);
+    EXPECT_EQ(pool.scheme_id, ibd::Scheme::Euler);
+    EXPECT_EQ(parse("grid 6 shape 1 1 1 1 2 initial_temperature 300 scheme bogus", bad),
+              "keyword 'scheme': 'bogus' is not euler|euler-fct|rkl2|implicit|implicit-be|trbdf2|auto");
+}

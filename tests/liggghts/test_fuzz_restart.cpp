@@ -14,7 +14,6 @@
 #include "ibd/contact.hpp"
 #include "ibd/solver.hpp"
 #include "liggghts/restart_record.hpp"
-#include "test_metrics.hpp"
 
 namespace rec = ibd::lig::record;
 
@@ -46,7 +45,8 @@ rec::Definition definition(int grid, ibd::Precision p, const std::string& model)
 }
 
 std::unique_ptr<ibd::ParticleSolver> solver_for(const rec::Definition& d) {
-    return ibd::make_solver(d.shape, d.grid, {5, 2500, 1000}, ibd::Boundary::adiabatic(d.grid), d.precision);
+    static ibd::MetricCache metrics;  // this test's
+    return ibd::make_solver(metrics, d.shape, d.grid, {5, 2500, 1000}, ibd::Boundary::adiabatic(d.grid), d.precision);
 }
 
 // A record as the fix writes it: a non-uniform field, a ledger, `contacts` open contacts.

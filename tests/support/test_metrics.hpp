@@ -1,5 +1,5 @@
-// The metric cache of a test binary (the binary is the runner that owns it: docs/method.md,
-// "State and caches"), and make_solver without a cache argument for the many tests that build
+// The metric cache of a test binary (the binary is the runner that owns it: docs/method.md
+// section 8), and make_solver without a cache argument for the many tests that build
 // solvers of a few shapes.
 #pragma once
 #include <memory>

@@ -60,12 +60,14 @@ std::array<std::pair<int, double>, 3> child_weights(int child, int n) {
 }
 
 // The scheme a step used: auto reports its choice as "auto: NAME[: ...]".
-std::string scheme_used(const std::string& scheme, const AdvanceResult& r) {
-    if (scheme != "auto") return scheme;
+Scheme scheme_used(Scheme scheme, const AdvanceResult& r) {
+    if (scheme != Scheme::Auto) return scheme;
     const std::string prefix = "auto: ";
     if (r.message.compare(0, prefix.size(), prefix) != 0) return scheme;
     const std::string rest = r.message.substr(prefix.size());
-    return rest.substr(0, rest.find(':'));
+    Scheme choice = scheme;
+    parse_scheme(rest.substr(0, rest.find(':')), choice);
+    return choice;
 }
 
 // Volume-weighted root mean square of a - b: the pointwise maximum of a one-step difference sits
@@ -107,9 +109,9 @@ std::shared_ptr<const PatchMap> grid_map(const Metric& metric, const PatchMap& f
 
 }  // namespace
 
-int scheme_time_order(const std::string& scheme) {
-    if (scheme == "euler" || scheme == "euler-fct" || scheme == "implicit-be") return 1;
-    if (scheme == "rkl2" || scheme == "implicit" || scheme == "trbdf2") return 2;
+int scheme_time_order(Scheme scheme) {
+    if (scheme == Scheme::Euler || scheme == Scheme::EulerFct || scheme == Scheme::ImplicitBe) return 1;
+    if (scheme == Scheme::Rkl2 || scheme == Scheme::Implicit || scheme == Scheme::Trbdf2) return 2;
     return 0;
 }
 
@@ -221,15 +223,15 @@ std::unique_ptr<ParticleSolver> fine_copy(const ParticleSolver& solver) {
     return copy_on_grid(solver, std::move(metric), prolong_field(n, field_of(solver)), std::move(sources));
 }
 
-StepErrors estimate_step_errors(const ParticleSolver& solver, double dt, const std::string& scheme,
-                                GridCopy grid_copy) {
+StepErrors estimate_step_errors(const ParticleSolver& solver, double dt, Scheme scheme, GridCopy grid_copy) {
     StepErrors out;
     // The step the run takes, on a copy.
     auto full = copy_solver(solver);
     const AdvanceResult step = full->advance(dt, scheme);
     if (failed(step, "step", out)) return out;
-    out.scheme = scheme_used(scheme, step);
-    const int p = scheme_time_order(out.scheme);
+    const Scheme used = scheme_used(scheme, step);
+    out.scheme = scheme_name(used);
+    const int p = scheme_time_order(used);
     const std::vector<double> t_full = field_of(*full);
 
     // Step doubling: twice the sub-steps, each half as long (a sub-cycled step halved as a whole
@@ -237,7 +239,7 @@ StepErrors estimate_step_errors(const ParticleSolver& solver, double dt, const s
     auto half = copy_solver(solver);
     const long pieces = 2 * std::max(step.substeps, 1L);
     for (long k = 0; k < pieces; ++k)
-        if (failed(half->advance(dt / static_cast<double>(pieces), out.scheme), "half steps", out))
+        if (failed(half->advance(dt / static_cast<double>(pieces), used), "half steps", out))
             return out;
     const double two_p = std::pow(2.0, p > 0 ? p : 1);
     out.time_K = rms_difference(t_full, field_of(*half), solver.metric().volume()) * two_p / (two_p - 1);
@@ -249,7 +251,7 @@ StepErrors estimate_step_errors(const ParticleSolver& solver, double dt, const s
         // cancels.
         auto fine = fine_copy(solver);
         const std::vector<double> fine_before = restrict_field(fine->metric(), field_of(*fine));
-        if (failed(fine->advance(dt, out.scheme), "fine step", out)) return out;
+        if (failed(fine->advance(dt, used), "fine step", out)) return out;
         std::vector<double> fine_step = restrict_field(fine->metric(), field_of(*fine));
         const std::vector<double> before = field_of(solver);
         for (std::size_t c = 0; c < fine_step.size(); ++c) fine_step[c] += before[c] - fine_before[c];
@@ -263,7 +265,7 @@ StepErrors estimate_step_errors(const ParticleSolver& solver, double dt, const s
         return out;
     }
     auto coarse = coarse_copy(solver);
-    if (failed(coarse->advance(dt, out.scheme), "coarse step", out)) return out;
+    if (failed(coarse->advance(dt, used), "coarse step", out)) return out;
     out.grid_K = rms_difference(restrict_field(solver.metric(), t_full), field_of(*coarse),
                                 parent_volumes(solver.metric())) /
                  (spatial - 1);

@@ -32,8 +32,8 @@ struct StepErrors {
     std::string message;
 };
 
-// Nominal time order of a scheme of the table (auto resolved first); 0 for an unknown name.
-int scheme_time_order(const std::string& scheme);
+// Nominal time order of a scheme of the table (auto resolved first); 0 for auto.
+int scheme_time_order(Scheme scheme);
 
 // Which copy carries the grid estimate.
 enum class GridCopy { Finer, Half };
@@ -47,7 +47,7 @@ std::string estimate_grid_problem(int grid);
 
 // The estimate of the step advance(dt, scheme) would take now. `solver` must be resolved
 // (plan() == Resolved) and on a grid estimate_grid_problem accepts.
-StepErrors estimate_step_errors(const ParticleSolver& solver, double dt, const std::string& scheme,
+StepErrors estimate_step_errors(const ParticleSolver& solver, double dt, Scheme scheme,
                                 GridCopy grid_copy = GridCopy::Finer);
 
 // A copy on the same grid (field, ledger, sources, generation); always resolved (no skip/lumping).

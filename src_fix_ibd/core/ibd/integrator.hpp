@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "ibd/operator.hpp"
+#include "ibd/scheme_id.hpp"
 #include "ibd/solver.hpp"
 
 namespace ibd {
@@ -60,6 +61,7 @@ template <class Real> struct Stepper {
 template <class Real> using AdvanceFn = AdvanceResult (*)(Stepper<Real>&, double dt);
 
 struct SchemeEntry {
+    Scheme id;
     const char* name;
     const char* summary;
     AdvanceFn<double> run_double;  // guarded: range, ledger and sweep-count checks included
@@ -75,8 +77,8 @@ struct SchemeEntry {
 };
 
 const std::vector<SchemeEntry>& scheme_table();
-const SchemeEntry* find_scheme(const std::string& name);
-std::string scheme_names();  // "euler|..." for messages
+const SchemeEntry* find_scheme(const std::string& name);  // null for an unknown name
+const SchemeEntry& scheme_entry(Scheme scheme);
 
 // Index of the first non-finite value, or -1.
 template <class Real> long first_non_finite(const Real* t, std::size_t cells);

@@ -265,6 +265,7 @@ template <class Real> AdvanceResult guarded(const RawScheme& e, Stepper<Real>& s
 // The documented excursions (docs/integrators.md, "Boundedness"): the worst measured on the
 // extreme cases (grids 8-48, 10:1:1 and 1:1:0.1, m = 2-50, dt up to 1e3 dt_FE and 0.1 of the
 // diffusion time) with a margin; the fraction of the data range a scheme may leave it by.
+// In the order of enum Scheme (integrator.hpp): kRaw[int(s)] is scheme s.
 const RawScheme kRaw[] = {
     {"euler", "forward Euler at the computed stable step (the report's scheme)",
      &advance_euler<double>, &advance_euler<float>, 0.05},
@@ -279,12 +280,6 @@ const RawScheme kRaw[] = {
     {"trbdf2", "TR-BDF2 (L-stable, second order): CN stage + BDF2 stage, BiCGSTAB + ILUT",
      &advance_trbdf2<double>, &advance_trbdf2<float>, 0.5},
 };
-
-const RawScheme& raw_scheme(const std::string& name) {
-    for (const RawScheme& e : kRaw)
-        if (name == e.name) return e;
-    return kRaw[0];  // not reached: auto_choice names a scheme of kRaw
-}
 
 template <class Real, int Index> AdvanceResult run_guarded(Stepper<Real>& s, double dt) {
     return guarded(kRaw[Index], s, dt);
@@ -312,12 +307,12 @@ constexpr double kEulerPerRkl2Stage = 2;
 
 }  // namespace
 
-const char* schemes::auto_choice(double dt, double dt_explicit, double dt_stable, double rate) {
-    if (dt <= dt_explicit) return "euler";
-    if (std::ceil(dt / dt_explicit) <= kEulerPerRkl2Stage * rkl2_stages(dt / dt_stable)) return "euler";
+Scheme schemes::auto_choice(double dt, double dt_explicit, double dt_stable, double rate) {
+    if (dt <= dt_explicit) return Scheme::Euler;
+    if (std::ceil(dt / dt_explicit) <= kEulerPerRkl2Stage * rkl2_stages(dt / dt_stable)) return Scheme::Euler;
     const double z = M_PI * M_PI * rate * dt;
-    if (z * z / 12.0 > kAutoTolerance) return "implicit-be";
-    return rkl2_stages(dt / dt_stable) <= kRkl2StableStages ? "rkl2" : "trbdf2";
+    if (z * z / 12.0 > kAutoTolerance) return Scheme::ImplicitBe;
+    return rkl2_stages(dt / dt_stable) <= kRkl2StableStages ? Scheme::Rkl2 : Scheme::Trbdf2;
 }
 
 namespace {
@@ -325,28 +320,29 @@ namespace {
 template <class Real> AdvanceResult advance_auto(Stepper<Real>& s, double dt) {
     AdvanceResult res;
     if (!check_step(dt, res)) return res;
-    const std::string name = auto_choice(dt, std::min(s.dt_stable, s.dt_positive), s.dt_stable,
-                                         diffusion_rate(s));
-    res = guarded(raw_scheme(name), s, dt);
+    const RawScheme& choice = kRaw[static_cast<int>(auto_choice(dt, std::min(s.dt_stable, s.dt_positive),
+                                                                s.dt_stable, diffusion_rate(s)))];
+    const std::string name = choice.name;
+    res = guarded(choice, s, dt);
     res.message = res.message.empty() ? "auto: " + name : "auto: " + name + ": " + res.message;
     return res;
 }
 
 const std::vector<SchemeEntry> kSchemes = {
-    {kRaw[0].name, kRaw[0].summary, &run_guarded<double, 0>, &run_guarded<float, 0>, kRaw[0].excursion,
+    {Scheme::Euler, kRaw[0].name, kRaw[0].summary, &run_guarded<double, 0>, &run_guarded<float, 0>, kRaw[0].excursion,
      kRaw[0].rings},
-    {kRaw[1].name, kRaw[1].summary, &run_guarded<double, 1>, &run_guarded<float, 1>, kRaw[1].excursion,
+    {Scheme::EulerFct, kRaw[1].name, kRaw[1].summary, &run_guarded<double, 1>, &run_guarded<float, 1>, kRaw[1].excursion,
      kRaw[1].rings},
-    {kRaw[2].name, kRaw[2].summary, &run_guarded<double, 2>, &run_guarded<float, 2>, kRaw[2].excursion,
+    {Scheme::Rkl2, kRaw[2].name, kRaw[2].summary, &run_guarded<double, 2>, &run_guarded<float, 2>, kRaw[2].excursion,
      kRaw[2].rings},
-    {kRaw[3].name, kRaw[3].summary, &run_guarded<double, 3>, &run_guarded<float, 3>, kRaw[3].excursion,
+    {Scheme::Implicit, kRaw[3].name, kRaw[3].summary, &run_guarded<double, 3>, &run_guarded<float, 3>, kRaw[3].excursion,
      kRaw[3].rings},
-    {kRaw[4].name, kRaw[4].summary, &run_guarded<double, 4>, &run_guarded<float, 4>, kRaw[4].excursion,
+    {Scheme::ImplicitBe, kRaw[4].name, kRaw[4].summary, &run_guarded<double, 4>, &run_guarded<float, 4>, kRaw[4].excursion,
      kRaw[4].rings},
-    {kRaw[5].name, kRaw[5].summary, &run_guarded<double, 5>, &run_guarded<float, 5>, kRaw[5].excursion,
+    {Scheme::Trbdf2, kRaw[5].name, kRaw[5].summary, &run_guarded<double, 5>, &run_guarded<float, 5>, kRaw[5].excursion,
      kRaw[5].rings},
     // auto's excursion is that of the scheme it picks; listed here: the largest of its choices.
-    {"auto", "cheapest of euler / rkl2 / trbdf2 / implicit-be meeting 1e-3 at this dt",
+    {Scheme::Auto, "auto", "cheapest of euler / rkl2 / trbdf2 / implicit-be meeting 1e-3 at this dt",
      &advance_auto<double>, &advance_auto<float>, kRaw[2].excursion},
 };
 
@@ -355,6 +351,16 @@ const std::vector<SchemeEntry> kSchemes = {
 const std::vector<SchemeEntry>& scheme_table() { return kSchemes; }
 
 const SchemeEntry* find_scheme(const std::string& name) { return find_entry(kSchemes, name); }
+
+const SchemeEntry& scheme_entry(Scheme scheme) { return kSchemes.at(static_cast<std::size_t>(scheme)); }
+
+const char* scheme_name(Scheme scheme) { return scheme_entry(scheme).name; }
+
+bool parse_scheme(const std::string& name, Scheme& out) {
+    const SchemeEntry* e = find_scheme(name);
+    if (e) out = e->id;
+    return e != nullptr;
+}
 
 std::string scheme_names() { return entry_names(kSchemes); }
 

@@ -47,15 +47,16 @@ double assembly_bytes(const GridCounts& g) {
 
 // Scratch fields of `cells` reals a thread keeps for the scheme (ibd/stepper.cpp slots plus the
 // gradient scratch of 3 fields).
-double scratch_fields(const std::string& scheme) {
-    if (scheme == "euler") return 4;
-    if (scheme == "euler-fct") return 10;  // 4 slots, gradients, 3 face arrays
-    if (scheme == "rkl2" || scheme == "auto") return 10;  // 7 stage vectors, gradients
+double scratch_fields(Scheme scheme) {
+    if (scheme == Scheme::Euler) return 4;
+    if (scheme == Scheme::EulerFct) return 10;  // 4 slots, gradients, 3 face arrays
+    if (scheme == Scheme::Rkl2 || scheme == Scheme::Auto) return 10;  // 7 stage vectors, gradients
     return 4;                                             // implicit: residual, gradients
 }
 
-bool implicit_scheme(const std::string& scheme) {
-    return scheme == "implicit" || scheme == "implicit-be" || scheme == "trbdf2" || scheme == "auto";
+bool implicit_scheme(Scheme scheme) {
+    return scheme == Scheme::Implicit || scheme == Scheme::ImplicitBe || scheme == Scheme::Trbdf2 ||
+           scheme == Scheme::Auto;
 }
 
 // One implicit system at its build (implicit.cpp build_system): the assembled operator (CSR +
@@ -112,7 +113,7 @@ MemoryEstimate estimate_memory(const MemoryRun& run) {
     if (implicit_scheme(run.scheme)) {
         // One system per particle size: trbdf2's two stages share one matrix (gamma = 2 - sqrt 2).
         // auto builds one only where it picks an implicit scheme: counted once.
-        const double sizes = run.scheme == "auto" ? 1.0 : std::max(run.implicit_sizes, 1.0);
+        const double sizes = run.scheme == Scheme::Auto ? 1.0 : std::max(run.implicit_sizes, 1.0);
         const double systems = std::min(sizes, kImplicitCacheEntries);
         e.implicit = std::max(0.0, systems - 1) * implicit_kept_bytes(g) + implicit_system_bytes(g, real) +
                      run.threads * kKrylovVectors * g.c * 8;
@@ -175,7 +176,7 @@ std::string check_fits(const MemoryRun& run, const std::string& what) {
     std::ostringstream msg;
     msg.precision(3);
     msg << what << ": " << run.particles << " particles at grid " << run.grid
-        << " (" << run.real_size * 8 << "-bit reals, scheme " << run.scheme << ") need "
+        << " (" << run.real_size * 8 << "-bit reals, scheme " << scheme_name(run.scheme) << ") need "
         << e.describe() << ", only " << gb(static_cast<double>(avail))
         << " available (MemAvailable, or the cgroup limit); stopped before allocating";
     return msg.str();

@@ -6,6 +6,8 @@
 #include <cstddef>
 #include <string>
 
+#include "ibd/scheme_id.hpp"
+
 namespace ibd {
 
 // What a run holds at once.
@@ -15,12 +17,12 @@ struct MemoryRun {
     double particles = 1;                    // particles held at once
     double shapes = 1;       // distinct normalised shapes still to build: one metric and sweep
                              // table each (0: all built already)
-    std::string scheme = "euler";
+    Scheme scheme = Scheme::Euler;
     double threads = 1;      // threads that each keep a scheme's scratch fields
     bool pool = false;       // fields in one ParticlePool (ibd-bench), reserved up front
     // Particle sizes/materials with an implicit scheme: each needs its own linear systems
     // (matrix + ILUT, one per size for every implicit scheme; auto counts one), the cache holds
-    // at most 16.
+    // at most 16 per metric.
     double implicit_sizes = 1;
     double extra_bytes = 0;  // what the caller adds (engine buffers it knows of)
 };

@@ -18,7 +18,7 @@ namespace ibd {
 
 // Tables derived from one metric alone (sweep tables, contact face corners, step bounds, implicit
 // systems, the metric on half or twice the grid), one per type, built on first use and freed with
-// the metric: a table can never be handed to another metric (docs/method.md, "State and caches").
+// the metric: a table can never be handed to another metric (docs/method.md section 8).
 // Thread-safe (OpenMP steps particles in parallel); a copied metric starts with none.
 class DerivedTables {
 public:

@@ -234,7 +234,7 @@ PoolScheme particle_scheme(const ParticlePool<Real>& pool, std::size_t i, double
 template <class Real> const char* ParticlePool<Real>::auto_choice(std::size_t i, double dt) const {
     const OperatorView<Real> op = view(i);
     const double rate = double(op.flux_scale) / mass_scale(i) * op.n / 2.0;  // diffusion_rate
-    return schemes::auto_choice(dt, substep_limit(i), stable_dt(i), rate);
+    return scheme_name(schemes::auto_choice(dt, substep_limit(i), stable_dt(i), rate));
 }
 
 template <class Real> PoolPlan<Real> ParticlePool<Real>::plan(double dt, const std::string& scheme) const {

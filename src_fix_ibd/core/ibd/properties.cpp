@@ -147,9 +147,9 @@ std::string parse_table(const std::string& name, const std::string& text, Proper
     return PropertyTable::build(name, t, v, out);
 }
 
-std::string property_scheme_error(const std::string& scheme) {
-    if (scheme == "euler" || scheme == "rkl2" || scheme == "auto") return "";
-    return "scheme '" + scheme + "' does not run with temperature-dependent properties (k or c_p " +
+std::string property_scheme_error(Scheme scheme) {
+    if (scheme == Scheme::Euler || scheme == Scheme::Rkl2 || scheme == Scheme::Auto) return "";
+    return "scheme '" + std::string(scheme_name(scheme)) + "' does not run with temperature-dependent properties (k or c_p " +
            "tables); the schemes that do are " + kPropertySchemes;
 }
 
@@ -442,7 +442,7 @@ template <class Real>
 AdvanceResult advance_with_properties(Stepper<Real>& s, const PropertyTables& tables,
                                       const Material& material, const Metric& metric,
                                       const Boundary& boundary, double scale, double dt,
-                                      const std::string& scheme) {
+                                      Scheme scheme) {
     if (const std::string bad = property_scheme_error(scheme); !bad.empty()) throw std::invalid_argument(bad);
     AdvanceResult res;
     if (!schemes::check_step(dt, res)) return res;
@@ -457,13 +457,14 @@ AdvanceResult advance_with_properties(Stepper<Real>& s, const PropertyTables& ta
     s.dt_positive = lim.positive;
     PropertyAdvance<Real> a{s, tables, material.k, material.rho, material.cp, material.rho * scale * scale * scale};
     s.dt_source = a.source_limit(s.t);
-    std::string name = scheme;
-    if (scheme == "auto") {  // integrators.cpp's first rule, else rkl2 (the only other choice)
+    Scheme run = scheme;
+    if (scheme == Scheme::Auto) {  // integrators.cpp's first rule, else rkl2 (the only other choice)
         const double dt_explicit = std::min({lim.stable, lim.positive, s.dt_source});
-        name = std::ceil(dt / dt_explicit) <= 2.0 * schemes::rkl2_stages(dt / lim.stable) ? "euler" : "rkl2";
+        run = std::ceil(dt / dt_explicit) <= 2.0 * schemes::rkl2_stages(dt / lim.stable) ? Scheme::Euler : Scheme::Rkl2;
     }
-    res = name == "euler" ? euler(a, dt) : rkl2(a, dt);
-    if (scheme == "auto") res.message = res.message.empty() ? "auto: " + name : "auto: " + name + ": " + res.message;
+    res = run == Scheme::Euler ? euler(a, dt) : rkl2(a, dt);
+    const std::string name = scheme_name(run);
+    if (scheme == Scheme::Auto) res.message = res.message.empty() ? "auto: " + name : "auto: " + name + ": " + res.message;
     return res;
 }
 
@@ -480,7 +481,7 @@ AdvanceResult advance_with_properties(Stepper<Real>& s, const PropertyTables& ta
     template AdvanceResult advance_with_properties<Real>(Stepper<Real>&, const PropertyTables&,   \
                                                          const Material&, const Metric&,          \
                                                          const Boundary&, double, double,         \
-                                                         const std::string&);
+                                                         Scheme);
 IBD_INSTANTIATE(double)
 IBD_INSTANTIATE(float)
 #undef IBD_INSTANTIATE

@@ -71,7 +71,7 @@ struct PropertyTables {
 // Schemes that run with property tables: the explicit euler and rkl2, and auto (which picks
 // one of them). Empty when `scheme` is one of them, otherwise the message for an
 // std::invalid_argument naming the scheme and those that run.
-std::string property_scheme_error(const std::string& scheme);
+std::string property_scheme_error(Scheme scheme);
 constexpr const char* kPropertySchemes = "euler|rkl2|auto";
 
 // Stored heat of a field, J: rho L^3 sum_c V_c H(T_c) with a c_p table (rho_l3 = rho L^3),
@@ -112,6 +112,6 @@ template <class Real>
 AdvanceResult advance_with_properties(Stepper<Real>& s, const PropertyTables& tables,
                                       const Material& material, const Metric& metric,
                                       const Boundary& boundary, double scale, double dt,
-                                      const std::string& scheme);
+                                      Scheme scheme);
 
 }  // namespace ibd

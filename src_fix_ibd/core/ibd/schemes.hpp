@@ -46,7 +46,7 @@ Rkl2Plan rkl2_plan(double dt, double dt_stable, double dt_source);
 std::vector<double> rkl2_coefficients(int stages);
 
 // The scheme "auto" picks at step dt (integrators.cpp): euler, rkl2, trbdf2 or implicit-be.
-const char* auto_choice(double dt, double dt_explicit, double dt_stable, double rate);
+Scheme auto_choice(double dt, double dt_explicit, double dt_stable, double rate);
 
 // theta scheme on the assembled matrix (theta = 1/2 Crank-Nicolson, 1 backward Euler),
 // BiCGSTAB + ILUT in double precision, implicit.cpp.

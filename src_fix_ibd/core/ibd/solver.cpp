@@ -195,13 +195,13 @@ public:
 
     double value(std::size_t cell) const override { return field()[cell]; }
 
-    AdvanceResult advance(double dt, const std::string& scheme) override {
+    using ParticleSolver::advance;
+    AdvanceResult advance(double dt, Scheme scheme) override {
         return last_advance_ = advance_once(dt, scheme);
     }
 
-    AdvanceResult advance_once(double dt, const std::string& scheme) {
-        const SchemeEntry* entry = find_scheme(scheme);
-        if (!entry) throw std::invalid_argument("unknown scheme '" + scheme + "'");
+    AdvanceResult advance_once(double dt, Scheme scheme) {
+        const SchemeEntry* entry = &scheme_entry(scheme);
         const StepPlan how = std::isfinite(dt) && dt > 0 ? plan() : StepPlan::Resolved;
         if (how == StepPlan::Skip) {
             AdvanceResult skipped;  // within the tolerance, no scheme would change the field
@@ -565,6 +565,12 @@ private:
 };
 
 }  // namespace
+
+AdvanceResult ParticleSolver::advance(double dt, const std::string& scheme) {
+    Scheme id;
+    if (!parse_scheme(scheme, id)) throw std::invalid_argument("unknown scheme '" + scheme + "'");
+    return advance(dt, id);
+}
 
 // Material and scale are validated where they are stored (ParticlePool::add).
 std::unique_ptr<ParticleSolver> ParticleSolver::create(Precision precision,

@@ -10,6 +10,7 @@
 #include "ibd/generation.hpp"
 #include "ibd/lumped.hpp"
 #include "ibd/metric.hpp"
+#include "ibd/scheme_id.hpp"
 
 namespace ibd {
 
@@ -164,7 +165,10 @@ public:
     virtual double stable_dt() const = 0;
     // Advance by dt with the named scheme (see integrator.hpp), sub-cycling as the scheme needs.
     // Quiescent particles are left as they are and low-Biot ones lumped (StepEconomy, plan()).
-    virtual AdvanceResult advance(double dt, const std::string& scheme = "euler") = 0;
+    virtual AdvanceResult advance(double dt, Scheme scheme = Scheme::Euler) = 0;
+    // The same by the user's word (tests and tools that name schemes); std::invalid_argument
+    // "unknown scheme 'name'" for a name not in the table.
+    AdvanceResult advance(double dt, const std::string& scheme);
     // How advance() will treat the particle now (pool engines stage only `Resolved` ones).
     using StepPlan = ibd::StepPlan;
     virtual StepPlan plan() const = 0;
