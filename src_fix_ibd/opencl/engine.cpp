@@ -65,6 +65,7 @@ template <class Real> struct Slot {
 
 template <class Real> struct OpenClEngine<Real>::Impl {
     EngineOptions opt;
+    EngineMode mode = EngineMode::Resident;  // opt.mode, parsed once by the constructor
     DeviceChoice dev;
     std::string options;
     cl::Program program;
@@ -142,7 +143,7 @@ template <class Real> int OpenClEngine<Real>::Impl::omp_threads() {
 template <class Real> OpenClEngine<Real>::OpenClEngine(const EngineOptions& o) : impl_(new Impl) {
     Impl& m = *impl_;
     m.opt = o;
-    if (o.mode != "resident" && o.mode != "swapped")
+    if (!parse_engine_mode(o.mode, m.mode))
         throw std::invalid_argument("opencl mode must be resident or swapped, not '" + o.mode + "'");
     if (o.queues < 1) throw std::invalid_argument("opencl queues must be >= 1");
     try {
@@ -192,7 +193,7 @@ template <class Real> EngineInfo OpenClEngine<Real>::info() const {
     i.residency_substeps = m.opt.residency_substeps;
     i.build_options = m.options;
     i.fixed_device_bytes = m.fixed_bytes;
-    if (m.opt.mode == "swapped")
+    if (m.mode == EngineMode::Swapped)
         for (const Slot<Real>& s : m.slots) i.field_device_bytes += s.capacity * sizeof(Real);
     else
         i.field_device_bytes = m.resident_cap * sizeof(Real);
@@ -277,7 +278,7 @@ void OpenClEngine<Real>::Impl::upload_plan(const PoolPlan<Real>& plan, std::size
 template <class Real> void OpenClEngine<Real>::Impl::size_packets(const ParticlePool<Real>& pool) {
     const std::size_t field = pool.cells() * sizeof(Real);
     const std::size_t q = slots.size();
-    if (opt.mode == "resident") {
+    if (mode == EngineMode::Resident) {
         packet = std::max<std::size_t>(pool.size(), 1);
     } else if (opt.packet > 0) {
         packet = opt.packet;
@@ -494,7 +495,7 @@ PoolAdvanceReport OpenClEngine<Real>::advance(ParticlePool<Real>& pool, double d
         m.prepare_programs(pool.n());
         m.size_packets(pool);
         m.upload_plan(plan, pool.cells());
-        if (m.opt.mode == "resident") m.run_resident(pool, plan);
+        if (m.mode == EngineMode::Resident) m.run_resident(pool, plan);
         else m.run_swapped(pool, plan);
     } catch (const cl::Error& e) {
         throw std::runtime_error(describe(e));
@@ -562,7 +563,7 @@ template <class Real> std::unique_ptr<PoolEngine<Real>> make_from_keywords(const
 
 void set_option(EngineOptions& o, const std::string& key, const std::string& v) {
     if (key == "mode") {
-        if (v != "resident" && v != "swapped")
+        if (EngineMode parsed; !parse_engine_mode(v, parsed))
             throw std::invalid_argument("opencl keyword mode: '" + v + "' must be resident or swapped");
         o.mode = v;
     } else if (key == "device") o.device = v;

@@ -36,6 +36,12 @@ struct DeviceChoice {
 // std::runtime_error with a clear message when nothing matches or no platform exists.
 DeviceChoice select_device(const std::string& spec, std::ostream* log);
 
+// How an engine keeps the fields on the device (docs/opencl.md): the word of EngineOptions::mode
+// and of the `mode` keyword, parsed once (the engine's constructor and option setter).
+enum class EngineMode { Resident, Swapped };
+// The mode named `word` ("resident", "swapped"); false for any other word.
+bool parse_engine_mode(const std::string& word, EngineMode& out);
+
 // Built programs, keyed by source text + options. A build failure throws
 // std::runtime_error naming the file, the options and CL_PROGRAM_BUILD_LOG.
 class ProgramCache {

@@ -48,6 +48,12 @@ std::string build_options(bool double_precision, bool contract) {
     return o.str();
 }
 
+bool parse_engine_mode(const std::string& word, EngineMode& out) {
+    if (word != "resident" && word != "swapped") return false;
+    out = word == "resident" ? EngineMode::Resident : EngineMode::Swapped;
+    return true;
+}
+
 ProgramCache& ProgramCache::global() {
     static ProgramCache cache;
     return cache;
