@@ -60,12 +60,14 @@ std::array<std::pair<int, double>, 3> child_weights(int child, int n) {
 }
 
 // The scheme a step used: auto reports its choice as "auto: NAME[: ...]".
-std::string scheme_used(const std::string& scheme, const AdvanceResult& r) {
-    if (scheme != "auto") return scheme;
+Scheme scheme_used(Scheme scheme, const AdvanceResult& r) {
+    if (scheme != Scheme::Auto) return scheme;
     const std::string prefix = "auto: ";
     if (r.message.compare(0, prefix.size(), prefix) != 0) return scheme;
     const std::string rest = r.message.substr(prefix.size());
-    return rest.substr(0, rest.find(':'));
+    Scheme choice = scheme;
+    parse_scheme(rest.substr(0, rest.find(':')), choice);
+    return choice;
 }
 
 // Volume-weighted root mean square of a - b: the pointwise maximum of a one-step difference sits
@@ -88,25 +90,28 @@ bool failed(const AdvanceResult& r, const char* what, StepErrors& out) {
     return true;
 }
 
-// The patch map of the copies on other grids, one per (grid, rules, corner width), kept for the run:
-// the step bounds are cached by map address (operator.cpp), so a map made per estimate would be
-// bounded anew each time, and a freed one's address could come back with other rules.
-std::shared_ptr<const PatchMap> grid_map(int n, const PatchMap& fine) {
-    using Key = std::tuple<int, std::vector<PatchSelector>, double>;
-    static std::mutex mutex;
-    static std::map<Key, std::shared_ptr<const PatchMap>> maps;
-    const Key key{n, fine.rules(), fine.corner_width()};
-    std::lock_guard<std::mutex> lock(mutex);
-    auto& map = maps[key];
-    if (!map) map = std::make_shared<const PatchMap>(n, fine.rules(), fine.corner_width());
+// The patch map of the copies on `metric` (another grid), one per (rules, corner width), kept by
+// that metric (DerivedTables): the step bounds are cached by map (operator.cpp), so a map made
+// per estimate would be bounded anew each time.
+std::shared_ptr<const PatchMap> grid_map(const Metric& metric, const PatchMap& fine) {
+    using Key = std::tuple<std::vector<PatchSelector>, double>;
+    struct Maps {
+        std::mutex mutex;
+        std::map<Key, std::shared_ptr<const PatchMap>> by_rules;
+    };
+    Maps& maps = metric.derived().get<Maps>();
+    const Key key{fine.rules(), fine.corner_width()};
+    std::lock_guard<std::mutex> lock(maps.mutex);
+    auto& map = maps.by_rules[key];
+    if (!map) map = std::make_shared<const PatchMap>(metric.n(), fine.rules(), fine.corner_width());
     return map;
 }
 
 }  // namespace
 
-int scheme_time_order(const std::string& scheme) {
-    if (scheme == "euler" || scheme == "euler-fct" || scheme == "implicit-be") return 1;
-    if (scheme == "rkl2" || scheme == "implicit" || scheme == "trbdf2") return 2;
+int scheme_time_order(Scheme scheme) {
+    if (scheme == Scheme::Euler || scheme == Scheme::EulerFct || scheme == Scheme::ImplicitBe) return 1;
+    if (scheme == Scheme::Rkl2 || scheme == Scheme::Implicit || scheme == Scheme::Trbdf2) return 2;
     return 0;
 }
 
@@ -156,8 +161,7 @@ namespace {
 // cells, `sources` already on its cells, a fresh ledger (the copy's field is its initial heat).
 std::unique_ptr<ParticleSolver> copy_on_grid(const ParticleSolver& solver, std::shared_ptr<const Metric> metric,
                                              std::vector<double> field, std::vector<PointSource> sources) {
-    const int n = metric->n();
-    Boundary boundary{grid_map(n, *solver.boundary().map), solver.boundary().values};
+    Boundary boundary{grid_map(*metric, *solver.boundary().map), solver.boundary().values};
     auto copy = ParticleSolver::create(solver.precision(), std::move(metric), solver.scale(), solver.material(),
                                        boundary);
     copy_setup(solver, *copy);
@@ -175,7 +179,7 @@ std::unique_ptr<ParticleSolver> copy_on_grid(const ParticleSolver& solver, std::
 
 std::unique_ptr<ParticleSolver> coarse_copy(const ParticleSolver& solver) {
     const Metric& fine = solver.metric();
-    auto metric = MetricCache::global().get(fine.unit_shape(), fine.n() / 2, fine.k_ratio());
+    auto metric = fine.on_grid(fine.n() / 2);
     std::vector<PointSource> sources = solver.sources();
     for (PointSource& s : sources) s.cell = parent_cell(s.cell, fine.n());
     return copy_on_grid(solver, std::move(metric), restrict_field(fine, field_of(solver)), std::move(sources));
@@ -200,7 +204,7 @@ std::vector<double> prolong_field(int n, const std::vector<double>& field) {
 std::unique_ptr<ParticleSolver> fine_copy(const ParticleSolver& solver) {
     const Metric& coarse = solver.metric();
     const int n = coarse.n(), m = 2 * n;
-    auto metric = MetricCache::global().get(coarse.unit_shape(), m, coarse.k_ratio());
+    auto metric = coarse.on_grid(m);
     std::vector<PointSource> sources;
     for (const PointSource& s : solver.sources()) {
         const std::size_t nn = static_cast<std::size_t>(n);
@@ -219,15 +223,15 @@ std::unique_ptr<ParticleSolver> fine_copy(const ParticleSolver& solver) {
     return copy_on_grid(solver, std::move(metric), prolong_field(n, field_of(solver)), std::move(sources));
 }
 
-StepErrors estimate_step_errors(const ParticleSolver& solver, double dt, const std::string& scheme,
-                                GridCopy grid_copy) {
+StepErrors estimate_step_errors(const ParticleSolver& solver, double dt, Scheme scheme, GridCopy grid_copy) {
     StepErrors out;
     // The step the run takes, on a copy.
     auto full = copy_solver(solver);
     const AdvanceResult step = full->advance(dt, scheme);
     if (failed(step, "step", out)) return out;
-    out.scheme = scheme_used(scheme, step);
-    const int p = scheme_time_order(out.scheme);
+    const Scheme used = scheme_used(scheme, step);
+    out.scheme = scheme_name(used);
+    const int p = scheme_time_order(used);
     const std::vector<double> t_full = field_of(*full);
 
     // Step doubling: twice the sub-steps, each half as long (a sub-cycled step halved as a whole
@@ -235,7 +239,7 @@ StepErrors estimate_step_errors(const ParticleSolver& solver, double dt, const s
     auto half = copy_solver(solver);
     const long pieces = 2 * std::max(step.substeps, 1L);
     for (long k = 0; k < pieces; ++k)
-        if (failed(half->advance(dt / static_cast<double>(pieces), out.scheme), "half steps", out))
+        if (failed(half->advance(dt / static_cast<double>(pieces), used), "half steps", out))
             return out;
     const double two_p = std::pow(2.0, p > 0 ? p : 1);
     out.time_K = rms_difference(t_full, field_of(*half), solver.metric().volume()) * two_p / (two_p - 1);
@@ -247,7 +251,7 @@ StepErrors estimate_step_errors(const ParticleSolver& solver, double dt, const s
         // cancels.
         auto fine = fine_copy(solver);
         const std::vector<double> fine_before = restrict_field(fine->metric(), field_of(*fine));
-        if (failed(fine->advance(dt, out.scheme), "fine step", out)) return out;
+        if (failed(fine->advance(dt, used), "fine step", out)) return out;
         std::vector<double> fine_step = restrict_field(fine->metric(), field_of(*fine));
         const std::vector<double> before = field_of(solver);
         for (std::size_t c = 0; c < fine_step.size(); ++c) fine_step[c] += before[c] - fine_before[c];
@@ -261,7 +265,7 @@ StepErrors estimate_step_errors(const ParticleSolver& solver, double dt, const s
         return out;
     }
     auto coarse = coarse_copy(solver);
-    if (failed(coarse->advance(dt, out.scheme), "coarse step", out)) return out;
+    if (failed(coarse->advance(dt, used), "coarse step", out)) return out;
     out.grid_K = rms_difference(restrict_field(solver.metric(), t_full), field_of(*coarse),
                                 parent_volumes(solver.metric())) /
                  (spatial - 1);

@@ -196,13 +196,13 @@ public:
 
     double value(std::size_t cell) const override { return field()[cell]; }
 
-    AdvanceResult advance(double dt, const std::string& scheme) override {
+    using ParticleSolver::advance;
+    AdvanceResult advance(double dt, Scheme scheme) override {
         return last_advance_ = advance_once(dt, scheme);
     }
 
-    AdvanceResult advance_once(double dt, const std::string& scheme) {
-        const SchemeEntry* entry = find_scheme(scheme);
-        if (!entry) throw std::invalid_argument("unknown scheme '" + scheme + "'");
+    AdvanceResult advance_once(double dt, Scheme scheme) {
+        const SchemeEntry* entry = &scheme_entry(scheme);
         const StepPlan how = std::isfinite(dt) && dt > 0 ? plan() : StepPlan::Resolved;
         if (how == StepPlan::Skip) {
             AdvanceResult skipped;  // within the tolerance, no scheme would change the field
@@ -567,6 +567,12 @@ private:
 
 }  // namespace
 
+AdvanceResult ParticleSolver::advance(double dt, const std::string& scheme) {
+    Scheme id;
+    if (!parse_scheme(scheme, id)) throw std::invalid_argument("unknown scheme '" + scheme + "'");
+    return advance(dt, id);
+}
+
 // Material and scale are validated where they are stored (ParticlePool::add).
 std::unique_ptr<ParticleSolver> ParticleSolver::create(Precision precision,
                                                        std::shared_ptr<const Metric> metric,
@@ -580,13 +586,14 @@ std::unique_ptr<ParticleSolver> ParticleSolver::create(Precision precision,
                                                      std::move(pools));
 }
 
-std::unique_ptr<ParticleSolver> make_solver(const Shape& shape, int n, const Material& material,
-                                            const Boundary& boundary, Precision precision,
-                                            const Mat3& k_ratio, std::shared_ptr<PoolRegistry> pools) {
+std::unique_ptr<ParticleSolver> make_solver(MetricCache& metrics, const Shape& shape, int n,
+                                            const Material& material, const Boundary& boundary,
+                                            Precision precision, const Mat3& k_ratio,
+                                            std::shared_ptr<PoolRegistry> pools) {
     const std::string bad = shape.validate();
     if (!bad.empty()) throw std::invalid_argument(bad);
     const ScaledShape s = normalise(shape);
-    return ParticleSolver::create(precision, MetricCache::global().get(s.unit, n, k_ratio), s.scale,
+    return ParticleSolver::create(precision, metrics.get(s.unit, n, k_ratio), s.scale,
                                   material, boundary, std::move(pools));
 }
 

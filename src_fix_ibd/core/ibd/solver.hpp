@@ -10,6 +10,7 @@
 #include "ibd/generation.hpp"
 #include "ibd/lumped.hpp"
 #include "ibd/metric.hpp"
+#include "ibd/scheme_id.hpp"
 
 namespace ibd {
 
@@ -164,7 +165,10 @@ public:
     virtual double stable_dt() const = 0;
     // Advance by dt with the named scheme (see integrator.hpp), sub-cycling as the scheme needs.
     // Quiescent particles are left as they are and low-Biot ones lumped (StepEconomy, plan()).
-    virtual AdvanceResult advance(double dt, const std::string& scheme = "euler") = 0;
+    virtual AdvanceResult advance(double dt, Scheme scheme = Scheme::Euler) = 0;
+    // The same by the user's word (tests and tools that name schemes); std::invalid_argument
+    // "unknown scheme 'name'" for a name not in the table.
+    AdvanceResult advance(double dt, const std::string& scheme);
     // How advance() will treat the particle now (pool engines stage only `Resolved` ones).
     using StepPlan = ibd::StepPlan;
     virtual StepPlan plan() const = 0;
@@ -220,11 +224,12 @@ Stats field_stats(const Metric& metric, const OperatorView<Real>& op, const Real
                   double source_watts, double mass_scale);
 template <class Real> double field_energy(const Metric& metric, const Real* t, double mass_scale);
 
-// Solver for a shape (any size): finds or builds the shared metric. `k_ratio`: an anisotropic
-// conductivity K / material.k in the body frame (anisotropy.hpp), identity when isotropic.
-// `pools`: the registry whose pools hold the particle (null: a pool of its own).
-std::unique_ptr<ParticleSolver> make_solver(const Shape& shape, int n, const Material& material,
-                                            const Boundary& boundary,
+// Solver for a shape (any size): finds or builds the shared metric in `metrics` (the caller's
+// cache). `k_ratio`: an anisotropic conductivity K / material.k in the body frame
+// (anisotropy.hpp), identity when isotropic. `pools`: the registry whose pools hold the
+// particle (null: a pool of its own).
+std::unique_ptr<ParticleSolver> make_solver(MetricCache& metrics, const Shape& shape, int n,
+                                            const Material& material, const Boundary& boundary,
                                             Precision precision = Precision::Double,
                                             const Mat3& k_ratio = identity3(),
                                             std::shared_ptr<PoolRegistry> pools = nullptr);
