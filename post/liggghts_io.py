@@ -1,6 +1,7 @@
 """Running LIGGGHTS decks and reading what they write: the one home of the deck command line,
 the thermo tables of a log and `dump custom` snapshots (used by the post/ plots and every deck
 test under tests/). numpy is needed only by the dump readers and `last_thermo`."""
+import argparse
 import os
 import re
 import subprocess
@@ -31,13 +32,23 @@ def deck_command(exe, deck, log, ranks=1, variables=(), mpiexec="mpirun"):
     return cmd
 
 
-def run_deck(exe, deck, work, tag, np_=1, variables=(), check=True, cwd=None, threads="1"):
+def deck_arguments(**parser_options):
+    """The argument parser of a deck test, with the three arguments every one takes: --exe (the
+    liggghts-ibd binary), --deck and --work (the folder for the run), all required."""
+    p = argparse.ArgumentParser(**parser_options)
+    p.add_argument("--exe", required=True, help="the liggghts-ibd binary")
+    p.add_argument("--deck", required=True, help="the LIGGGHTS input deck")
+    p.add_argument("--work", required=True, help="the folder the runs write to")
+    return p
+
+
+def run_deck(exe, deck, work, tag, np_=1, variables=(), check=True, cwd=None, threads="1", mpiexec="mpirun"):
     """Runs `deck` with `-var out WORK` and the given variables, screen to WORK/screen.TAG and log
     to WORK/log.TAG, OMP_NUM_THREADS=threads (None: inherited). With check, a non-zero exit
     prints the end of the log and exits 1. Returns (exit status, log path)."""
     os.makedirs(work, exist_ok=True)
     log = os.path.join(work, "log." + tag)
-    cmd = deck_command(exe, deck, log, np_, [("out", work)] + list(variables))
+    cmd = deck_command(exe, deck, log, np_, [("out", work)] + list(variables), mpiexec)
     env = dict(os.environ)
     if threads is not None:
         env["OMP_NUM_THREADS"] = str(threads)
@@ -55,6 +66,39 @@ def log_errors(log):
     if not os.path.exists(log):
         return []
     return [l for l in open(log, errors="replace").read().splitlines() if l.startswith("ERROR")]
+
+
+# ---- a deck's own constants -----------------------------------------------------------------
+
+def _number(word):
+    try:
+        return float(word)
+    except ValueError:
+        return None
+
+
+def deck_constants(deck):
+    """The numbers a deck sets itself, for the tests that check against them (so that the
+    expectation moves with the deck instead of being copied into a runner):
+      - `variable NAME index|equal NUMBER`: {NAME: NUMBER} (expressions are left out);
+      - `fix ID all property/global NAME peratomtype V1 V2 ...`: {NAME: [V1, V2, ...]} (per type);
+      - `set ... density RHO`: {"density": RHO} (the last such line); `timestep DT`: {"timestep": DT};
+      - `# expect NAME = NUMBER` header lines: {NAME: NUMBER}, for what the deck does not state as
+        a number of its own (e.g. a temperature difference set by an atom-style formula)."""
+    found = {}
+    for line in open(deck, errors="replace"):
+        w = line.split()
+        if len(w) >= 5 and w[:2] == ["#", "expect"] and w[3] == "=" and _number(w[4]) is not None:
+            found[w[2]] = _number(w[4])
+        elif len(w) == 4 and w[0] == "variable" and w[2] in ("index", "equal") and _number(w[3]) is not None:
+            found.setdefault(w[1], _number(w[3]))  # index: the first definition wins, as in LIGGGHTS
+        elif len(w) >= 6 and w[0] == "fix" and w[3] == "property/global" and w[5] == "peratomtype":
+            found[w[4]] = [_number(v) for v in w[6:]]
+        elif len(w) == 2 and w[0] == "timestep" and _number(w[1]) is not None:
+            found["timestep"] = _number(w[1])
+        elif w and w[0] == "set" and "density" in w[:-1]:
+            found["density"] = _number(w[w.index("density") + 1])
+    return found
 
 
 # ---- thermo tables -------------------------------------------------------------------------

@@ -1,19 +1,12 @@
 # Contact heat between particles through fix ibd/superquadric (label: contacts, docs/contacts.md).
 # Decks in liggghts_inputs/, driven by run_contacts.py (reuses tests/liggghts/run_case.py).
-if(NOT TARGET ibd_liggghts_args)  # configured with -DIBD_WITH_LIGGGHTS=OFF
-  return()
-endif()
 # Keywords and pair geometry, without LIGGGHTS.
-add_executable(test_contact_args test_contact_args.cpp)
-target_link_libraries(test_contact_args PRIVATE ibd_liggghts_args GTest::gtest_main)
-gtest_discover_tests(test_contact_args PROPERTIES LABELS contacts DISCOVERY_TIMEOUT 60)
+ibd_gtest(test_contact_args contacts ibd_liggghts_args GTest::gtest_main)
 
 if(NOT TARGET liggghts-ibd)
   return()
 endif()
 set(run ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_contacts.py)
-set(exe --exe $<TARGET_FILE:liggghts-ibd>)
-set(decks ${PROJECT_SOURCE_DIR}/liggghts_inputs)
 set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
 
 # Two spheres at rest, a/R = 0.05, 0.1, 0.2: Q / (2 k a dT) within 25 %, Q1 = -Q2 exactly.

@@ -18,7 +18,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "liggghts"))
 import dumpcompare  # noqa: E402
-from liggghts_io import run_deck, snapshot_columns, thermo_rows  # noqa: E402  (post/, on the path through dumpcompare)
+from liggghts_io import deck_arguments, run_deck, snapshot_columns, thermo_rows  # noqa: E402  (post/, on the path through dumpcompare)
 
 MESHES = os.path.join(HERE, "..", "..", "liggghts_inputs", "meshes")
 
@@ -141,11 +141,8 @@ def case_heatgran(a):
 
 
 def main():
-    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p = deck_arguments(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("case", choices=["meshplane", "ledger", "ranks", "heatgran"])
-    p.add_argument("--exe", required=True)
-    p.add_argument("--deck", required=True)
-    p.add_argument("--work", required=True)
     p.add_argument("--np", type=int, nargs="+", default=[1])
     p.add_argument("--thermal", default="ibd", choices=["ibd", "heatgran"])
     p.add_argument("--tol", type=float)

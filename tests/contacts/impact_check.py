@@ -11,20 +11,18 @@ and, per speed, the heat changes by at most --grid-tol across the grids (the con
 less than a cell's diffusion time, so the heat is the sub-grid model's and must not depend on the
 grid).
 """
-import argparse
 import math
 import os
-import subprocess
 import sys
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "post"))
-from liggghts_io import read_dump, snapshot_columns  # noqa: E402
+from liggghts_io import deck_arguments, deck_constants, read_dump, run_deck, snapshot_columns  # noqa: E402
 
-# The deck's constants (in.impact).
-R, RHO, CP, K, E, NU, DT = 1e-3, 2500.0, 800.0, 2.0, 5e7, 0.3, 100.0
-
-
-def sun_chen(v):
+def sun_chen(deck, v):
+    """Sun & Chen's heat and the sphere mass for the deck's spheres (its own constants) at speed v."""
+    c = deck_constants(deck)
+    R, RHO, CP, K, DT = c["R"], c["density"], c["thermalCapacity"][0], c["thermalConductivity"][0], c["dT"]
+    E, NU = c["youngsModulus"][0], c["poissonsRatio"][0]
     mass = RHO * 4.0 / 3.0 * math.pi * R ** 3
     r_eff, m_eff, e_eff = R / 2, mass / 2, E / (2 * (1 - NU * NU))
     delta_max = (15 * m_eff * v * v / (16 * e_eff * math.sqrt(r_eff))) ** 0.4
@@ -34,10 +32,7 @@ def sun_chen(v):
 
 
 def main():
-    p = argparse.ArgumentParser()
-    p.add_argument("--exe", required=True)
-    p.add_argument("--deck", required=True)
-    p.add_argument("--work", required=True)
+    p = deck_arguments()
     p.add_argument("--v", type=float, nargs="+", default=[0.5, 2.0])
     p.add_argument("--tol", type=float, default=0.3)
     p.add_argument("--grid", type=int, nargs="+", default=[8])
@@ -48,19 +43,16 @@ def main():
         ratios = []
         for grid in a.grid:
             work = os.path.join(a.work, "v%g_grid%d" % (v, grid))
-            os.makedirs(work, exist_ok=True)
-            cmd = [a.exe, "-in", a.deck, "-var", "out", work, "-var", "v", str(v), "-var", "grid", str(grid),
-                   "-log", os.path.join(work, "log")]
-            run = subprocess.run(cmd, cwd=os.path.dirname(a.deck), capture_output=True, text=True,
-                                 env=dict(os.environ, OMP_NUM_THREADS="1"))
-            if run.returncode != 0:
-                print("FAIL: v = %g grid %d: liggghts-ibd exited %d" % (v, grid, run.returncode))
+            rc, _ = run_deck(a.exe, a.deck, work, "impact", 1, [("v", v), ("grid", grid)], check=False,
+                             cwd=os.path.dirname(a.deck))
+            if rc != 0:
+                print("FAIL: v = %g grid %d: liggghts-ibd exited %d" % (v, grid, rc))
                 return 1
             snaps = read_dump(os.path.join(work, "impact.dump"))
             first, last = snapshot_columns(snaps[0]), snapshot_columns(snaps[-1])
             cold = list(last["id"]).index(2)
-            expected, mass = sun_chen(v)
-            exchanged = mass * CP * (last["f_heat[1]"][cold] - first["f_heat[1]"][cold])
+            expected, mass = sun_chen(a.deck, v)
+            exchanged = mass * deck_constants(a.deck)["thermalCapacity"][0] * (last["f_heat[1]"][cold] - first["f_heat[1]"][cold])
             separating = last["vx"][cold] > 0 and abs(last["f_heat[6]"][cold]) == 0.0
             ratios.append(exchanged / expected)
             print("v = %g m/s grid %d: exchanged %.4e J, Sun & Chen %.4e J, ratio %.3f, rebound vx %.4f" %

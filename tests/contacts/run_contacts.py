@@ -15,7 +15,6 @@
   run_contacts.py floor    --exe E --deck D --work W   (bed heated from the floor, + post plot)
 Reuses post/liggghts_io.py (run_deck: -log, OMP_NUM_THREADS=1, mpirun flags) and tests/liggghts/dumpcompare.py.
 """
-import argparse
 import json
 import os
 import re
@@ -25,7 +24,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "liggghts"))
 import dumpcompare  # noqa: E402
-from liggghts_io import run_deck, thermo_rows  # noqa: E402  (post/, on the path through dumpcompare)
+from liggghts_io import deck_arguments, deck_constants, run_deck, thermo_rows  # noqa: E402  (post/, on the path through dumpcompare)
 
 
 def variables(a):
@@ -53,15 +52,15 @@ def check_ledger(log, tol, key="heat", closed=True):
 
 def case_static(a):
     """Two spheres at rest: Q / (2 k a dT) (Batchelor & O'Brien) at the end of the run."""
-    k, radius, ok = 5.0, 1e-3, True
+    k, radius = two_sphere_constants(a.deck)
+    ok = True
     for ar in a.aR:
         work = os.path.join(a.work, "aR%s" % ar)
         _, log = run_deck(a.exe, a.deck, work, "two", 1, [("aR", str(ar))] + variables(a))
         snap = dumpcompare.read_dump(os.path.join(work, "two_spheres.dump"))[-1]
         t, q = column(snap, "f_heat[1]"), column(snap, "f_heat[6]")
         dT = t[1] - t[2]
-        ratio = -q[1] / (2 * k * ar * radius * dT)
-        pair = abs(q[1] + q[2]) / abs(q[1])
+        ratio, pair = pair_ratio(snap, ar, k, radius)
         good = abs(ratio - 1) <= a.tol and pair <= 1e-12 and check_ledger(log, 1e-10)
         print("a/R = %s: Q1 = %.6g W, Q2 = %.6g W (|Q1+Q2|/|Q1| %.2g), dT = %.4f K, "
               "Q / (2 k a dT) = %.4f  %s" % (ar, q[1], q[2], pair, dT, ratio, "ok" if good else "FAIL"))
@@ -69,7 +68,13 @@ def case_static(a):
     return ok
 
 
-def pair_ratio(snap, ar, k=5.0, radius=1e-3):
+def two_sphere_constants(deck):
+    """Conductivity and radius of the two-sphere deck, from the deck."""
+    c = deck_constants(deck)
+    return c["thermalConductivity"][0], c["R"]
+
+
+def pair_ratio(snap, ar, k, radius):
     """Q / (2 k a dT) of the two-sphere deck (dT: difference of the two mean temperatures) and
     the pairwise imbalance |Q1 + Q2| / |Q1|."""
     t, q = column(snap, "f_heat[1]"), column(snap, "f_heat[6]")
@@ -92,7 +97,7 @@ def case_convergence(a):
             snaps = {s[0]: s for s in dumpcompare.read_dump(os.path.join(work, "two_spheres.dump"))}
             ok = check_ledger(log, 1e-10) and ok
             for tau in a.tau:
-                ratio, pair = pair_ratio(snaps[steps[tau]], ar)
+                ratio, pair = pair_ratio(snaps[steps[tau]], ar, *two_sphere_constants(a.deck))
                 table[(ar, tau, grid)] = ratio
                 ok = ok and pair <= 1e-12
     for ar in a.aR:
@@ -259,12 +264,9 @@ def case_floor(a):
 
 
 def main():
-    p = argparse.ArgumentParser()
+    p = deck_arguments()
     p.add_argument("case", choices=["static", "convergence", "ranks", "energy", "discharge", "heatgran", "none", "restart", "chain", "floor"])
-    p.add_argument("--exe", required=True)
-    p.add_argument("--deck", required=True)
     p.add_argument("--ref-deck")
-    p.add_argument("--work", required=True)
     p.add_argument("--aR", type=float, nargs="+", default=[0.05, 0.1, 0.2])
     p.add_argument("--np", type=int, nargs="+", default=[1])
     p.add_argument("--grids", type=int, nargs="+", default=[8, 16, 24])

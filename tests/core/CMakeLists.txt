@@ -1,7 +1,7 @@
 foreach(t test_geometry test_operator test_verification test_contact test_economy test_sweep test_two_exponents
         test_generation test_phase_timer test_error_estimate test_properties)
   add_executable(${t} ${t}.cpp)
-  target_link_libraries(${t} PRIVATE ibd_core GTest::gtest_main)
+  target_link_libraries(${t} PRIVATE ibd_core ibd_test_support GTest::gtest_main)
   gtest_discover_tests(${t} PROPERTIES LABELS core DISCOVERY_TIMEOUT 60)
 endforeach()
 

@@ -7,6 +7,7 @@
 
 #include "ibd/lumped.hpp"
 #include "ibd/solver.hpp"
+#include "ibd_test.hpp"
 
 namespace ibd {
 namespace {
@@ -19,11 +20,7 @@ void tilt(ParticleSolver& s, double t0, double amp) {
     s.set_field([&](const Vec3& x) { return t0 + amp * x[0] / L; });
 }
 
-double max_diff(const ParticleSolver& a, const ParticleSolver& b) {
-    double d = 0;
-    for (std::size_t c = 0; c < a.cells(); ++c) d = std::max(d, std::fabs(a.value(c) - b.value(c)));
-    return d;
-}
+using test::max_diff;
 
 TEST(Economy, SkipToleranceFreezesOnlySmallSpreadsAndStaysWithinIt) {
     const double tol = 1e-2;

@@ -5,14 +5,15 @@ set -u
 solo=$1
 fail=0
 base=(--shape 1,1,1,2 --grid 6 --init 1 --t-end 0.01)
-expect_bad() {  # expect_bad NAME_IN_MESSAGE args...
-    local want=$1; shift
+expect_exit() {  # expect_exit STATUS TEXT_IN_MESSAGE args...: ibd-solo exits STATUS, saying TEXT
+    local status=$1 want=$2; shift 2
     local out rc
     out=$("$solo" "$@" 2>&1); rc=$?
-    if [[ $rc -ne 2 || "$out" != *"$want"* ]]; then
-        echo "FAIL: '$*' -> rc $rc, message lacks '$want': ${out%%$'\n'*}"; fail=1
+    if [[ $rc -ne $status || "$out" != *"$want"* ]]; then
+        echo "FAIL: '$*' -> rc $rc (want $status), message lacks '$want': ${out%%$'\n'*}"; fail=1
     fi
 }
+expect_bad() { expect_exit 2 "$@"; }  # expect_bad NAME_IN_MESSAGE args...
 expect_bad --shape --grid 6 --init 1 --t-end 1
 expect_bad --shape --shape 1,1,1 --grid 6 --init 1 --t-end 1
 expect_bad "m = 1.5" --shape 1,1,1,1.5 --grid 6 --init 1 --t-end 1
@@ -72,14 +73,7 @@ expect_bad "output intervals, more than" --shape 1,1,1,2 --grid 6 --init 1 --t-e
 # A step the scheme would need too many sweeps for stops with exit 3 and the number, before any
 # work (the sub-step count cannot overflow): --t-end 1e20 in one interval, and the 10:1:1 rkl2
 # case of 0.1 x the diffusion time at grid 32 under a lowered --max-sweeps.
-expect_stop() {  # expect_stop TEXT_IN_MESSAGE args...
-    local want=$1; shift
-    local out rc
-    out=$("$solo" "$@" 2>&1); rc=$?
-    if [[ $rc -ne 3 || "$out" != *"$want"* ]]; then
-        echo "FAIL: '$*' -> rc $rc (want 3), message lacks '$want': ${out%%$'\n'*}"; fail=1
-    fi
-}
+expect_stop() { expect_exit 3 "$@"; }  # expect_stop TEXT_IN_MESSAGE args...
 expect_stop "more than the limit of 10000000" --shape 1,1,1,2 --grid 6 --init 1 --t-end 1e20 --bc all:dirichlet:0
 expect_stop "more than the limit of 20000" --shape 10,1,1,2 --grid 32 --k 1 --rho 1 --cp 1 --init 0 \
     --t-end 1 --dt 0.1 --scheme rkl2 --bc +x:dirichlet:1 --bc rest:neumann:0 --max-sweeps 20000

@@ -10,6 +10,7 @@
 #include "ibd/geometry.hpp"
 #include "ibd/metric.hpp"
 #include "ibd/solver.hpp"
+#include "geometry_checks.hpp"
 
 namespace ibd {
 namespace {
@@ -124,23 +125,12 @@ TEST(TwoExponents, InteriorIsInsideAndTheMappingIsOrientedEverywhereButOnTheEdge
 }
 
 TEST(TwoExponents, AnalyticJacobianMatchesFiniteDifferences) {
-    const double eps = 1e-6;
     for (const Shape& s : kShapes)
-        for (const Vec3& xi : {Vec3{0.3, -0.6, 0.2}, Vec3{0.9, 0.95, -0.7}, Vec3{-0.1, 0.0, 0.8},
-                               Vec3{0.5, 0.5, 0.5}, Vec3{0.0, 0.0, 0.4}, Vec3{1e-3, -2e-3, -0.9},
-                               Vec3{0.7, -0.4, 0.0}, Vec3{0.6, 0.8, 1e-3}, Vec3{0.2, 0.3, 0.999},
-                               Vec3{0.99, -0.2, 0.3}}) {
-            const Mat3 f = jacobian(s, xi);
-            for (int j = 0; j < 3; ++j) {
-                Vec3 lo = xi, hi = xi;
-                lo[j] -= eps;
-                hi[j] += eps;
-                const Vec3 a = map_to_body(s, lo), b = map_to_body(s, hi);
-                for (int i = 0; i < 3; ++i)
-                    EXPECT_NEAR(f[i][j], (b[i] - a[i]) / (2 * eps), 1e-7 * (1 + std::fabs(f[i][j])))
-                        << name(s) << " dx" << i << "/dxi" << j << " at " << xi[0] << " " << xi[1] << " " << xi[2];
-            }
-        }
+        test::expect_jacobian_matches_finite_differences(
+            s, {Vec3{0.3, -0.6, 0.2}, Vec3{0.9, 0.95, -0.7}, Vec3{-0.1, 0.0, 0.8}, Vec3{0.5, 0.5, 0.5},
+                Vec3{0.0, 0.0, 0.4}, Vec3{1e-3, -2e-3, -0.9}, Vec3{0.7, -0.4, 0.0}, Vec3{0.6, 0.8, 1e-3},
+                Vec3{0.2, 0.3, 0.999}, Vec3{0.99, -0.2, 0.3}},
+            name(s));
 }
 
 TEST(TwoExponents, MappingIsSingularAtCubeCorners) {
@@ -221,33 +211,13 @@ TEST(TwoExponents, BoundaryFaceCentresLieOnTheSurface) {
 
 TEST(TwoExponents, InverseMappingRecoversComputationalCoordinates) {
     for (const Shape& s : kShapes)
-        for (const Vec3& xi : {Vec3{0.3, -0.6, 0.2}, Vec3{0.9, 0.5, -0.7}, Vec3{-0.1, 0.0, 0.8},
-                               Vec3{1.0, 0.3, -0.4}, Vec3{-0.2, -1.0, 0.95}, Vec3{0.0, 0.0, 0.0},
-                               Vec3{0.0, 0.0, -1.0}, Vec3{0.95, -0.9, 0.97}}) {
-            double res = 1;
-            const Vec3 back = map_from_body(s, map_to_body(s, xi), &res);
-            for (int i = 0; i < 3; ++i) EXPECT_NEAR(back[i], xi[i], 1e-9) << name(s);
-            EXPECT_LT(res, 1e-12) << name(s);
-        }
+        test::expect_inverse_mapping_recovers(s, {Vec3{0.3, -0.6, 0.2}, Vec3{0.9, 0.5, -0.7}, Vec3{-0.1, 0.0, 0.8},
+                                                  Vec3{1.0, 0.3, -0.4}, Vec3{-0.2, -1.0, 0.95}, Vec3{0.0, 0.0, 0.0},
+                                                  Vec3{0.0, 0.0, -1.0}, Vec3{0.95, -0.9, 0.97}},
+                                              name(s));
 }
 
-TEST(TwoExponents, SurfacePointsLocateTheirBoundaryFace) {
-    const Shape s = kShapes[1];
-    const ScaledShape u = normalise(s);
-    const Metric m(u.unit, 12);
-    for (int d = 0; d < 3; ++d)
-        for (int side = 0; side < 2; ++side)
-            for (int pe : {0, 5, 11})
-                for (int pf : {1, 6, 10}) {
-                    Vec3 x = m.boundary_face_centre(d, side, pe, pf);
-                    for (double& v : x) v *= u.scale;
-                    const SurfaceLocation loc = locate_surface(m, u.scale, x);
-                    EXPECT_EQ(loc.d, d);
-                    EXPECT_EQ(loc.side, side);
-                    EXPECT_EQ(loc.pe, pe);
-                    EXPECT_EQ(loc.pf, pf);
-                }
-}
+TEST(TwoExponents, SurfacePointsLocateTheirBoundaryFace) { test::expect_surface_points_locate_their_faces(kShapes[1]); }
 
 TEST(TwoExponents, ValidationNamesTheBadExponent) {
     EXPECT_NE((Shape{1, 1, 1, 4, 1.5}.validate().find("n2 = 1.5")), std::string::npos);

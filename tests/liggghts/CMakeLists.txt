@@ -1,27 +1,22 @@
 # Tests of the LIGGGHTS adapter (label: liggghts). Decks in liggghts_inputs/ and bad_inputs/,
 # driven by run_case.py (Debian's /usr/bin/python3 with numpy), compared by dumpcompare.py.
-if(NOT TARGET ibd_liggghts_args)  # configured with -DIBD_WITH_LIGGGHTS=OFF
-  return()
-endif()
-add_executable(test_fix_args test_fix_args.cpp)
-target_link_libraries(test_fix_args PRIVATE ibd_liggghts_args GTest::gtest_main)
-gtest_discover_tests(test_fix_args PROPERTIES LABELS liggghts DISCOVERY_TIMEOUT 60)
+ibd_gtest(test_fix_args liggghts ibd_liggghts_args GTest::gtest_main)
 
 if(NOT TARGET liggghts-ibd)
   return()
 endif()
-add_executable(test_embedded test_embedded.cpp)
-target_link_libraries(test_embedded PRIVATE ibd_liggghts ibd_test_mpi_main)
-gtest_discover_tests(test_embedded PROPERTIES LABELS liggghts DISCOVERY_TIMEOUT 60)
-add_executable(test_embedded_estimate test_embedded_estimate.cpp)
-target_link_libraries(test_embedded_estimate PRIVATE ibd_liggghts ibd_test_mpi_main)
-gtest_discover_tests(test_embedded_estimate PROPERTIES LABELS liggghts DISCOVERY_TIMEOUT 60)
+ibd_gtest(test_embedded liggghts ibd_liggghts ibd_test_mpi_main)
+ibd_gtest(test_embedded_estimate liggghts ibd_liggghts ibd_test_mpi_main)
 
 set(run ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_case.py)
-set(exe --exe $<TARGET_FILE:liggghts-ibd>)
-set(decks ${PROJECT_SOURCE_DIR}/liggghts_inputs)
 set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
 set(ref ${CMAKE_CURRENT_SOURCE_DIR}/reference)
+# liggghts.NAME: run_case.py CASE on DECK in work/FOLDER with the further arguments (label
+# liggghts, 120 s).
+function(run_case_test name case deck folder)
+  add_test(NAME liggghts.${name} COMMAND ${run} ${case} ${exe} --deck ${deck} --work ${work}/${folder} ${ARGN})
+  set_tests_properties(liggghts.${name} PROPERTIES LABELS liggghts TIMEOUT 120)
+endfunction()
 
 add_test(NAME liggghts.single_vs_ibd_solo
          COMMAND ${run} solo ${exe} --solo $<TARGET_FILE:ibd-solo> --deck ${decks}/in.single_particle
@@ -71,43 +66,29 @@ set_tests_properties(liggghts.single_vs_ibd_solo liggghts.ballistic_np124 ligggh
 # Each test has its own work folder (the bad decks share one, with logs named by deck), so
 # ctest -j is safe. np > 1 runs `mpirun` from PATH (--allow-run-as-root as root, --oversubscribe).
 
-add_test(NAME liggghts.convection_property_atom_vs_ibd_solo
-         COMMAND ${run} solo ${exe} --solo $<TARGET_FILE:ibd-solo> --deck ${decks}/in.single_convection
-                 --work ${work}/convection)
-set_tests_properties(liggghts.convection_property_atom_vs_ibd_solo PROPERTIES LABELS liggghts TIMEOUT 120)
+run_case_test(convection_property_atom_vs_ibd_solo solo ${decks}/in.single_convection convection
+              --solo $<TARGET_FILE:ibd-solo>)
 
 # Two blockiness exponents (n1 != n2) on the sphere host: a wall-heated chain of two shape types;
 # the ledger closes (|f_heat[6]| <= 1e-10) while the walls change the stored heat.
-add_test(NAME liggghts.two_exponents_ledger
-         COMMAND ${run} ledger ${exe} --deck ${decks}/in.two_exponents --work ${work}/two_exponents
-                 --np 1 --tol 1e-10 --static)
-set_tests_properties(liggghts.two_exponents_ledger PROPERTIES LABELS liggghts TIMEOUT 120)
+run_case_test(two_exponents_ledger ledger ${decks}/in.two_exponents two_exponents --np 1 --tol 1e-10 --static)
 
 add_test(NAME liggghts.dumpcompare_tool COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/test_dumpcompare.py)
 set_tests_properties(liggghts.dumpcompare_tool PROPERTIES LABELS liggghts)
 
 # surface_temperature REGION T: on while the particle centre is inside the region, off outside.
-add_test(NAME liggghts.region_rule_inside_vs_ibd_solo
-         COMMAND ${run} solo ${exe} --solo $<TARGET_FILE:ibd-solo> --deck ${decks}/in.single_particle
-                 --work ${work}/region_inside --var where=inside)
-add_test(NAME liggghts.region_rule_outside_adiabatic
-         COMMAND ${run} solo ${exe} --solo $<TARGET_FILE:ibd-solo> --deck ${decks}/in.single_particle
-                 --work ${work}/region_outside --var where=outside --bc none)
-set_tests_properties(liggghts.region_rule_inside_vs_ibd_solo liggghts.region_rule_outside_adiabatic
-                     PROPERTIES LABELS liggghts TIMEOUT 120)
+run_case_test(region_rule_inside_vs_ibd_solo solo ${decks}/in.single_particle region_inside
+              --solo $<TARGET_FILE:ibd-solo> --var where=inside)
+run_case_test(region_rule_outside_adiabatic solo ${decks}/in.single_particle region_outside
+              --solo $<TARGET_FILE:ibd-solo> --var where=outside --bc none)
 
 # Every scheme of the core table runs through the fix with ibd-solo's numbers.
-add_test(NAME liggghts.schemes_vs_ibd_solo
-         COMMAND ${run} schemes ${exe} --solo $<TARGET_FILE:ibd-solo> --deck ${decks}/in.single_particle
-                 --work ${work}/schemes)
-set_tests_properties(liggghts.schemes_vs_ibd_solo PROPERTIES LABELS liggghts TIMEOUT 120)
+run_case_test(schemes_vs_ibd_solo schemes ${decks}/in.single_particle schemes --solo $<TARGET_FILE:ibd-solo>)
 
 # `clear` keeps fix ibd/superquadric registered: one deck defines and runs it twice with `clear`
 # in between; both passes run and keep the ledger closed (|f_heat[6]| <= 1e-10).
-add_test(NAME liggghts.clear_keeps_style
-         COMMAND ${run} ledger ${exe} --deck ${CMAKE_CURRENT_SOURCE_DIR}/decks/in.clear_keeps_style
-                 --work ${work}/clear_keeps_style --np 1 --tol 1e-10 --static)
-set_tests_properties(liggghts.clear_keeps_style PROPERTIES LABELS liggghts TIMEOUT 120)
+run_case_test(clear_keeps_style ledger ${CMAKE_CURRENT_SOURCE_DIR}/decks/in.clear_keeps_style clear_keeps_style
+              --np 1 --tol 1e-10 --static)
 
 # A fix heat/gran deck (f_Temp / f_heatFlux dumps, `set ... Temp` mid-run, `set ... heatSource`)
 # with only its thermal fix line replaced: dumped properties equal the fix's columns, the set
@@ -129,7 +110,7 @@ set_tests_properties(liggghts.area_correction PROPERTIES LABELS liggghts TIMEOUT
 # damaged and mismatched restart files through liggghts-ibd (each an ERROR naming the atom id).
 foreach(t test_fuzz_fix_args test_fuzz_restart)
   add_executable(${t} ${t}.cpp)
-  target_link_libraries(${t} PRIVATE ibd_liggghts_args GTest::gtest_main)
+  target_link_libraries(${t} PRIVATE ibd_liggghts_args ibd_test_support GTest::gtest_main)
   add_test(NAME liggghts.${t} COMMAND ${t})
 endforeach()
 add_test(NAME liggghts.restart_damage
@@ -184,9 +165,7 @@ endforeach()
 # source in an adiabatic bed raises every mean temperature by q t / (rho c_p) (1e-9) and
 # f_heat[12] = stored change; with an Arrhenius part the ledger closes to 1e-10 on np 1 and 2 and
 # with every scheme on np 1.
-add_test(NAME liggghts.generation_bed
-         COMMAND ${run} generation ${exe} --deck ${decks}/in.generation_bed --work ${work}/generation)
-set_tests_properties(liggghts.generation_bed PROPERTIES LABELS liggghts TIMEOUT 120)
+run_case_test(generation_bed generation ${decks}/in.generation_bed generation)
 # The reactive bed (docs/sources.md): the lumped bed stays hot but safe, the resolved one runs
 # away at its centres and stops with the thermal-runaway ERROR of stop_above (atom id, step).
 add_test(NAME liggghts.reactive_bed
@@ -194,17 +173,13 @@ add_test(NAME liggghts.reactive_bed
 set_tests_properties(liggghts.reactive_bed PROPERTIES LABELS liggghts TIMEOUT 300)
 
 # conductivity_tensor: one anisotropic particle in LIGGGHTS = ibd-solo --k-tensor (per-atom columns).
-add_test(NAME liggghts.conductivity_tensor_vs_ibd_solo
-         COMMAND ${run} solo ${exe} --solo $<TARGET_FILE:ibd-solo> --deck ${decks}/in.single_tensor
-                 --work ${work}/single_tensor)
-set_tests_properties(liggghts.conductivity_tensor_vs_ibd_solo PROPERTIES LABELS liggghts TIMEOUT 120)
+run_case_test(conductivity_tensor_vs_ibd_solo solo ${decks}/in.single_tensor single_tensor
+              --solo $<TARGET_FILE:ibd-solo>)
 
 # k_table, cp_table: one particle with k(T), c_p(T) in LIGGGHTS = ibd-solo --k-table --cp-table
 # (per-atom columns and the stored heat rho V H(T)).
-add_test(NAME liggghts.property_tables_vs_ibd_solo
-         COMMAND ${run} solo ${exe} --solo $<TARGET_FILE:ibd-solo> --deck ${decks}/in.single_tables
-                 --work ${work}/single_tables)
-set_tests_properties(liggghts.property_tables_vs_ibd_solo PROPERTIES LABELS liggghts TIMEOUT 120)
+run_case_test(property_tables_vs_ibd_solo solo ${decks}/in.single_tables single_tables
+              --solo $<TARGET_FILE:ibd-solo>)
 
 # The fix's timing breakdown (post_run): one table per run, every section, the parts add up to
 # the fix total within 5 %, np 1 and np 2 (small poured bed with contacts, convection and VTK).

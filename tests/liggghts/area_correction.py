@@ -9,14 +9,13 @@
 - the softened, corrected deck gives the conductance of the stiff deck (5e8, no correction) within 5 %,
   while the softened deck without the correction does not (the correction is what makes it).
 """
-import argparse
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "post"))
 import dumpcompare  # noqa: E402
-from liggghts_io import run_deck  # noqa: E402
+from liggghts_io import deck_arguments, run_deck  # noqa: E402
 
 
 def conductance(a, tag, variables):
@@ -27,10 +26,7 @@ def conductance(a, tag, variables):
 
 
 def main():
-    p = argparse.ArgumentParser()
-    p.add_argument("--exe", required=True)
-    p.add_argument("--deck", required=True)
-    p.add_argument("--work", required=True)
+    p = deck_arguments()
     a = p.parse_args()
     ok = True
     soft = [("settle", "5000")]

@@ -12,7 +12,6 @@
 - apart (no contact), `heatSource` Q per particle raises stored heat by N Q t to 1e-10 and f_ID[12]
   books N Q t.
 """
-import argparse
 import os
 import sys
 
@@ -21,7 +20,7 @@ import numpy as np
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "post"))
 import dumpcompare  # noqa: E402
-from liggghts_io import run_deck, thermo_rows  # noqa: E402
+from liggghts_io import deck_arguments, run_deck, thermo_rows  # noqa: E402
 
 
 def snapshots(path):
@@ -79,10 +78,7 @@ def check_source(a, work):
 
 
 def main():
-    p = argparse.ArgumentParser()
-    p.add_argument("--exe", required=True)
-    p.add_argument("--deck", required=True)
-    p.add_argument("--work", required=True)
+    p = deck_arguments()
     a = p.parse_args()
     run_deck(a.exe, a.deck, os.path.join(a.work, "heatgran"), "heatgran", variables=[("thermal", "heatgran")])
     ibd = os.path.join(a.work, "ibd")

@@ -10,7 +10,6 @@ re-specified (grid, shape, precision, contact model). Each damaged or mismatched
 in an ERROR that names the atom id and the fault, never a signal or a sanitizer report.
 The per-atom records are found in the file by their format tag (restart_record.hpp).
 """
-import argparse
 import math
 import os
 import struct
@@ -18,7 +17,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "post"))
-from liggghts_io import run_deck  # noqa: E402
+from liggghts_io import deck_arguments, run_deck  # noqa: E402
 
 FORMAT_TAG = 466616322.0  # record::kFormat
 HEADER = 17               # record::kHeader
@@ -121,10 +120,7 @@ def sanitizer_report(work, tag):
 
 
 def main():
-    p = argparse.ArgumentParser()
-    p.add_argument("--exe", required=True)
-    p.add_argument("--deck", required=True)
-    p.add_argument("--work", required=True)
+    p = deck_arguments()
     a = p.parse_args()
     work = os.path.abspath(a.work)
     a.exe, a.deck = os.path.abspath(a.exe), os.path.abspath(a.deck)

@@ -13,7 +13,6 @@
   run_case.py generation --exe E --deck D --work W  (in.generation_bed: heat generated inside)
 Every deck runs with -log (errors are read from the log file, docs/liggghts.md) and OMP_NUM_THREADS=1.
 """
-import argparse
 import json
 import os
 import re
@@ -23,7 +22,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "post"))
 import dumpcompare  # noqa: E402
-from liggghts_io import run_deck, thermo_rows  # noqa: E402  (re-exported for the other deck tests)
+from liggghts_io import deck_arguments, deck_constants, run_deck, thermo_rows  # noqa: E402  (re-exported for the other deck tests)
 
 ENV = dict(os.environ, OMP_NUM_THREADS="1")
 
@@ -137,11 +136,12 @@ def case_generation(a):
     with the Arrhenius part (QR 1e6) the ledger closes on np 1 and np 2 and both agree, and on np 1
     with every scheme."""
     status = 0
-    rho, cp, q = 2500.0, {1: 1000.0, 2: 800.0}, {1: 2e6, 2: 5e5}
+    deck = deck_constants(a.deck)  # type 1 generates QA W/m^3, type 2 QB
+    rho, cp, q = deck["density"], dict(enumerate(deck["thermalCapacity"], 1)), {1: deck["QA"], 2: deck["QB"]}
     _, log = run_deck(a.exe, a.deck, os.path.join(a.work, "constant"), "np1", 1)
     rows = thermo_rows(log)
     first, last = rows[0], rows[-1]
-    t = (last["Step"] - first["Step"]) * 1e-3
+    t = (last["Step"] - first["Step"]) * deck["timestep"]
     stored = last["heat[1]"] - first["heat[1]"]
     snap = dumpcompare.read_dump(os.path.join(a.work, "constant", "generation.dump"))[-1]
     cols = snap[1]
@@ -400,13 +400,10 @@ def case_bad(a):
 
 
 def main():
-    p = argparse.ArgumentParser()
+    p = deck_arguments()
     p.add_argument("case", choices=["solo", "ranks", "ledger", "restart", "bad", "vtk", "float", "schemes",
                                       "economy", "generation"])
-    p.add_argument("--exe", required=True)
     p.add_argument("--solo")
-    p.add_argument("--deck", required=True)
-    p.add_argument("--work", required=True)
     p.add_argument("--data")
     p.add_argument("--dump", default="ballistic.dump")
     p.add_argument("--ref")

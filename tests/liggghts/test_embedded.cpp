@@ -18,12 +18,7 @@
 namespace {
 
 std::vector<std::string> deck() {
-    std::vector<std::string> lines = {
-        "units si", "atom_style granular", "atom_modify map array", "boundary p p p", "newton off",
-        "communicate single vel yes", "region box block 0 0.01 0 0.01 0 0.01 units box",
-        "create_box 1 box", "neighbor 0.001 bin"};
-    const auto& materials = ibd::test::one_type_granular_materials();
-    lines.insert(lines.end(), materials.begin(), materials.end());
+    std::vector<std::string> lines = ibd::test::one_type_granular_box("p p p", "0 0.01 0 0.01 0 0.01");
     lines.insert(lines.end(), {
         "timestep 1e-4",
         // Two particles near the periodic faces: each has periodic ghost images.

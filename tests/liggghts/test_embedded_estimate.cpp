@@ -23,12 +23,7 @@ namespace {
 std::vector<std::string> deck(int grid, double timestep) {
     char dt[64];
     std::snprintf(dt, sizeof dt, "timestep %.17g", timestep);
-    std::vector<std::string> lines = {
-        "units si", "atom_style granular", "atom_modify map array", "boundary f f f", "newton off",
-        "communicate single vel yes", "region box block -0.01 0.01 -0.01 0.01 -0.01 0.01 units box",
-        "create_box 1 box", "neighbor 0.001 bin"};
-    const auto& materials = ibd::test::one_type_granular_materials();
-    lines.insert(lines.end(), materials.begin(), materials.end());
+    std::vector<std::string> lines = ibd::test::one_type_granular_box("f f f", "-0.01 0.01 -0.01 0.01 -0.01 0.01");
     lines.insert(lines.end(),
                  {dt, "create_atoms 1 single 0 0 0 units box", "set atom 1 diameter 0.002 density 2500",
                   "fix heat all ibd/superquadric grid " + std::to_string(grid) +

@@ -20,6 +20,13 @@ std::vector<std::string> words(const std::string& text) {
 std::string parse(const std::string& text, FixConfig& cfg, int ntypes = 2) {
     return parse_fix_args(words(text), ntypes, cfg);
 }
+
+// The argument list `text` is refused with an error that contains `expect`.
+void expect_error(const std::string& text, const std::string& expect) {
+    FixConfig c;
+    const std::string err = parse(text, c);
+    EXPECT_NE(err.find(expect), std::string::npos) << text << " -> " << err;
+}
 }  // namespace
 
 TEST(FixArgs, DefaultsAndRequired) {
@@ -193,11 +200,7 @@ TEST(FixArgs, ErrorsNameTheKeywordAndValue) {
          "keyword 'stop_above': '-5' is not an absolute temperature"},
         {"grid 6 shape 1 1 1 1 2 initial_temperature 1 stop_above hot", "'hot'"},
     };
-    for (const auto& [text, expect] : cases) {
-        FixConfig c;
-        const std::string err = parse(text, c);
-        EXPECT_NE(err.find(expect), std::string::npos) << text << " -> " << err;
-    }
+    for (const auto& [text, expect] : cases) expect_error(text, expect);
 }
 
 TEST(FixArgs, ShapeWithTwoExponents) {
@@ -229,11 +232,7 @@ TEST(FixArgs, ShapeExponentErrorsNameTheKeywordAndValue) {
         {"grid 6 shape 1 1 1 1 1.5 4 initial_temperature 1", "keyword 'shape' (type 1): sharpness n1 = 1.5 must be >= 2"},
         {"grid 6 shape 1 1 1 1 4 2 2 1 1 2 2 initial_temperature 1", "keyword 'shape': '2' may be n2 or the next atom type"},
     };
-    for (const auto& [text, expect] : cases) {
-        FixConfig c;
-        const std::string err = parse(text, c);
-        EXPECT_NE(err.find(expect), std::string::npos) << text << " -> " << err;
-    }
+    for (const auto& [text, expect] : cases) expect_error(text, expect);
 }
 
 // heat_generation TYPE constant QVOL | TYPE arrhenius Q A E | TYPE total v_name (docs/sources.md).

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "ibd/contact.hpp"
+#include "splitmix.hpp"
 #include "ibd/integrator.hpp"
 #include "liggghts/fix_args.hpp"
 
@@ -19,17 +20,7 @@ using ibd::lig::FixConfig;
 
 namespace {
 
-struct Rng {  // splitmix64: the same lists on every platform
-    std::uint64_t s;
-    std::uint64_t next() {
-        std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        return z ^ (z >> 31);
-    }
-    std::size_t below(std::size_t n) { return static_cast<std::size_t>(next() % n); }
-    template <class T> const T& pick(const std::vector<T>& v) { return v[below(v.size())]; }
-};
+using Rng = ibd::test::SplitMix;
 
 const std::vector<std::string> kKeywords = {
     "grid", "shape", "initial_temperature", "every", "scheme", "precision", "shape_units",

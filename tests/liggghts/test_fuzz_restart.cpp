@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "ibd/contact.hpp"
+#include "splitmix.hpp"
 #include "ibd/solver.hpp"
 #include "liggghts/restart_record.hpp"
 
@@ -21,17 +22,7 @@ namespace {
 
 constexpr int kMaxContacts = 16;  // FixIbdSuperquadric::kMaxContacts
 
-struct Rng {  // splitmix64: deterministic on every platform
-    std::uint64_t s;
-    std::uint64_t next() {
-        std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-        z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-        z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-        return z ^ (z >> 31);
-    }
-    long below(long n) { return static_cast<long>(next() % static_cast<std::uint64_t>(n)); }
-    double uniform() { return static_cast<double>(next() >> 11) * 0x1.0p-53; }
-};
+using Rng = ibd::test::SplitMix;
 
 rec::Definition definition(int grid, ibd::Precision p, const std::string& model) {
     rec::Definition d;

@@ -8,14 +8,13 @@ fix) on each rank count: the log holds one table per run with every section, the
 of the run, sections that add up to the fix total within 5 %, and a fix total below LIGGGHTS' loop
 time; the sections that ran (contact search, contact models, solve, statistics, output) are > 0.
 """
-import argparse
 import os
 import sys
 
 here = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(here, "..", "..", "post"))
 import timing_chart  # noqa: E402
-from liggghts_io import run_deck  # noqa: E402
+from liggghts_io import deck_arguments, run_deck  # noqa: E402
 
 STEPS, EVERY = 1200, 20
 
@@ -67,10 +66,7 @@ def check(log, np_):
 
 
 def main():
-    p = argparse.ArgumentParser()
-    p.add_argument("--exe", required=True)
-    p.add_argument("--deck", required=True)
-    p.add_argument("--work", required=True)
+    p = deck_arguments()
     p.add_argument("--np", type=int, nargs="+", default=[1])
     a = p.parse_args()
     ok = all([check(run(a.exe, os.path.abspath(a.deck), a.work, n), n) for n in a.np])

@@ -9,39 +9,32 @@ if(TARGET ibd_opencl)
                        DISCOVERY_TIMEOUT 30)
 endif()
 
-# The fix with backend opencl against backend cpu on the poured-bed deck (np 1 and 2).
+# The fix with backend opencl against backend cpu, one case a deck;dump;scheme;ranks: the poured
+# bed under euler (the deck's scheme, left out of the test name), rkl2, euler-fct and auto (all
+# run on the engine: the same per-atom columns as backend cpu); in.discharge (contacts,
+# insertions and lost atoms) under rkl2 and auto (whose trbdf2 / implicit-be particles the fix
+# advances on the host).
 if(TARGET ibd_opencl AND TARGET liggghts-ibd)
-  foreach(np 1 2)
-    add_test(NAME opencl.fix_backend_poured_np${np}
+  foreach(case "in.poured_bed;poured.dump;euler;1" "in.poured_bed;poured.dump;euler;2"
+               "in.poured_bed;poured.dump;rkl2;1" "in.poured_bed;poured.dump;rkl2;2"
+               "in.poured_bed;poured.dump;euler-fct;1" "in.poured_bed;poured.dump;auto;1"
+               "in.discharge;discharge.dump;rkl2;1" "in.discharge;discharge.dump;rkl2;2"
+               "in.discharge;discharge.dump;auto;1" "in.discharge;discharge.dump;auto;2")
+    list(GET case 0 deck)
+    list(GET case 1 dump)
+    list(GET case 2 scheme)
+    list(GET case 3 np)
+    get_filename_component(bed ${dump} NAME_WE)
+    if(scheme STREQUAL "euler")
+      set(name opencl.fix_backend_${bed}_np${np})
+    else()
+      set(name opencl.fix_backend_${bed}_${scheme}_np${np})
+    endif()
+    add_test(NAME ${name}
              COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fix_backend.py
-                     --exe $<TARGET_FILE:liggghts-ibd> --deck ${PROJECT_SOURCE_DIR}/liggghts_inputs/in.poured_bed
-                     --work ${CMAKE_CURRENT_BINARY_DIR}/fix_backend_np${np} --np ${np})
-    set_tests_properties(opencl.fix_backend_poured_np${np} PROPERTIES LABELS opencl TIMEOUT 300
-                         SKIP_RETURN_CODE 77)
-  endforeach()
-  # rkl2 and euler-fct run on the engine too: the same per-atom columns as backend cpu.
-  foreach(case "rkl2;1" "rkl2;2" "euler-fct;1" "auto;1")
-    list(GET case 0 scheme)
-    list(GET case 1 np)
-    add_test(NAME opencl.fix_backend_poured_${scheme}_np${np}
-             COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fix_backend.py
-                     --exe $<TARGET_FILE:liggghts-ibd> --deck ${PROJECT_SOURCE_DIR}/liggghts_inputs/in.poured_bed
-                     --work ${CMAKE_CURRENT_BINARY_DIR}/fix_backend_${scheme}_np${np} --np ${np} --scheme ${scheme})
-    set_tests_properties(opencl.fix_backend_poured_${scheme}_np${np} PROPERTIES LABELS opencl TIMEOUT 300
-                         SKIP_RETURN_CODE 77)
-  endforeach()
-  # Contacts, insertions and lost atoms (in.discharge): rkl2 and auto (whose trbdf2 / implicit-be
-  # particles the fix advances on the host), np 1 and 2.
-  foreach(case "rkl2;1" "rkl2;2" "auto;1" "auto;2")
-    list(GET case 0 scheme)
-    list(GET case 1 np)
-    add_test(NAME opencl.fix_backend_discharge_${scheme}_np${np}
-             COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fix_backend.py
-                     --exe $<TARGET_FILE:liggghts-ibd> --deck ${PROJECT_SOURCE_DIR}/liggghts_inputs/in.discharge
-                     --work ${CMAKE_CURRENT_BINARY_DIR}/fix_backend_discharge_${scheme}_np${np} --np ${np}
-                     --scheme ${scheme} --dump discharge.dump)
-    set_tests_properties(opencl.fix_backend_discharge_${scheme}_np${np} PROPERTIES LABELS opencl TIMEOUT 300
-                         SKIP_RETURN_CODE 77)
+                     --exe $<TARGET_FILE:liggghts-ibd> --deck ${PROJECT_SOURCE_DIR}/liggghts_inputs/${deck}
+                     --work ${CMAKE_CURRENT_BINARY_DIR}/${name} --np ${np} --scheme ${scheme} --dump ${dump})
+    set_tests_properties(${name} PROPERTIES LABELS opencl TIMEOUT 300 SKIP_RETURN_CODE 77)
   endforeach()
   # A restart written with one backend and read with the other continues to the same values.
   add_test(NAME opencl.fix_backend_restart

@@ -17,7 +17,6 @@ equal the uninterrupted one to --tol.
 
 Exits 0 on a match, 1 on a mismatch, 77 (skipped) when no OpenCL platform is present.
 """
-import argparse
 import os
 import re
 import subprocess
@@ -27,7 +26,7 @@ HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "post"))
 sys.path.insert(0, os.path.join(HERE, "..", "liggghts"))
 import dumpcompare  # noqa: E402
-from liggghts_io import run_deck, thermo_rows  # noqa: E402
+from liggghts_io import deck_arguments, run_deck, thermo_rows  # noqa: E402
 
 SKIP = 77
 
@@ -118,10 +117,7 @@ def restart_across_backends(a):
 
 
 def main():
-    p = argparse.ArgumentParser()
-    p.add_argument("--exe", required=True)
-    p.add_argument("--deck", required=True)
-    p.add_argument("--work", required=True)
+    p = deck_arguments()
     p.add_argument("--tol", type=float, default=1e-10)
     p.add_argument("--ledger-tol", type=float, default=1e-10)
     p.add_argument("--np", type=int, default=1)

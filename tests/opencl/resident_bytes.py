@@ -8,20 +8,16 @@ backend opencl; each must report f_heat[10] between the field N^3 sizeof(float) 
 (the field is held once, in the fix's pool slot, plus small per-particle tables). Exits 0 on
 success, 1 on failure.
 """
-import argparse
 import os
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "post"))
-from liggghts_io import last_thermo, run_deck  # noqa: E402
+from liggghts_io import deck_arguments, last_thermo, run_deck  # noqa: E402
 
 
 def main():
-    p = argparse.ArgumentParser()
-    p.add_argument("--exe", required=True)
-    p.add_argument("--deck", required=True)
-    p.add_argument("--work", required=True)
+    p = deck_arguments()
     p.add_argument("--n", type=int, default=3)
     p.add_argument("--grid", type=int, default=32)
     a = p.parse_args()

@@ -15,17 +15,13 @@ held at 400 K by fix ibd/superquadric) and checks:
     >= 300 K, and the ledger still closes.
 Usage: run_sq.py --exe liggghts-ibd-sq --deck in.sq_collision --work DIR [--np 2]
 """
-import argparse
 import math
 import os
-import subprocess
 import sys
 import time
 
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "post"))
-from liggghts_io import atoms_by_id, deck_command, read_dump, thermo_blocks  # noqa: E402
-
-ENV = dict(os.environ, OMP_NUM_THREADS="1")
+from liggghts_io import atoms_by_id, deck_arguments, read_dump, run_deck, thermo_blocks  # noqa: E402
 
 
 def fail(msg):
@@ -34,26 +30,18 @@ def fail(msg):
 
 
 def main():
-    p = argparse.ArgumentParser()
-    p.add_argument("--exe", required=True)
-    p.add_argument("--deck", required=True)
-    p.add_argument("--work", required=True)
+    p = deck_arguments()
     p.add_argument("--nsteps", type=int, default=4000)
     p.add_argument("--np", type=int, default=1)
     p.add_argument("--mpiexec", default="mpirun")
     p.add_argument("--model", default="none")
     a = p.parse_args()
-    os.makedirs(a.work, exist_ok=True)
-    log = os.path.join(a.work, "log.sq_collision")
+    a.work = os.path.abspath(a.work)
     # with np 2 the two particles sit on different ranks (subdomains split at z = 0.05)
-    cmd = deck_command(a.exe, os.path.abspath(a.deck), log, a.np,
-                       [("out", a.work), ("nsteps", a.nsteps), ("model", a.model)], a.mpiexec)
     t0 = time.time()
-    with open(os.path.join(a.work, "screen.txt"), "w") as screen:
-        rc = subprocess.call(cmd, stdout=screen, stderr=subprocess.STDOUT, env=ENV, cwd=a.work)
-    wall = time.time() - t0
-    print("command:", " ".join(cmd))
-    print("wall time: %.2f s" % wall)
+    rc, log = run_deck(a.exe, os.path.abspath(a.deck), a.work, "sq_collision", a.np,
+                       [("nsteps", a.nsteps), ("model", a.model)], check=False, mpiexec=a.mpiexec)
+    print("wall time: %.2f s" % (time.time() - t0))
     text = open(log).read() if os.path.exists(log) else ""
     if rc != 0 or "Loop time" not in text:
         print(text[-3000:])

@@ -12,7 +12,6 @@
       the highest; VTK of shapes and fields written; post/sq_mixed_bed.py makes its plot.
 Reuses post/liggghts_io.py (run_deck: -log, OMP_NUM_THREADS=1; thermo_blocks).
 """
-import argparse
 import glob
 import os
 import subprocess
@@ -21,7 +20,7 @@ import sys
 HERE = os.path.dirname(os.path.abspath(__file__))
 ROOT = os.path.join(HERE, "..", "..")
 sys.path.insert(0, os.path.join(ROOT, "post"))
-from liggghts_io import read_dump, run_deck, snapshot_columns, thermo_blocks  # noqa: E402
+from liggghts_io import deck_arguments, read_dump, run_deck, snapshot_columns, thermo_blocks  # noqa: E402
 
 SMALL = [("nper", "4"), ("nsettle", "20000"), ("settlethermo", "1000")]
 
@@ -77,13 +76,10 @@ def case_twin(a):
 
 
 def main():
-    p = argparse.ArgumentParser()
+    p = deck_arguments()
     p.add_argument("case", choices=["energy", "twin"])
-    p.add_argument("--exe", required=True)
     p.add_argument("--exe-sphere")
-    p.add_argument("--deck", required=True)
     p.add_argument("--deck-sphere")
-    p.add_argument("--work", required=True)
     p.add_argument("--tol", type=float, default=1e-10)
     p.add_argument("--np", type=int, default=1)
     a = p.parse_args()

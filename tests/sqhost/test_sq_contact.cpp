@@ -25,6 +25,7 @@
 #include "lammps.h"
 #include "modify.h"
 #include "superquadric.h"
+#include "embedded_liggghts.hpp"
 #include "liggghts/fix_args.hpp"
 #include "liggghts/ibd_liggghts.hpp"
 #include "liggghts/sq_atoms.hpp"
@@ -72,14 +73,26 @@ std::string num(double v) {
     return buf;
 }
 
+// The box (4 cm cube, fixed walls), neighbour list with skin `skin` and one-type superquadric
+// materials (Hertz, k = 2 W/(m K), c_p = 1000 J/(kg K)) that the pair and wall tests share.
+std::vector<std::string> sq_box(const std::string& skin) {
+    return {"units si", "atom_style superquadric", "atom_modify map array", "boundary f f f", "newton off",
+            "communicate single vel yes", "region box block -0.02 0.02 -0.02 0.02 -0.02 0.02 units box",
+            "create_box 1 box", "neighbor " + skin + " bin", "neigh_modify delay 0",
+            "fix m1 all property/global youngsModulus peratomtype 1e7",
+            "fix m2 all property/global poissonsRatio peratomtype 0.3",
+            "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5",
+            "fix m4 all property/global coefficientFriction peratomtypepair 1 0.5",
+            "fix m5 all property/global thermalConductivity peratomtype 2.",
+            "fix m6 all property/global thermalCapacity peratomtype 1000.",
+            "pair_style gran model hertz tangential history surface superquadric", "pair_coeff * *",
+            "timestep 1e-6"};
+}
+
 class SqContact : public ::testing::TestWithParam<Case> {
 protected:
     void SetUp() override {
-        char arg0[] = "test", a1[] = "-log", a2[] = "none", a3[] = "-echo", a4[] = "none", a5[] = "-screen",
-             a6[] = "none";
-        char* argv[] = {arg0, a1, a2, a3, a4, a5, a6};
-        lmp = new LAMMPS_NS::LAMMPS(7, argv, MPI_COMM_WORLD);
-        ibd::lig::ibd_register_styles(lmp);
+        lmp = ibd::test::quiet_liggghts();
     }
     void TearDown() override { delete lmp; }
     void cmd(const std::string& line) { lmp->input->one(line.c_str()); }
@@ -130,19 +143,9 @@ TEST(SqQuaternion, LiggghtsConventionIsTheFixs) {
 
 TEST_P(SqContact, PointOnBothSurfacesAndAsThePairStyle) {
     const Case k = GetParam();
-    for (const char* line :
-         {"units si", "atom_style superquadric", "atom_modify map array", "boundary f f f", "newton off",
-          "communicate single vel yes", "region box block -0.02 0.02 -0.02 0.02 -0.02 0.02 units box",
-          "create_box 1 box", "neighbor 0.002 bin", "neigh_modify delay 0",
-          "fix m1 all property/global youngsModulus peratomtype 1e7",
-          "fix m2 all property/global poissonsRatio peratomtype 0.3",
-          "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5",
-          "fix m4 all property/global coefficientFriction peratomtypepair 1 0.5",
-          "fix m5 all property/global thermalConductivity peratomtype 2.",
-          "fix m6 all property/global thermalCapacity peratomtype 1000.",
-          "pair_style gran model hertz tangential history surface superquadric", "pair_coeff * *",
-          "timestep 1e-6", "create_atoms 1 single 0 0 0 units box", "create_atoms 1 single 0.01 0 0 units box"})
-        cmd(line);
+    std::vector<std::string> lines = sq_box("0.002");
+    lines.insert(lines.end(), {"create_atoms 1 single 0 0 0 units box", "create_atoms 1 single 0.01 0 0 units box"});
+    for (const std::string& line : lines) cmd(line);
     set_body(1, k.one);
     set_body(2, k.two);
     LAMMPS_NS::Atom* atom = lmp->atom;
@@ -228,10 +231,7 @@ TEST_P(SqContact, PointOnBothSurfacesAndAsThePairStyle) {
 // the wall contact point the fix uses is on the particle's surface (fix's body frame), it is
 // the particle's lowest point (against a sampled surface), and lies `overlap` below the plane.
 TEST(SqWall, DeepestPointOnSurface) {
-    char arg0[] = "test", a1[] = "-log", a2[] = "none", a3[] = "-echo", a4[] = "none", a5[] = "-screen", a6[] = "none";
-    char* argv[] = {arg0, a1, a2, a3, a4, a5, a6};
-    auto* lmp = new LAMMPS_NS::LAMMPS(7, argv, MPI_COMM_WORLD);
-    ibd::lig::ibd_register_styles(lmp);
+    auto* lmp = ibd::test::quiet_liggghts();
     for (const char* line :
          {"units si", "atom_style superquadric", "atom_modify map array", "boundary f f f", "newton off",
           "communicate single vel yes", "region box block -0.02 0.02 -0.02 0.02 -0.02 0.02 units box",
@@ -314,19 +314,9 @@ std::vector<double> floor_run(bool mesh) {
                                   "mesh n_meshes 1 meshes floormesh";
     const std::string thermal = std::string("fix heat all ibd/superquadric grid 6 initial_temperature 300 ") +
                                 "contact_model slab_pointsource every 1" + (mesh ? "" : " wall_temperature floor 400");
-    std::vector<std::string> lines = {
-        "units si", "atom_style superquadric", "atom_modify map array", "boundary f f f", "newton off",
-        "communicate single vel yes", "region box block -0.02 0.02 -0.02 0.02 -0.02 0.02 units box",
-        "create_box 1 box", "neighbor 0.001 bin", "neigh_modify delay 0",
-        "fix m1 all property/global youngsModulus peratomtype 1e7",
-        "fix m2 all property/global poissonsRatio peratomtype 0.3",
-        "fix m3 all property/global coefficientRestitution peratomtypepair 1 0.5",
-        "fix m4 all property/global coefficientFriction peratomtypepair 1 0.5",
-        "fix m5 all property/global thermalConductivity peratomtype 2.",
-        "fix m6 all property/global thermalCapacity peratomtype 1000.",
-        "pair_style gran model hertz tangential history surface superquadric", "pair_coeff * *", "timestep 1e-6",
-        "create_atoms 1 single 0.001 0.002 0.0 units box",
-        "set atom 1 shape 0.0006 0.0005 0.0012 blockiness 6 3 density 2500 quat_direct 0.9 0.3 -0.2 0.1"};
+    std::vector<std::string> lines = sq_box("0.001");
+    lines.insert(lines.end(), {"create_atoms 1 single 0.001 0.002 0.0 units box",
+                               "set atom 1 shape 0.0006 0.0005 0.0012 blockiness 6 3 density 2500 quat_direct 0.9 0.3 -0.2 0.1"});
     for (const std::string& l : lines) lmp->input->one(l.c_str());
     LAMMPS_NS::Atom* atom = lmp->atom;
     // Lowest point of the fix's mapped surface: put it 1e-6 of the size below the plane.

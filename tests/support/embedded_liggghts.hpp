@@ -1,6 +1,6 @@
 // LIGGGHTS inside a gtest (tests that link ibd_liggghts and ibd_test_mpi_main): a quiet instance
 // with fix ibd/superquadric registered, and the material lines of a one-type granular deck
-// (Hertz, k = 2 W/(m K), c_p = 1000 J/(kg K)) that the embedded tests share.
+// (Hertz, k = 2 W/(m K), c_p = 1000 J/(kg K)) and the box around them that the embedded tests share.
 #pragma once
 #include <mpi.h>
 
@@ -31,6 +31,18 @@ inline const std::vector<std::string>& one_type_granular_materials() {
         "fix m6 all property/global thermalCapacity peratomtype 1000.",
         "pair_style gran model hertz tangential history",
         "pair_coeff * *"};
+    return lines;
+}
+
+// The head of a one-type granular deck: box `extent` ("xlo xhi ylo yhi zlo zhi", metres) with
+// `boundary` ("p p p", "f f f"), newton off, a 1 mm neighbour skin, and the materials above.
+inline std::vector<std::string> one_type_granular_box(const std::string& boundary, const std::string& extent) {
+    std::vector<std::string> lines = {
+        "units si", "atom_style granular", "atom_modify map array", "boundary " + boundary, "newton off",
+        "communicate single vel yes", "region box block " + extent + " units box", "create_box 1 box",
+        "neighbor 0.001 bin"};
+    const auto& materials = one_type_granular_materials();
+    lines.insert(lines.end(), materials.begin(), materials.end());
     return lines;
 }
 

@@ -28,6 +28,9 @@ inline double max_diff(const std::vector<double>& a, const std::vector<double>& 
     return m;
 }
 
+// Largest |difference| of two solvers' cell values (same grid).
+inline double max_diff(const ParticleSolver& a, const ParticleSolver& b) { return max_diff(field(a), field(b)); }
+
 // Advances in `steps` calls of dt = t_end / steps; returns false (and stops) on a failed step.
 inline bool run(ParticleSolver& s, const std::string& scheme, double t_end, long steps,
                 AdvanceResult* last = nullptr) {
