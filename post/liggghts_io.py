@@ -178,3 +178,12 @@ def atoms_by_id(snapshot):
     _, cols, rows = snapshot
     k = cols.index("id")
     return {int(r[k]): dict(zip(cols, map(float, r))) for r in rows}
+
+
+def local_dump_entries(path):
+    """Number of entries in the last snapshot of a `dump local` file (None when there is none)."""
+    if not os.path.exists(path):
+        return None
+    lines = open(path).read().splitlines()
+    starts = [i for i, l in enumerate(lines) if l.startswith("ITEM: NUMBER OF ENTRIES")]
+    return int(lines[starts[-1] + 1]) if starts else None

@@ -19,6 +19,7 @@ import tempfile
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 import debian_python  # noqa: E402
+from liggghts_io import run_deck, thermo_rows  # noqa: E402
 
 debian_python.ensure()
 
@@ -43,20 +44,17 @@ def bench(exe, count, threads, steps):
 
 
 def fix_run(exe, count, ranks, steps, work):
-    n = LATTICE[count]
-    env = dict(os.environ, OMP_NUM_THREADS="1", OMPI_ALLOW_RUN_AS_ROOT="1",
-               OMPI_ALLOW_RUN_AS_ROOT_CONFIRM="1", OMPI_MCA_rmaps_base_oversubscribe="1")
-    log = os.path.join(work, f"log.{count}.{ranks}")
-    cmd = ["mpirun", "-np", str(ranks), exe, "-in", "in.scaling", "-var", "n", str(n),
-           "-var", "nsteps", str(steps), "-var", "out", work, "-log", log, "-echo", "none"]
-    out = subprocess.run(cmd, check=True, capture_output=True, text=True,
-                         cwd=os.path.join(ROOT, "liggghts_inputs"), env=env).stdout
-    loops = re.findall(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms", out)
+    """One timed run of in.scaling (n^3 particles, one thread per rank): the LIGGGHTS loop time
+    and f_heat[10] (bytes per particle) of its last thermo row."""
+    decks = os.path.join(ROOT, "liggghts_inputs")
+    _, log = run_deck(os.path.abspath(exe), os.path.join(decks, "in.scaling"), work, "%d.%d" % (count, ranks), ranks,
+                      [("n", LATTICE[count]), ("nsteps", steps)], cwd=decks)
+    loops = re.findall(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps with (\d+) atoms",
+                       open(log, errors="replace").read())
     secs, nsteps, atoms = float(loops[-1][0]), int(loops[-1][1]), int(loops[-1][2])
-    bpp = re.findall(r"^\s*\d+\s+\d+\s+\S+\s+\S+\s+(\S+)\s*$", out, re.M)
     return {"source": "fix", "particles": atoms, "workers": ranks,
             "ns_per_particle_step": secs * 1e9 / (atoms * nsteps), "seconds": secs,
-            "steps": nsteps, "bytes_per_particle": float(bpp[-1]) if bpp else 0.0}
+            "steps": nsteps, "bytes_per_particle": thermo_rows(log)[-1].get("heat[10]", 0.0)}
 
 
 def plot(rows, path):

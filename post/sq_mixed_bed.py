@@ -20,18 +20,9 @@ import sys
 import numpy as np
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from liggghts_io import last_thermo, read_dump, snapshot_columns  # noqa: E402
+from liggghts_io import last_thermo, local_dump_entries, read_dump, snapshot_columns  # noqa: E402
 
 CLASSES = {1: ("blocky m = 7", "s"), 2: ("elongated 3:1:1", "D"), 3: ("near-sphere m = 2.2", "o")}
-
-
-def touching_pairs(path):
-    """Number of touching pairs in the last snapshot of a `dump local` (c_cpl[1] c_cpl[2]), or None."""
-    if not os.path.exists(path):
-        return None
-    lines = open(path).read().splitlines()
-    starts = [i for i, l in enumerate(lines) if l.startswith("ITEM: NUMBER OF ENTRIES")]
-    return int(lines[starts[-1] + 1]) if starts else None
 
 
 def load(d, name, dt, t0):
@@ -62,7 +53,8 @@ def main():
             w.writerow(["%.6g" % v for v in row])
     for label, (t, mean, added, final), d, name in (("superquadric host", sq, a.sqdir, "sq_mixed_bed"),
                                                    ("sphere host", sph, a.sphdir, "sq_mixed_bed_spheres")):
-        pairs = touching_pairs(os.path.join(d, name + "_contacts.txt"))
+        pairs = local_dump_entries(  # touching pairs (c_cpl[1] c_cpl[2])
+            os.path.join(d, name + "_contacts.txt"))
         if pairs is not None:
             print("%s: %d touching particle pairs, coordination number %.2f" % (label, pairs, 2.0 * pairs / len(final["z"])))
         z, temp = final["z"], final["f_heat[1]"]

@@ -133,8 +133,7 @@ def case_ranks(a):
             print("np %d: %d atoms, largest mean-temperature change %.4g K" % (np_, len(t0), moved))
             ok = ok and moved > 1.0
             continue
-        rc = subprocess.call([sys.executable, os.path.join(HERE, "..", "liggghts", "dumpcompare.py"),
-                              dump, ref, "--default-tol", "%g" % a.tol])
+        rc = dumpcompare.main([dump, ref, "--default-tol", "%g" % a.tol])
         print("np %d vs np %d: %s" % (np_, a.np[0], "match" if rc == 0 else "MISMATCH"))
         ok = ok and rc == 0
     return ok
@@ -203,8 +202,7 @@ def case_none(a):
     d_none = os.path.join(a.work, "none")
     run_deck(a.exe, a.deck, d_def, "default", 1, variables(a))
     run_deck(a.exe, with_none(a.deck, d_none), d_none, "none", 1, variables(a))
-    rc = subprocess.call([sys.executable, os.path.join(HERE, "..", "liggghts", "dumpcompare.py"),
-                          os.path.join(d_none, a.dump), os.path.join(d_def, a.dump), "--default-tol", "0"])
+    rc = dumpcompare.main([os.path.join(d_none, a.dump), os.path.join(d_def, a.dump), "--default-tol", "0"])
     return rc == 0
 
 

@@ -65,7 +65,7 @@ def case_solo(a):
     energy = thermo_rows(os.path.join(a.work, "log.single"))[-1]["heat"]
     rel_e = abs(energy - ref["energy_J"]) / abs(ref["energy_J"])
     print("energy_J     liggghts-ibd %.17g  ibd-solo %.17g  rel %.3g" % (energy, ref["energy_J"], rel_e))
-    if worst > 1e-10 or rel_e > 1e-10 or step != 2000:
+    if worst > 1e-10 or rel_e > 1e-10 or step != deck_constants(a.deck)["nsteps"]:  # the run ended
         print("FAIL: single particle differs from ibd-solo by %.3g (> 1e-10)" % max(worst, rel_e))
         return 1
     print("PASS: single particle matches ibd-solo to %.3g relative" % max(worst, rel_e))

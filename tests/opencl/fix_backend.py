@@ -19,7 +19,6 @@ Exits 0 on a match, 1 on a mismatch, 77 (skipped) when no OpenCL platform is pre
 """
 import os
 import re
-import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -60,8 +59,7 @@ def compare_backends(a):
             print("FAIL: backend %s exited %d:\n%s" % (backend, rc, logs[backend][-2000:]))
             return 1
     dumps = [os.path.join(a.work, b, a.dump) for b in ("opencl", "cpu")]
-    cmp = subprocess.call([sys.executable, os.path.join(HERE, "..", "liggghts", "dumpcompare.py"),
-                           dumps[0], dumps[1], "--default-tol", "%g" % a.tol])
+    cmp = dumpcompare.main([dumps[0], dumps[1], "--default-tol", "%g" % a.tol])
     print("%s: backend opencl vs cpu (scheme %s, np %d, rel tol %g): %s"
           % (os.path.basename(a.deck), a.scheme, a.np, a.tol, "match" if cmp == 0 else "MISMATCH"))
     fails = 0 if cmp == 0 else 1
