@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Scaling evidence: ns per particle-step from 10^3 to 5x10^4 particles at
 grid 32 in float, (a) the CPU pool engine through ibd-bench with 1 and 2 threads, (b) the LIGGGHTS
-fix through liggghts_inputs/in.scaling under mpirun -np 1 and -np 2 (one thread per rank).
+fix through liggghts_inputs/in.scaling on 1 rank and under mpirun -np 2 (one thread per rank).
 
 Writes OUT/scaling.csv (source, particles, workers, ns_per_particle_step, seconds, ...) and
 OUT/scaling.png; prints the spread of each curve (max / min - 1).
@@ -64,7 +64,7 @@ def plot(rows, path):
     fig, ax = plt.subplots(figsize=(6.4, 4.2))
     styles = {("ibd-bench", 1): ("C0", "o", "pool engine, 1 thread"),
               ("ibd-bench", 2): ("C0", "s", "pool engine, 2 threads"),
-              ("fix", 1): ("C1", "o", "fix, mpirun -np 1"),
+              ("fix", 1): ("C1", "o", "fix, 1 rank"),
               ("fix", 2): ("C1", "s", "fix, mpirun -np 2")}
     for key, (color, marker, label) in styles.items():
         pts = sorted((r["particles"], r["ns_per_particle_step"]) for r in rows

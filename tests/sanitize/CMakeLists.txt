@@ -2,7 +2,7 @@
 # build-sanitize): core unit tests, the argument parser, the embedded fix, and decks that move
 # per-atom records through exchange and restart, all built with -fsanitize=address,undefined.
 # With the fuzz tests of tests/liggghts (labelled sanitize there). Included from
-# tests/liggghts/CMakeLists.txt, whose variables (run, exe, decks, work) it uses.
+# tests/liggghts/CMakeLists.txt, whose variables (run, work; exe and decks from tests/) it uses.
 # The environment, sanitize_env, is the parent's (leaks off, UBSan halts).
 set(sanitize_tests)
 foreach(t test_geometry test_operator test_contact test_economy test_fix_args test_embedded)
