@@ -336,7 +336,8 @@ def case_economy(a):
     the run without skipping (mean and stored heat to round-off); tolerance 0 changes nothing;
     lumped_biot lumps the low-Biot particles with the mean temperatures of the resolved run."""
     tol = 0.05
-    small = [("n", "4"), ("grid", "8"), ("nheat", "100"), ("nrelax", "300"), ("ntimed", "200")]
+    n = 4  # n x n x n particles; the bottom layer (n x n) stays in the gas
+    small = [("n", str(n)), ("grid", "8"), ("nheat", "100"), ("nrelax", "300"), ("ntimed", "200")]
     runs = {"no": [("skip", "no")], "tol": [("skip", "yes"), ("tol", str(tol))],
             "exact": [("skip", "yes"), ("tol", "0")], "lumped": [("skip", "yes"), ("tol", "0")]}
     last, dumps = {}, {}
@@ -350,7 +351,8 @@ def case_economy(a):
     fails = []
     counts = {t: (int(r["heat[7]"]), int(r["heat[8]"]), int(r["heat[9]"])) for t, r in last.items()}
     print("resolved/skipped/lumped at the end:", counts)
-    want = {"no": (64, 0, 0), "tol": (16, 48, 0), "exact": (64, 0, 0), "lumped": (0, 48, 16)}
+    total, gas = n ** 3, n * n
+    want = {"no": (total, 0, 0), "tol": (gas, total - gas, 0), "exact": (total, 0, 0), "lumped": (0, total - gas, gas)}
     fails += ["%s counts %s != %s" % (t, counts[t], want[t]) for t in want if counts[t] != want[t]]
     fails += ["%s ledger %.3g" % (t, r["heat[6]"]) for t, r in last.items() if abs(r["heat[6]"]) > 1e-10]
 
