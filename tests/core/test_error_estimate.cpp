@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <utility>
 
 #include "ibd/error_estimate.hpp"
 #include "ibd/reference.hpp"
@@ -192,11 +193,17 @@ TEST(ErrorEstimate, RestrictionKeepsTheHeatOfTheFineCells) {
     EXPECT_NEAR(coarse_weighted / fine_vol, fine_heat / fine_vol, 1e-12);
 }
 
-TEST(ErrorEstimate, CoarseCopyKeepsSourcesAndBoundary) {
-    auto s = make_solver({1, 1, 1, 2}, 8, {1, 1, 1},
-                         Boundary::from_rules(8, {{PatchSelector::All, PatchBc::robin(5, 2)}}));
+// A solver at 1 everywhere, Robin (h 5, ambient 2) on every patch, with point sources: what the
+// coarse and fine copies must carry over.
+std::unique_ptr<ParticleSolver> robin_with_sources(const Shape& shape, int n, std::vector<PointSource> sources) {
+    auto s = make_solver(shape, n, {1, 1, 1}, Boundary::from_rules(n, {{PatchSelector::All, PatchBc::robin(5, 2)}}));
     s->fill(1);
-    s->set_sources({{7, 0.25}, {511, -0.1}});
+    s->set_sources(std::move(sources));
+    return s;
+}
+
+TEST(ErrorEstimate, CoarseCopyKeepsSourcesAndBoundary) {
+    auto s = robin_with_sources({1, 1, 1, 2}, 8, {{7, 0.25}, {511, -0.1}});
     auto c = coarse_copy(*s);
     EXPECT_EQ(c->metric().n(), 4);
     ASSERT_EQ(c->sources().size(), 2u);
@@ -226,10 +233,7 @@ TEST(ErrorEstimate, ProlongationIsExactForQuadratics) {
 }
 
 TEST(ErrorEstimate, FineCopyKeepsSourcesAndBoundary) {
-    auto s = make_solver({1, 1, 0.5, 4}, 4, {1, 1, 1},
-                         Boundary::from_rules(4, {{PatchSelector::All, PatchBc::robin(5, 2)}}));
-    s->fill(1);
-    s->set_sources({{0, 0.25}, {63, -0.1}});
+    auto s = robin_with_sources({1, 1, 0.5, 4}, 4, {{0, 0.25}, {63, -0.1}});
     auto f = fine_copy(*s);
     EXPECT_EQ(f->metric().n(), 8);
     ASSERT_EQ(f->sources().size(), 16u);
