@@ -13,7 +13,6 @@
   run_case.py generation --exe E --deck D --work W  (in.generation_bed: heat generated inside)
 Every deck runs with -log (errors are read from the log file, docs/liggghts.md) and OMP_NUM_THREADS=1.
 """
-import argparse
 import json
 import os
 import re
@@ -23,7 +22,7 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "post"))
 import dumpcompare  # noqa: E402
-from liggghts_io import run_deck, thermo_rows  # noqa: E402  (re-exported for the other deck tests)
+from liggghts_io import deck_arguments, deck_constants, run_deck, thermo_rows  # noqa: E402  (re-exported for the other deck tests)
 
 ENV = dict(os.environ, OMP_NUM_THREADS="1")
 
@@ -66,7 +65,7 @@ def case_solo(a):
     energy = thermo_rows(os.path.join(a.work, "log.single"))[-1]["heat"]
     rel_e = abs(energy - ref["energy_J"]) / abs(ref["energy_J"])
     print("energy_J     liggghts-ibd %.17g  ibd-solo %.17g  rel %.3g" % (energy, ref["energy_J"], rel_e))
-    if worst > 1e-10 or rel_e > 1e-10 or step != 2000:
+    if worst > 1e-10 or rel_e > 1e-10 or step != deck_constants(a.deck)["nsteps"]:  # the run ended
         print("FAIL: single particle differs from ibd-solo by %.3g (> 1e-10)" % max(worst, rel_e))
         return 1
     print("PASS: single particle matches ibd-solo to %.3g relative" % max(worst, rel_e))
@@ -137,11 +136,12 @@ def case_generation(a):
     with the Arrhenius part (QR 1e6) the ledger closes on np 1 and np 2 and both agree, and on np 1
     with every scheme."""
     status = 0
-    rho, cp, q = 2500.0, {1: 1000.0, 2: 800.0}, {1: 2e6, 2: 5e5}
+    deck = deck_constants(a.deck)  # type 1 generates QA W/m^3, type 2 QB
+    rho, cp, q = deck["density"], dict(enumerate(deck["thermalCapacity"], 1)), {1: deck["QA"], 2: deck["QB"]}
     _, log = run_deck(a.exe, a.deck, os.path.join(a.work, "constant"), "np1", 1)
     rows = thermo_rows(log)
     first, last = rows[0], rows[-1]
-    t = (last["Step"] - first["Step"]) * 1e-3
+    t = (last["Step"] - first["Step"]) * deck["timestep"]
     stored = last["heat[1]"] - first["heat[1]"]
     snap = dumpcompare.read_dump(os.path.join(a.work, "constant", "generation.dump"))[-1]
     cols = snap[1]
@@ -336,7 +336,8 @@ def case_economy(a):
     the run without skipping (mean and stored heat to round-off); tolerance 0 changes nothing;
     lumped_biot lumps the low-Biot particles with the mean temperatures of the resolved run."""
     tol = 0.05
-    small = [("n", "4"), ("grid", "8"), ("nheat", "100"), ("nrelax", "300"), ("ntimed", "200")]
+    n = 4  # n x n x n particles; the bottom layer (n x n) stays in the gas
+    small = [("n", str(n)), ("grid", "8"), ("nheat", "100"), ("nrelax", "300"), ("ntimed", "200")]
     runs = {"no": [("skip", "no")], "tol": [("skip", "yes"), ("tol", str(tol))],
             "exact": [("skip", "yes"), ("tol", "0")], "lumped": [("skip", "yes"), ("tol", "0")]}
     last, dumps = {}, {}
@@ -350,7 +351,8 @@ def case_economy(a):
     fails = []
     counts = {t: (int(r["heat[7]"]), int(r["heat[8]"]), int(r["heat[9]"])) for t, r in last.items()}
     print("resolved/skipped/lumped at the end:", counts)
-    want = {"no": (64, 0, 0), "tol": (16, 48, 0), "exact": (64, 0, 0), "lumped": (0, 48, 16)}
+    total, gas = n ** 3, n * n
+    want = {"no": (total, 0, 0), "tol": (gas, total - gas, 0), "exact": (total, 0, 0), "lumped": (0, total - gas, gas)}
     fails += ["%s counts %s != %s" % (t, counts[t], want[t]) for t in want if counts[t] != want[t]]
     fails += ["%s ledger %.3g" % (t, r["heat[6]"]) for t, r in last.items() if abs(r["heat[6]"]) > 1e-10]
 
@@ -400,13 +402,10 @@ def case_bad(a):
 
 
 def main():
-    p = argparse.ArgumentParser()
+    p = deck_arguments()
     p.add_argument("case", choices=["solo", "ranks", "ledger", "restart", "bad", "vtk", "float", "schemes",
                                       "economy", "generation"])
-    p.add_argument("--exe", required=True)
     p.add_argument("--solo")
-    p.add_argument("--deck", required=True)
-    p.add_argument("--work", required=True)
     p.add_argument("--data")
     p.add_argument("--dump", default="ballistic.dump")
     p.add_argument("--ref")

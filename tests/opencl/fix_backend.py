@@ -18,17 +18,15 @@ equal the uninterrupted one to --tol.
 
 Exits 0 on a match, 1 on a mismatch, 77 (skipped) when no OpenCL platform is present.
 """
-import argparse
 import os
 import re
-import subprocess
 import sys
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, os.path.join(HERE, "..", "..", "post"))
 sys.path.insert(0, os.path.join(HERE, "..", "liggghts"))
 import dumpcompare  # noqa: E402
-from liggghts_io import run_deck, thermo_rows  # noqa: E402
+from liggghts_io import deck_arguments, run_deck, thermo_rows  # noqa: E402
 
 SKIP = 77
 
@@ -62,8 +60,7 @@ def compare_backends(a):
             print("FAIL: backend %s exited %d:\n%s" % (backend, rc, logs[backend][-2000:]))
             return 1
     dumps = [os.path.join(a.work, b, a.dump) for b in ("opencl", "cpu")]
-    cmp = subprocess.call([sys.executable, os.path.join(HERE, "..", "liggghts", "dumpcompare.py"),
-                           dumps[0], dumps[1], "--default-tol", "%g" % a.tol])
+    cmp = dumpcompare.main([dumps[0], dumps[1], "--default-tol", "%g" % a.tol])
     print("%s: backend opencl vs cpu (scheme %s, np %d, rel tol %g): %s"
           % (os.path.basename(a.deck), a.scheme, a.np, a.tol, "match" if cmp == 0 else "MISMATCH"))
     fails = 0 if cmp == 0 else 1
@@ -123,10 +120,7 @@ def restart_across_backends(a):
 
 
 def main():
-    p = argparse.ArgumentParser()
-    p.add_argument("--exe", required=True)
-    p.add_argument("--deck", required=True)
-    p.add_argument("--work", required=True)
+    p = deck_arguments()
     p.add_argument("--tol", type=float, default=1e-10)
     p.add_argument("--ledger-tol", type=float, default=1e-10)
     p.add_argument("--np", type=int, default=1)
