@@ -6,7 +6,7 @@ the numbers of the two files. For "behaviour unchanged" checks of a refactoring 
   compare_binaries.py --old OLD_EXE --new NEW_EXE [--work DIR] [--decks NAME ...] [--list]
 
 Default decks: the regression decks with reference dumps under tests/liggghts/reference
-(ballistic, poured) and a few contact decks at small settings. Exit status 0 when every file of
+(ballistic, poured) and decks of contacts, walls, meshes, sources and tables at small settings. Exit status 0 when every file of
 every deck is identical, 1 otherwise. Logs and screen output are not compared (they hold timings).
 """
 import argparse
@@ -31,7 +31,17 @@ DECKS = {
     "contact_lattice": ("in.contact_lattice", 1, [("n", "2"), ("nsteps", "1000"), ("dumpevery", "250")]),
     "contact_pour": ("in.contact_pour", 1, [("nsteps", "5000")]),
     "wall_chain": ("in.wall_chain", 1, [("nsteps", "5000")]),
+    "discharge": ("in.discharge", 1, []),
+    "discharge_np2": ("in.discharge", 2, [("scheme", "rkl2")]),
+    "generation_bed": ("in.generation_bed", 1, [("nsteps", "500")]),
+    "heatgran_props": ("in.heatgran_props", 1, []),
+    "single_tables": ("in.single_tables", 1, [("nsteps", "500")]),
+    "single_tensor": ("in.single_tensor", 1, [("nsteps", "500")]),
+    "impact": ("in.impact", 1, []),
+    "mesh_floor": ("in.mesh_floor", 1, [("meshes", "meshes"), ("nsteps", "5000")]),
 }
+# Variables naming files or folders beside the decks: passed as absolute paths.
+PATH_VARIABLES = ("datafile", "meshes")
 
 
 def numbers(path):
@@ -75,7 +85,7 @@ def written_files(work):
 def run_both(name, exes, work):
     """Runs one deck with each binary in WORK/NAME/{old,new}; returns their folders or None."""
     deck, ranks, variables = DECKS[name]
-    resolved = [(k, os.path.join(INPUTS, v) if k == "datafile" else v) for k, v in variables]
+    resolved = [(k, os.path.join(INPUTS, v) if k in PATH_VARIABLES else v) for k, v in variables]
     folders = {}
     for side, exe in exes.items():
         folder = os.path.join(work, name, side)
