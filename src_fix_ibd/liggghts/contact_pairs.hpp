@@ -4,6 +4,8 @@
 #pragma once
 #include <array>
 #include <cmath>
+#include <cstddef>
+#include <vector>
 
 #include "ibd/geometry.hpp"
 #include "liggghts/fix_args.hpp"
@@ -35,6 +37,21 @@ inline std::array<double, 3> contact_offset(const double* n, double r, double de
     const double s = r - 0.5 * delta;
     return {s * n[0], s * n[1], s * n[2]};
 }
+
+// How contact areas are taken (contact_area, area_correction; docs/contacts.md). With
+// area_correction a softened Young's modulus overlaps more than the real one under the same
+// force: the area is taken at the real overlap, delta times a factor per pair of atom types
+// (wall types too).
+struct AreaRule {
+    ContactArea mode = ContactArea::Hertz;
+    int ntypes = 0;
+    std::vector<double> overlap_ratio;  // ntypes x ntypes by (type_i - 1, type_j - 1); empty: none
+    bool corrects() const { return !overlap_ratio.empty(); }
+    double corrected_overlap(int type_i, int type_j, double delta) const {
+        if (overlap_ratio.empty()) return delta;
+        return delta * overlap_ratio[static_cast<std::size_t>(type_i - 1) * ntypes + (type_j - 1)];
+    }
+};
 
 // v_body = R(q)^T v_world for the body-to-world quaternion q = (w, x, y, z) of the fix.
 inline std::array<double, 3> to_body(const std::array<double, 4>& q, const std::array<double, 3>& v) {

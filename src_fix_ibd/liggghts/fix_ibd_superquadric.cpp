@@ -49,45 +49,17 @@ namespace {
 
 namespace record = ibd::lig::record;  // the per-atom record of restart and exchange
 
-// splitmix64: a per-atom random stream from (seed, atom id), the same on any rank count.
-double uniform(std::uint64_t& s) {
-    std::uint64_t z = (s += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return static_cast<double>((z ^ (z >> 31)) >> 11) * 0x1.0p-53;
-}
-
-// Uniform random rotation (Shoemake, Graphics Gems III, 1992).
-std::array<double, 4> random_quaternion(long seed, long tag) {
-    std::uint64_t s = static_cast<std::uint64_t>(seed) * 0x100000001B3ull + static_cast<std::uint64_t>(tag);
-    const double u1 = uniform(s), u2 = 2 * M_PI * uniform(s), u3 = 2 * M_PI * uniform(s);
-    const double a = std::sqrt(1 - u1), b = std::sqrt(u1);
-    return {b * std::cos(u3), a * std::sin(u2), a * std::cos(u2), b * std::sin(u3)};
-}
-
-// q <- exp(omega dt / 2) q for a world-frame angular velocity (exact for constant omega).
-void rotate_by(std::array<double, 4>& q, const double* w, double dt) {
-    const double rate = std::sqrt(w[0] * w[0] + w[1] * w[1] + w[2] * w[2]);
-    if (rate == 0) return;
-    const double half = 0.5 * rate * dt, s = std::sin(half) / rate;
-    const double dw = std::cos(half), dx = s * w[0], dy = s * w[1], dz = s * w[2];
-    const std::array<double, 4> p = q;
-    q = {dw * p[0] - dx * p[1] - dy * p[2] - dz * p[3], dw * p[1] + dx * p[0] + dy * p[3] - dz * p[2],
-         dw * p[2] - dx * p[3] + dy * p[0] + dz * p[1], dw * p[3] + dx * p[2] - dy * p[1] + dz * p[0]};
-    const double n = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2] + q[3] * q[3]);
-    for (double& v : q) v /= n;
-}
-
 // What `count` new particles on this rank add (ibd/memory.hpp): their fields, and while no
 // metric exists yet the tables of every shape, the stable-step assembly, the scheme's scratch per
 // thread; for an implicit scheme the systems of `sizes` particle sizes.
-ibd::MemoryRun memory_run(const ibd::lig::FixConfig& cfg, bool sq_atoms, int count, double sizes) {
+ibd::MemoryRun memory_run(const ibd::lig::FixConfig& cfg, const ibd::lig::ThermalBodies& bodies, int count,
+                          double sizes) {
     ibd::MemoryRun m;
     m.grid = cfg.grid;
     m.real_size = cfg.precision == ibd::Precision::Double ? sizeof(double) : sizeof(float);
     m.particles = count;
     const bool first = ibd::MetricCache::global().size() == 0;
-    m.shapes = first ? (sq_atoms ? std::min<double>(count, 16) : static_cast<double>(cfg.shapes.size())) : 0;
+    m.shapes = first ? bodies.new_shapes(count) : 0;
     m.scheme = cfg.scheme;
 #ifdef _OPENMP
     m.threads = first ? omp_get_max_threads() : 0;
@@ -100,20 +72,14 @@ ibd::MemoryRun memory_run(const ibd::lig::FixConfig& cfg, bool sq_atoms, int cou
 
 }  // namespace
 
-void FixIbdSuperquadric::Tally::add(const ibd::ParticleSolver& s, double sign) {
-    const ibd::Ledger& l = s.ledger();
-    energy += sign * s.energy();
-    initial += sign * l.initial_J;
-    boundary += sign * l.heat_in();
-}
-
 FixIbdSuperquadric::FixIbdSuperquadric(LAMMPS* lammps, int narg, char** arg) : Fix(lammps, narg, arg) {
     if (!atom->radius_flag || !atom->rmass_flag || !atom->omega_flag)
         fail("needs per-atom radius, rmass and omega: use atom_style granular (or sphere)");
     const std::vector<std::string> words(arg + 3, arg + narg);
-    sq_ = cfg_.shapes_from_atoms = ibd::lig::sq::host_has_shapes(atom);
+    cfg_.shapes_from_atoms = ibd::lig::sq::host_has_shapes(atom);
     if (const std::string bad = ibd::lig::parse_fix_args(words, atom->ntypes, cfg_); !bad.empty())
         fail(bad);
+    bodies_ = ibd::lig::make_thermal_bodies(atom, error, cfg_);
     if (cfg_.contact_model != "none") model_ = ibd::make_contact_model(cfg_.contact_model);
     if (const ibd::SchemeEntry* scheme = ibd::find_scheme(cfg_.scheme)) scheme_rings_ = scheme->rings;
     if (cfg_.density == ibd::lig::DensitySource::Atom && !atom->density_flag)
@@ -152,7 +118,6 @@ FixIbdSuperquadric::~FixIbdSuperquadric() {
     // Last slots first: a pool fills the hole of a removed particle with its last one.
     for (std::size_t i = solvers_.size(); i-- > 0;) solvers_[i].reset();
     memory->destroy(stats_);
-    memory->destroy(slots_);
     delete[] extlist;
 }
 
@@ -257,10 +222,11 @@ void FixIbdSuperquadric::setup(int) {
     write_vtk();
     timing_.reset();  // the breakdown covers the run's loop, as LIGGGHTS' own sections
     engine_traffic_ = {};
+    ledger_.invalidate();
 }
 
 void FixIbdSuperquadric::post_run() {
-    fold_tallies();
+    fold_tallies();  // the global vector is summed anew
     report_estimates();
     report_engine_traffic();
     report_contact_bound();
@@ -305,6 +271,7 @@ void FixIbdSuperquadric::end_of_step() {
     timing_.begin(ibd::lig::kOutput);
     write_vtk();
     timing_.end();
+    ledger_.invalidate();
 }
 
 // ---------------------------------------------------------------- particles appear and leave
@@ -318,9 +285,7 @@ ibd::Material FixIbdSuperquadric::material_of(int i, const ibd::Shape& shape) co
 
 std::unique_ptr<ibd::ParticleSolver> FixIbdSuperquadric::build_solver(int i) {
     ibd::Shape shape;
-    if (sq_ ? !ibd::lig::sq::atom_shape(atom, i, shape).empty()
-            : !ibd::lig::atom_shape(cfg_, atom->type[i], atom->radius[i], shape))
-        return nullptr;
+    if (!bodies_->shape(i, shape)) return nullptr;
     try {
         ibd::Material material = material_of(i, shape);
         ibd::ConductivityTensor tensor;  // conductivity_tensor (docs/sources.md); else isotropic k
@@ -343,11 +308,6 @@ std::unique_ptr<ibd::ParticleSolver> FixIbdSuperquadric::build_solver(int i) {
     return nullptr;
 }
 
-std::array<double, 4> FixIbdSuperquadric::initial_orientation(int i) const {
-    if (sq_) return ibd::lig::sq::atom_quaternion(atom, i);
-    return cfg_.orientation_random ? random_quaternion(cfg_.seed, atom->tag[i]) : cfg_.q_fixed;
-}
-
 // Start solvers for owned group atoms that have none (create_atoms, fix insert/*, read_data).
 void FixIbdSuperquadric::create_missing() {
     for (std::size_t j = atom->nlocal; j < solvers_.size(); ++j) retire(static_cast<int>(j));
@@ -355,7 +315,7 @@ void FixIbdSuperquadric::create_missing() {
     for (int i = 0; i < atom->nlocal; ++i) {
         if (!(atom->mask[i] & groupbit) || solvers_[i]) continue;
         ++counts[0];
-        if (!sq_ && !cfg_.shapes.count(atom->type[i])) counts[1] = std::max(counts[1], atom->type[i]);
+        counts[1] = std::max(counts[1], bodies_->unshaped_type(atom->type[i]));
     }
     MPI_Allreduce(counts, global, 2, MPI_INT, MPI_MAX, world);
     if (global[1])
@@ -363,7 +323,7 @@ void FixIbdSuperquadric::create_missing() {
              " (an atom of that type is in the fix group)");
     if (!global[0]) return;
     check_memory(counts[0]);
-    if (sq_) sq_check_atoms();
+    check_new_atoms();
     const std::vector<double> t0 = initial_temperatures();
     pools_->expect(counts[0]);  // each pool grows once for the new particles (peak memory)
     for (int i = 0; i < atom->nlocal; ++i)
@@ -380,14 +340,38 @@ void FixIbdSuperquadric::check_memory(int count) {
     for (int i = 0; i < atom->nlocal && sizes.size() < 16; ++i)
         if ((atom->mask[i] & groupbit) && !solvers_[i]) sizes.insert({atom->type[i], atom->radius[i]});
     const double nsizes = static_cast<double>(std::max<std::size_t>(sizes.size(), 1));
-    const std::string mine = ibd::check_fits(memory_run(cfg_, sq_, count, nsizes), "");
+    const std::string mine = ibd::check_fits(memory_run(cfg_, *bodies_, count, nsizes), "");
     int worst[2] = {mine.empty() ? 0 : count, comm->me}, global[2];
     MPI_Allreduce(worst, global, 1, MPI_2INT, MPI_MAXLOC, world);
     if (!global[0]) return;
-    const std::string why = ibd::check_fits(memory_run(cfg_, sq_, global[0], nsizes), "");
+    const std::string why = ibd::check_fits(memory_run(cfg_, *bodies_, global[0], nsizes), "");
     fail("keyword 'grid " + std::to_string(cfg_.grid) + "'" +
          (why.empty() ? ": too little memory on rank " + std::to_string(global[1]) : why) +
          " (on rank " + std::to_string(global[1]) + ")");
+}
+
+// Collective; names the lowest offending atom id on every rank.
+void FixIbdSuperquadric::check_new_atoms() {
+    int bad[2] = {INT_MAX, comm->me}, worst[2];
+    std::string why;
+    for (int i = 0; i < atom->nlocal; ++i) {
+        if (!(atom->mask[i] & groupbit) || solvers_[i] || atom->tag[i] >= bad[0]) continue;
+        std::string msg = bodies_->shape_problem(i);
+        const int t = atom->type[i] - 1;
+        if (msg.empty() && !(conductivity_[t] > 0 && capacity_[t] > 0))
+            msg = "atom " + std::to_string(atom->tag[i]) + ": thermalConductivity and thermalCapacity of atom type " +
+                  std::to_string(t + 1) + " must be > 0";
+        if (msg.empty()) continue;
+        bad[0] = static_cast<int>(atom->tag[i]);
+        why = msg;
+    }
+    MPI_Allreduce(bad, worst, 1, MPI_2INT, MPI_MINLOC, world);
+    if (worst[0] == INT_MAX) return;
+    int len = static_cast<int>(why.size());
+    MPI_Bcast(&len, 1, MPI_INT, worst[1], world);
+    why.resize(len);
+    MPI_Bcast(why.data(), len, MPI_CHAR, worst[1], world);
+    fail(why);
 }
 
 // Initial temperatures per local atom when initial_temperature names a variable (collective).
@@ -404,7 +388,8 @@ std::vector<double> FixIbdSuperquadric::initial_temperatures() {
 void FixIbdSuperquadric::create_for(int i, double t0) {
     solvers_[i] = build_solver(i);
     solvers_[i]->fill(t0);
-    quat_[i] = initial_orientation(i);
+    ledger_.invalidate();
+    quat_[i] = bodies_->initial_orientation(i);
     refresh_stats(i);
 }
 
@@ -413,6 +398,7 @@ void FixIbdSuperquadric::retire(int j) {
     if (!solvers_[j]) return;
     pending_.add(*solvers_[j], +1);
     solvers_[j].reset();
+    ledger_.invalidate();
 }
 
 void FixIbdSuperquadric::fold_tallies() {
@@ -422,6 +408,7 @@ void FixIbdSuperquadric::fold_tallies() {
     removed_.initial += sum[1];
     removed_.boundary += sum[2];
     pending_ = Tally{};
+    ledger_.invalidate();  // collective: every rank sums the global vector anew
 }
 
 // ---------------------------------------------------------------- the thermal step
@@ -436,7 +423,7 @@ void FixIbdSuperquadric::thermal_step() {
     timing_.end();
     gather_sources();
     estimate_errors(dt);
-    plan_counts_ = {0, 0, 0};
+    plan_counts_.clear();
     std::vector<long> bad_cell(n, -1);
     const std::vector<double> generated_before = generated_heat();
     timing_.begin(ibd::lig::kSolve);
@@ -488,7 +475,7 @@ void FixIbdSuperquadric::book_generated_heat(const std::vector<double>& before) 
 }
 
 void FixIbdSuperquadric::count_plan(const ibd::AdvanceResult& r, int i) {
-    ++plan_counts_[static_cast<int>(r.plan())];
+    plan_counts_.add(r.plan());
     if (!r.skipped) restat_[i] = 1;
 }
 
@@ -674,13 +661,13 @@ void FixIbdSuperquadric::gather_sources() {
     timing_.end();
 }
 
-// Phase 1 (owner): touching partners of each owned particle from the full list, sorted by tag
-// (the order of sources, hence results, does not depend on the decomposition); each contact's
-// history (found by partner tag) gets this step's area; the slots describe this side.
+// Phase 1 (owner): touching partners of each owned particle from the full list, sorted by
+// partner (the order of sources, hence results, does not depend on the decomposition); each
+// contact's history (found by partner) gets this step's area; the slots describe this side.
 void FixIbdSuperquadric::find_contacts(double now, double dt) {
-    std::vector<std::vector<std::pair<long, int>>> touching = touching_pairs();
+    std::vector<Touching> touching = touching_pairs();
     for (int i = 0; i < atom->nlocal; ++i) {
-        slots_[i][0] = 0;
+        slots_[i].clear();
         if (solvers_[i]) find_wall_contacts(i, touching[i]);
         std::sort(touching[i].begin(), touching[i].end());
         // One contact per partner: a second periodic image of the same partner is left out.
@@ -694,19 +681,19 @@ void FixIbdSuperquadric::find_contacts(double now, double dt) {
             error->one(FLERR, error_text_.c_str());
         }
     }
-    // Each particle's contacts, patches and slots are its own (the patches are the costly part);
-    // the host's superquadric contact functions stay on one thread.
-#pragma omp parallel for schedule(dynamic, 16) if (!sq_ && atom->nlocal >= 64)
+    // Each particle's contacts, patches and slots are its own (the patches are the costly part).
+    const bool threaded = bodies_->threaded_contacts();
+#pragma omp parallel for schedule(dynamic, 16) if (threaded && atom->nlocal >= 64)
     for (int i = 0; i < atom->nlocal; ++i) update_contacts(i, touching[i], now, dt);
 }
 
-// (partner tag, index) of the group atoms that overlap each owned atom with a field.
-std::vector<std::vector<std::pair<long, int>>> FixIbdSuperquadric::touching_pairs() const {
+// (partner, index) of the group atoms whose bodies overlap each owned atom with a field.
+std::vector<FixIbdSuperquadric::Touching> FixIbdSuperquadric::touching_pairs() {
     const int nlocal = atom->nlocal;
     double** x = atom->x;
     const double* r = atom->radius;
-    std::vector<std::vector<std::pair<long, int>>> touching(nlocal);
-    sq_pairs_.clear();
+    std::vector<Touching> touching(nlocal);
+    bodies_->begin_pairs();
     for (int ii = 0; ii < list_->inum; ++ii) {
         const int i = list_->ilist[ii];
         if (i >= nlocal || !solvers_[i]) continue;
@@ -715,29 +702,27 @@ std::vector<std::vector<std::pair<long, int>>> FixIbdSuperquadric::touching_pair
             if (!(atom->mask[j] & groupbit) || atom->tag[j] == atom->tag[i]) continue;
             const double dx = x[j][0] - x[i][0], dy = x[j][1] - x[i][1], dz = x[j][2] - x[i][2];
             const double sum = r[i] + r[j];
-            if (dx * dx + dy * dy + dz * dz < sum * sum && (!sq_ || sq_touching(i, j)))
-                touching[i].emplace_back(atom->tag[j], j);
+            if (dx * dx + dy * dy + dz * dz < sum * sum && bodies_->pair_touches(i, j))
+                touching[i].emplace_back(Partner::atom(atom->tag[j]), j);
         }
     }
     return touching;
 }
 
-// New contact list of owned atom i (histories carried over by partner tag), patches and slots.
-void FixIbdSuperquadric::update_contacts(int i, const std::vector<std::pair<long, int>>& touching,
-                                         double now, double dt) {
+// New contact list of owned atom i (histories carried over by partner), patches and slots.
+void FixIbdSuperquadric::update_contacts(int i, const Touching& touching, double now, double dt) {
     std::vector<Contact> next;
     patches_[i].clear();
     partner_index_[i].clear();
-    for (const auto& [tag, j] : touching) {
+    for (const auto& [partner, j] : touching) {
         Contact c;
-        c.partner = tag;
+        c.partner = partner;
         bool known = false;
         for (Contact& old : contacts_[i])
-            if (old.partner == tag) c.history = old.history, c.patch = std::move(old.patch), known = true;
-        if (!known && ibd::lig::is_wall_key(tag) && ibd::lig::decode_wall_key(tag).triangle >= 0)
-            inherit_mesh_history(i, c);
-        std::array<double, 3> offset;
-        const double area = contact_geometry(i, tag, j, offset);
+            if (old.partner == partner) c.history = old.history, c.patch = std::move(old.patch), known = true;
+        if (!known && partner.is_triangle()) inherit_mesh_history(i, c);
+        ibd::lig::Offset offset;
+        const double area = contact_geometry(i, partner, j, offset);
         c.history.update(now, area);
         fill_slot(i, static_cast<int>(next.size()), c, offset, area, c.history.effective_age(now + 0.5 * dt));
         next.push_back(std::move(c));
@@ -746,46 +731,30 @@ void FixIbdSuperquadric::update_contacts(int i, const std::vector<std::pair<long
     contacts_[i] = std::move(next);
 }
 
-// Contact area of atom i with partner `tag` (atom index j, or wall -(tag) - 1) and the contact
-// point as an offset (world frame) from the centre of i. Pair geometry is computed in the order
-// of tags, so that both owners get the same bits (contact_pairs.hpp; superquadrics: sq_atoms.hpp).
-double FixIbdSuperquadric::contact_geometry(int i, long tag, int j, std::array<double, 3>& offset) const {
-    if (ibd::lig::is_wall_key(tag)) return wall_geometry(i, tag, j, offset);
-    if (sq_) return sq_pair_geometry(i, tag, j, offset);
-    double** x = atom->x;
-    const double* r = atom->radius;
-    double n[3], delta = 0;
-    const int i1 = tag > atom->tag[i] ? i : j, i2 = i1 == i ? j : i;
-    const double dx = x[i2][0] - x[i1][0], dy = x[i2][1] - x[i1][1], dz = x[i2][2] - x[i1][2];
-    const double d = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const double sign = i1 == i ? 1.0 : -1.0;
-    n[0] = sign * dx / d, n[1] = sign * dy / d, n[2] = sign * dz / d;
-    delta = r[i] + r[j] - d;
-    offset = ibd::lig::contact_offset(n, r[i], delta);
-    // area_correction: the centre distance at which the unsoftened spheres would overlap.
-    const double d_area = overlap_ratio_.empty()
-                              ? d
-                              : (r[i1] + r[i2]) - corrected_overlap(atom->type[i1], atom->type[i2], (r[i1] + r[i2]) - d);
-    return ibd::lig::contact_area(cfg_.contact_area, r[i1], r[i2], d_area);
+// Contact area of atom i with `partner` (atom index j, or for a triangle its mesh hit) and the
+// contact point as an offset (world frame) from the centre of i (thermal_bodies.hpp).
+double FixIbdSuperquadric::contact_geometry(int i, Partner partner, int j, ibd::lig::Offset& offset) const {
+    if (partner.is_wall()) return wall_geometry(i, partner, j, offset);
+    return bodies_->pair_geometry(i, partner.tag(), j, area_rule_, offset);
 }
 
-// Thermal walls that atom i overlaps, by wall key (wall_keys.hpp): primitive walls with no
-// index (-1), triangles with their index in mesh_hits_[i].
-void FixIbdSuperquadric::find_wall_contacts(int i, std::vector<std::pair<long, int>>& touching) const {
+// Thermal walls whose surfaces atom i's body overlaps: primitive walls with no index (-1),
+// triangles with their index in mesh_hits_[i].
+void FixIbdSuperquadric::find_wall_contacts(int i, Touching& touching) const {
     for (std::size_t w = 0; w < walls_.size(); ++w) {
         if (!walls_[w].primitive || !walls_[w].surfaces[0].thermal) continue;
         double v[3] = {0, 0, 0};
         if (walls_[w].primitive->resolveContact(atom->x[i], atom->radius[i], v) < 0 &&
-            (!sq_ || sq_wall_touching(i, static_cast<int>(w))))
-            touching.emplace_back(ibd::lig::wall_key({static_cast<int>(w), 0, -1}), -1);
+            bodies_->wall_touches(i, walls_[w].primitive))
+            touching.emplace_back(Partner::wall({static_cast<int>(w), 0, -1}), -1);
     }
     for (std::size_t h = 0; h < mesh_hits_[i].size(); ++h)
-        touching.emplace_back(mesh_hits_[i][h].key, static_cast<int>(h));
+        touching.emplace_back(mesh_hits_[i][h].surface, static_cast<int>(h));
 }
 
 // Slot c of owned atom i: this side's patch around the contact point (offset from the centre,
 // world frame).
-void FixIbdSuperquadric::fill_slot(int i, int c, Contact& contact, const std::array<double, 3>& offset, double area,
+void FixIbdSuperquadric::fill_slot(int i, int c, Contact& contact, const ibd::lig::Offset& offset, double area,
                                    double age) {
     const std::array<double, 3> p = ibd::lig::to_body(quat_[i], offset);
     const ibd::ParticleSolver& body = *solvers_[i];
@@ -797,47 +766,43 @@ void FixIbdSuperquadric::fill_slot(int i, int c, Contact& contact, const std::ar
     // the capacity per unit of what the probe reads (docs/contacts.md, "Explicit coupling and the
     // scheme").
     const double swing = scheme_rings_ ? 2 * ibd::probe_gain(patch) : 1.0;
-    const double capacity = contact.patch.heat_capacity() / swing;
-    double* s = slots_[i] + 1 + c * kSlotDoubles;
-    const double v[kSlotDoubles] = {static_cast<double>(contact.partner), ibd::patch_temperature(body, patch),
-                                    body.material().k, body.material().diffusivity(),
-                                    patch.equivalent_radius, capacity, area, age,
-                                    patch.inverse_area, patch.cell_depth};
-    std::copy(v, v + kSlotDoubles, s);
-    slots_[i][0] = c + 1;
-}
-
-// The slot of atom j (local or ghost) that describes its contact with `tag`, or null.
-const double* FixIbdSuperquadric::partner_slot(int j, long tag) const {
-    for (int c = 0; c < static_cast<int>(slots_[j][0]); ++c)
-        if (static_cast<long>(slots_[j][1 + c * kSlotDoubles]) == tag) return slots_[j] + 1 + c * kSlotDoubles;
-    return nullptr;
+    ibd::lig::ContactSlot slot;
+    slot.partner = contact.partner;
+    slot.patch_T = ibd::patch_temperature(body, patch);
+    slot.k = body.material().k;
+    slot.alpha = body.material().diffusivity();
+    slot.patch_radius = patch.equivalent_radius;
+    slot.heat_capacity = contact.patch.heat_capacity() / swing;
+    slot.area = area;
+    slot.age = age;
+    slot.inverse_area = patch.inverse_area;
+    slot.cell_depth = patch.cell_depth;
+    slots_[i].set(c, slot);
 }
 
 // Phase 3 (owner): both owners of a pair evaluate the model on the same two slots in the same
 // order (side 1 = lower tag, geometry from side 1), so the heat into one is bitwise the heat
 // out of the other. A pair counts only when each side lists the other.
 void FixIbdSuperquadric::evaluate_contacts(double dt) {
-    auto side = [](const double* s) { return ibd::ContactSide{s[2], s[3], s[1], s[4], s[5], s[8], s[9]}; };
     for (int i = 0; i < atom->nlocal; ++i) {
         if (!solvers_[i]) continue;
         std::vector<ibd::PointSource> sources;
         for (std::size_t c = 0; c < contacts_[i].size(); ++c) {
-            const double* own = slots_[i] + 1 + c * kSlotDoubles;
-            if (ibd::lig::is_wall_key(contacts_[i][c].partner)) {  // a wall surface: side 2
-                const long key = contacts_[i][c].partner;
-                const ibd::ContactHeat h = model_->evaluate({own[6], own[7], dt}, side(own), wall_side(key, own));
+            const ibd::lig::ContactSlot& own = slots_[i][static_cast<int>(c)];
+            const Partner partner = contacts_[i][c].partner;
+            if (partner.is_wall()) {  // a wall surface: side 2
+                const ibd::ContactHeat h = model_->evaluate(own.geometry(dt), own.side(), wall_side(partner, own));
                 contact_bound_.add(h);
                 ibd::add_patch_sources(patches_[i][c], h.q1, sources);
-                wall_J_[ibd::lig::decode_wall_key(key).wall] += h.q1 * dt;
+                wall_J_[partner.surface().wall] += h.q1 * dt;
                 continue;
             }
-            const double* other = partner_slot(partner_index_[i][c], atom->tag[i]);
+            const ibd::lig::ContactSlot* other = slots_[partner_index_[i][c]].find(Partner::atom(atom->tag[i]));
             if (!other) continue;
-            const bool first = atom->tag[i] < contacts_[i][c].partner;
-            const double* s1 = first ? own : other;
-            const double* s2 = first ? other : own;
-            const ibd::ContactHeat h = model_->evaluate({s1[6], s1[7], dt}, side(s1), side(s2));
+            const bool first = atom->tag[i] < partner.tag();
+            const ibd::lig::ContactSlot& s1 = first ? own : *other;
+            const ibd::lig::ContactSlot& s2 = first ? *other : own;
+            const ibd::ContactHeat h = model_->evaluate(s1.geometry(dt), s1.side(), s2.side());
             contact_bound_.add(h);
             ibd::add_patch_sources(patches_[i][c], first ? h.q1 : -h.q1, sources);
         }
@@ -927,8 +892,7 @@ void FixIbdSuperquadric::rotate_orientations() {
     // A lumped particle's orientation is not integrated: its field is uniform and its contacts
     // take heat as a whole, so nothing reads it (it resumes when the particle is resolved again).
     for (int i = 0; i < atom->nlocal; ++i)
-        if (solvers_[i] && sq_) quat_[i] = ibd::lig::sq::atom_quaternion(atom, i);  // fix nve/superquadric's
-        else if (solvers_[i] && !solvers_[i]->lumps()) rotate_by(quat_[i], atom->omega[i], update->dt);
+        if (solvers_[i]) bodies_->orient(i, solvers_[i]->lumps(), update->dt, quat_[i]);
 }
 
 void FixIbdSuperquadric::refresh_stats(int i) {
@@ -947,66 +911,36 @@ void FixIbdSuperquadric::refresh_stats(int i) {
 double FixIbdSuperquadric::compute_scalar() {
     const auto timed = timing_.entry();
     const auto thermo = timing_.section(ibd::lig::kOutput);
-    double local = 0, sum = 0;
-    for (int i = 0; i < atom->nlocal; ++i)
-        if (solvers_[i]) local += solvers_[i]->energy();
-    MPI_Allreduce(&local, &sum, 1, MPI_DOUBLE, MPI_SUM, world);
-    return sum;
+    return global_vector()[0];  // stored heat
 }
 
-// 1 stored, 2 added through the surface (boundary rules, wall contacts), sources (heatSource,
-// convectiveHeatFlux) and generated inside (heat_generation), 3 removed with deleted/lost particles, 4 imbalance, 5 inserted (initial
-// heat of created particles), 6 imbalance / largest term; 7-9 particles resolved / skipped /
-// lumped at the last thermal step, 10 resident bytes per particle; 11 stored heat changed by
-// `set ... Temp`; of 2: 12 generated inside (heatSource, heat_generation), 13 from convectiveHeatFlux, 14 + w through wall w
-// (docs/liggghts.md). stored = inserted + 2 + 11 - removed, to round-off.
+// The global vector (ledger_totals.hpp, docs/liggghts.md): stored = inserted + 2 + 11 - removed,
+// to round-off; the error estimates after it are this rank's copy of a collective result.
 double FixIbdSuperquadric::compute_vector(int k) {
     const auto timed = timing_.entry();
     const auto thermo = timing_.section(ibd::lig::kOutput);
     if (k >= first_estimate_entry()) return estimate_entry(k - first_estimate_entry());
-    if (k >= kVector) {
-        const double local = k < kVector + kBooked ? booked_J_[k - kVector] : wall_J_[k - kVector - kBooked];
-        double sum = 0;
-        MPI_Allreduce(&local, &sum, 1, MPI_DOUBLE, MPI_SUM, world);
-        return sum;
-    }
-    if (k == kVector - 1) return resident_bytes_per_particle();
-    if (k >= kLedger) {
-        double local = static_cast<double>(plan_counts_[k - kLedger]), sum = 0;
-        MPI_Allreduce(&local, &sum, 1, MPI_DOUBLE, MPI_SUM, world);
-        return sum;
-    }
-    std::vector<double> local(5 + kBooked, 0.0), sum(local.size());
-    for (int i = 0; i < atom->nlocal; ++i) {
-        if (!solvers_[i]) continue;
-        local[0] += solvers_[i]->energy();
-        local[1] += solvers_[i]->ledger().initial_J;
-        local[2] += solvers_[i]->ledger().heat_in();
-    }
-    local[3] = pending_.energy;
-    local[1] += pending_.initial;
-    local[2] += pending_.boundary;
-    std::copy(booked_J_.begin(), booked_J_.end(), local.begin() + 5);
-    MPI_Allreduce(local.data(), sum.data(), static_cast<int>(local.size()), MPI_DOUBLE, MPI_SUM, world);
-    // The resets of `set` change stored heat without passing the surface: an entry of their own.
-    const double stored = sum[0], inserted = sum[1] + removed_.initial, reset = sum[5 + kSetJ];
-    const double boundary = sum[2] + removed_.boundary, removed = sum[3] + removed_.energy;
-    const double imbalance = stored - inserted - boundary - reset + removed;
-    const double scale = std::max({std::fabs(stored), std::fabs(inserted), std::fabs(boundary), std::fabs(reset),
-                                   std::fabs(removed), 1e-300});
-    const double v[kLedger] = {stored, boundary, removed, imbalance, inserted, imbalance / scale};
-    return v[k];
+    return global_vector()[k];
 }
 
-double FixIbdSuperquadric::resident_bytes_per_particle() const {
-    double local[2] = {0, 0}, sum[2];
+// Summed once per step and state: every rank agrees whether its copy is stale (a particle
+// arrived, left or changed on some rank), then all sum anew in one reduction or none does.
+const std::vector<double>& FixIbdSuperquadric::global_vector() {
+    const long step = static_cast<long>(update->ntimestep);
+    int stale = ledger_.fresh(step) ? 0 : 1, any = 0;
+    MPI_Allreduce(&stale, &any, 1, MPI_INT, MPI_MAX, world);
+    if (!any) return ledger_.values();
+    ibd::lig::LedgerTerms terms(static_cast<int>(walls_.size()));
     for (int i = 0; i < atom->nlocal; ++i)
-        if (solvers_[i]) {
-            local[0] += static_cast<double>(solvers_[i]->bytes());
-            local[1] += 1;
-        }
-    MPI_Allreduce(local, sum, 2, MPI_DOUBLE, MPI_SUM, world);
-    return sum[1] > 0 ? sum[0] / sum[1] : 0.0;
+        if (solvers_[i]) terms.add_particle(*solvers_[i]);
+    terms.add_pending(pending_);
+    terms.set_plans(plan_counts_);
+    terms.set_booked(booked_J_);
+    terms.set_walls(wall_J_);
+    std::vector<double> sum(terms.data().size());
+    MPI_Allreduce(terms.data().data(), sum.data(), static_cast<int>(sum.size()), MPI_DOUBLE, MPI_SUM, world);
+    ledger_.keep(step, ibd::lig::global_vector(sum, removed_));
+    return ledger_.values();
 }
 
 // Internal fields as VTK: PREFIX_STEP_RANK.vts/.vtm per rank, listed in PREFIX.pvd.
@@ -1066,8 +1000,7 @@ void FixIbdSuperquadric::grow_arrays(int nmax) {
     contacts_.resize(solvers_.size());
     patches_.resize(solvers_.size());
     partner_index_.resize(solvers_.size());
-    memory->grow(slots_, static_cast<int>(solvers_.size()), kSlotColumns, "ibd/superquadric:slots");
-    for (int i = old; i < static_cast<int>(solvers_.size()); ++i) slots_[i][0] = 0;
+    slots_.resize(solvers_.size());
     for (int i = old; i < static_cast<int>(solvers_.size()); ++i)
         std::fill(stats_[i], stats_[i] + kColumns, 0.0);
     array_atom = stats_;
@@ -1081,6 +1014,7 @@ void FixIbdSuperquadric::copy_arrays(int i, int j, int delflag) {
         return;
     }
     retire(j);
+    ledger_.invalidate();  // the order of the particles, hence of the sums, changes
     solvers_[j] = std::move(solvers_[i]);
     quat_[j] = quat_[i];
     std::copy(stats_[i], stats_[i] + kColumns, stats_[j]);
@@ -1092,7 +1026,7 @@ int FixIbdSuperquadric::pack_comm(int n, int* list, double* buf, int, int*) {
     const int m = comm_forward;
     for (int k = 0; k < n; ++k) {
         std::copy(stats_[list[k]], stats_[list[k]] + kColumns, buf + k * m);
-        if (model_) std::copy(slots_[list[k]], slots_[list[k]] + kSlotColumns, buf + k * m + kColumns);
+        if (model_) slots_[list[k]].pack(buf + k * m + kColumns);
     }
     return m;  // LIGGGHTS 3.8 Comm::forward_comm_fix wants datums per atom
 }
@@ -1101,24 +1035,21 @@ void FixIbdSuperquadric::unpack_comm(int n, int first, double* buf) {
     const int m = comm_forward;
     for (int k = 0; k < n; ++k) {
         std::copy(buf + k * m, buf + k * m + kColumns, stats_[first + k]);
-        if (model_) std::copy(buf + k * m + kColumns, buf + (k + 1) * m, slots_[first + k]);
+        if (model_) slots_[first + k].unpack(buf + k * m + kColumns);
     }
 }
 
 namespace {
 
-static_assert(FixIbdSuperquadric::kContactBlock == record::contact_block(FixIbdSuperquadric::kMaxContacts),
-              "the contact block of pack_state is the one restart_record.hpp checks");
-
 // What the fix defines for atom i, in the terms of its per-atom record.
-record::Definition record_definition(const ibd::lig::FixConfig& cfg, const Atom* atom, bool sq, int i) {
+record::Definition record_definition(const ibd::lig::FixConfig& cfg, const ibd::lig::ThermalBodies& bodies,
+                                     int i) {
     record::Definition d;
     d.grid = cfg.grid;
     d.precision = cfg.precision;
     d.contact_model = cfg.contact_model;
     d.max_contacts = FixIbdSuperquadric::kMaxContacts;
-    d.has_shape = sq ? ibd::lig::sq::atom_shape(atom, i, d.shape).empty()
-                     : ibd::lig::atom_shape(cfg, atom->type[i], atom->radius[i], d.shape);
+    d.has_shape = bodies.shape(i, d.shape);
     return d;
 }
 
@@ -1127,17 +1058,11 @@ record::Definition record_definition(const ibd::lig::FixConfig& cfg, const Atom*
 // The record of restart_record.hpp: header, then field and ledger, then the contact records.
 int FixIbdSuperquadric::pack_state(int i, double* buf) const {
     const ibd::ParticleSolver* s = solvers_[i].get();
-    record::write_header(buf, record_definition(cfg_, atom, sq_, i), s != nullptr, quat_[i]);
+    record::write_header(buf, record_definition(cfg_, *bodies_, i), s != nullptr, quat_[i]);
     if (s) s->pack(buf + record::kHeader);
     int n = record::kHeader + (s ? static_cast<int>(s->state_size()) : 0);
-    if (s && model_) {  // contact records: partner tag + area history, kMaxContacts of them
-        double* b = buf + n;
-        std::fill(b, b + kContactBlock, 0.0);
-        b[0] = static_cast<double>(contacts_[i].size());
-        for (std::size_t c = 0; c < contacts_[i].size(); ++c) {
-            b[1 + c * kContactRecord] = static_cast<double>(contacts_[i][c].partner);
-            contacts_[i][c].history.pack(b + 2 + c * kContactRecord);
-        }
+    if (s && model_) {  // contact records: partner key + area history, kMaxContacts of them
+        ibd::lig::pack_contacts(contacts_[i], buf + n);
         n += kContactBlock;
     }
     return record::seal(buf, n);
@@ -1148,9 +1073,10 @@ int FixIbdSuperquadric::pack_state(int i, double* buf) const {
 // trusted: the fixes stored after it (fix contacthistory) would look for their data in the
 // wrong place, so the run stops here. A damaged record from another rank is a bug: stop too.
 void FixIbdSuperquadric::unpack_state(int i, const double* buf, long room) {
+    ledger_.invalidate();
     solvers_[i].reset();
     contacts_[i].clear();
-    const std::string why = record::check(buf, room > 0 ? room : state_doubles(), record_definition(cfg_, atom, sq_, i));
+    const std::string why = record::check(buf, room > 0 ? room : state_doubles(), record_definition(cfg_, *bodies_, i));
     if (!why.empty()) {
         const long tag = static_cast<long>(atom->tag[i]);
         const std::string text = "atom " + std::to_string(tag) + (room > 0 ? ": restart data " : ": migrated data ") + why;
@@ -1175,20 +1101,13 @@ void FixIbdSuperquadric::unpack_state(int i, const double* buf, long room) {
     solvers_[i] = build_solver(i);
     if (!solvers_[i]) return;
     solvers_[i]->unpack(record::body(buf));
-    if (model_) {
-        const double* b = record::contacts(buf, solvers_[i]->state_size());
-        for (int c = 0; c < static_cast<int>(b[0]); ++c) {
-            Contact k;
-            k.partner = static_cast<long>(b[1 + c * kContactRecord]);
-            k.history.unpack(b + 2 + c * kContactRecord);
-            contacts_[i].push_back(k);
-        }
-    }
+    if (model_) contacts_[i] = ibd::lig::unpack_contacts(record::contacts(buf, solvers_[i]->state_size()));
     refresh_stats(i);
 }
 
 int FixIbdSuperquadric::pack_exchange(int i, double* buf) {
     const int n = pack_state(i, buf);
+    ledger_.invalidate();
     if (solvers_[i]) pending_.add(*solvers_[i], +1);  // leaves this rank; -1 where it arrives
     solvers_[i].reset();
     contacts_[i].clear();
@@ -1270,6 +1189,7 @@ void FixIbdSuperquadric::restart(char* buf) {
     for (double v : list)
         if (!std::isfinite(v)) fail("restart file: the global ledger record is not finite (damaged file)");
     removed_ = {list[1], list[2], list[3]};
+    ledger_.invalidate();
     booked_J_.fill(0.0);
     std::fill(wall_J_.begin(), wall_J_.end(), 0.0);
     if (comm->me != 0) return;

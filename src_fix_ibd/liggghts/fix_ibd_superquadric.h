@@ -18,9 +18,12 @@
 #include "ibd/error_estimate.hpp"
 #include "ibd/pool.hpp"
 #include "ibd/solver.hpp"
+#include "liggghts/contact_exchange.hpp"
+#include "liggghts/contact_pairs.hpp"
 #include "liggghts/fix_args.hpp"
 #include "liggghts/fix_ibd_timing.hpp"
-#include "liggghts/sq_atoms.hpp"
+#include "liggghts/ledger_totals.hpp"
+#include "liggghts/thermal_bodies.hpp"
 
 
 namespace LAMMPS_NS {
@@ -56,31 +59,27 @@ public:
     double memory_usage() override;
 
     static constexpr int kColumns = 6;  // f_ID[1..6], see docs/liggghts.md
-    static constexpr int kLedger = 6;   // f_ID[1..6] of the global vector: the energy ledger
-    // f_ID[7..10]: particles resolved / skipped / lumped at the last thermal step (all ranks),
-    // resident bytes per particle (docs/performance.md).
-    static constexpr int kVector = kLedger + 4;
-    // f_ID[11]: stored heat changed by `set ... property/atom Temp` (docs/liggghts.md); parts of
-    // f_ID[2]: [12] heat generated inside the particles (`heatSource` and `heat_generation`),
-    // [13] from `convectiveHeatFlux`, [14 + w] in through the
-    // w-th fix wall/gran of the deck.
-    enum Booked { kSetJ, kGeneratedJ, kConvectiveJ, kBooked };
-    // Contacts (docs/contacts.md): at most kMaxContacts per particle. A slot is what a partner's
-    // owner needs of this side: partner tag, patch T, k, alpha, patch radius, patch heat
-    // capacity, contact area, effective age, patch inverse area and cell depth (ContactPatch).
-    // Slots travel to ghosts by forward communication.
-    static constexpr int kMaxContacts = 16;
-    static constexpr int kSlotDoubles = 10;
-    static constexpr int kSlotColumns = 1 + kMaxContacts * kSlotDoubles;  // count, slots
-    static constexpr int kContactRecord = 1 + ibd::ContactHistory::kPackedSize;  // tag, history
-    static constexpr int kContactBlock = 1 + kMaxContacts * kContactRecord;    // count, records
+    // The global vector (ledger_totals.hpp): f_ID[1..6] the energy ledger; [7..10] particles
+    // resolved / skipped / lumped at the last thermal step (all ranks), resident bytes per
+    // particle (docs/performance.md); [11] stored heat changed by `set ... property/atom Temp`
+    // (docs/liggghts.md); parts of f_ID[2]: [12] heat generated inside the particles
+    // (`heatSource` and `heat_generation`), [13] from `convectiveHeatFlux`, [14 + w] in through
+    // the w-th fix wall/gran of the deck.
+    static constexpr int kLedger = ibd::lig::kLedgerEntries;
+    static constexpr int kVector = ibd::lig::kVectorEntries;
+    static constexpr int kSetJ = ibd::lig::kSetJ, kGeneratedJ = ibd::lig::kGeneratedJ,
+                         kConvectiveJ = ibd::lig::kConvectiveJ, kBooked = ibd::lig::kBooked;
+    // Contacts (docs/contacts.md; contact_exchange.hpp): at most kMaxContacts per particle; each
+    // side's slots travel to ghosts by forward communication.
+    static constexpr int kMaxContacts = ibd::lig::kMaxContacts;
+    static constexpr int kSlotColumns = ibd::lig::ContactSlots::kColumns;  // count, slots
+    static constexpr int kContactBlock = ibd::lig::kContactBlock;          // count, records
 
 private:
-    // Heat that left the group with deleted or lost particles (or arrived with imported ones).
-    struct Tally {
-        double energy = 0, initial = 0, boundary = 0;
-        void add(const ibd::ParticleSolver& s, double sign);
-    };
+    using Tally = ibd::lig::Tally;
+    using Contact = ibd::lig::Contact;
+    using MeshHit = ibd::lig::MeshHit;
+    using Partner = ibd::lig::Partner;
 
     void fetch_material();
     void fetch_per_type(const char* name, std::vector<double>& dst);
@@ -104,37 +103,25 @@ private:
     void gather_sources();
     // Contact heat, three phases per thermal step: each owner finds its touching partners and
     // fills its slots, ghosts receive them, each owner evaluates its pairs (side 1 = lower tag).
-    struct Contact {
-        long partner = 0;
-        ibd::ContactHistory history;
-        ibd::ContactPatchCache patch;  // this side's patch (contact_reuse); not migrated
-    };
-    // A particle's overlap with one triangle this thermal step (find_mesh_hits).
-    struct MeshHit {
-        long key = 0;
-        int tri = 0;                   // local index in the mesh
-        std::array<double, 3> to_wall{};  // centre to the nearest triangle point (LIGGGHTS' delta)
-        double overlap = 0;
-    };
+    // Touching partners of one owned atom: (partner, atom index; a mesh hit's index for a triangle).
+    using Touching = std::vector<std::pair<Partner, int>>;
     void find_contacts(double now, double dt);
-    std::vector<std::vector<std::pair<long, int>>> touching_pairs() const;
-    void update_contacts(int i, const std::vector<std::pair<long, int>>& touching, double now, double dt);
-    double contact_geometry(int i, long tag, int j, std::array<double, 3>& offset) const;
-    void fill_slot(int i, int c, Contact& contact, const std::array<double, 3>& offset, double area, double age);
-    void find_wall_contacts(int i, std::vector<std::pair<long, int>>& touching) const;
+    std::vector<Touching> touching_pairs();
+    void update_contacts(int i, const Touching& touching, double now, double dt);
+    double contact_geometry(int i, Partner partner, int j, ibd::lig::Offset& offset) const;
+    void fill_slot(int i, int c, Contact& contact, const ibd::lig::Offset& offset, double area, double age);
+    void find_wall_contacts(int i, Touching& touching) const;
     // Walls (fix_ibd_walls.cpp; docs/contacts.md): every fix wall/gran defined before this fix,
     // in deck order; primitive or mesh, each mesh with its temperature.
     void count_walls();
     void resolve_walls();
     void add_wall(int w, class FixWallGran* wall);
     void find_mesh_hits();
-    static void add_mesh_hit(std::vector<MeshHit>& hits, const MeshHit& hit, double radius);
-    double wall_geometry(int i, long key, int hit, std::array<double, 3>& offset) const;
-    ibd::ContactSide wall_side(long key, const double* own_slot) const;
+    double wall_geometry(int i, Partner wall, int hit, ibd::lig::Offset& offset) const;
+    ibd::ContactSide wall_side(Partner wall, const ibd::lig::ContactSlot& own) const;
     void inherit_mesh_history(int i, Contact& c) const;
     // area_correction (fix_ibd_walls.cpp): overlap factor per pair of atom types (wall types too).
     void resolve_area_correction();
-    double corrected_overlap(int type_i, int type_j, double delta) const;
     // heat/gran's per-atom properties (fix_ibd_properties.cpp, docs/liggghts.md).
     void adopt_properties();
     void find_properties();
@@ -149,7 +136,6 @@ private:
     bool temperature_was_set(int i) const;
     double initial_temperature_of(int i, double t0);
     void evaluate_contacts(double dt);
-    const double* partner_slot(int j, long tag) const;
     int contact_doubles() const { return model_ ? kContactBlock : 0; }
     void check_finite(const std::vector<long>& bad_cell);
     void check_runaway();
@@ -163,6 +149,8 @@ private:
     std::vector<double> generated_heat() const;                 // Ledger::generated_J per atom
     void book_generated_heat(const std::vector<double>& before);  // into f_ID[12]
     void rotate_orientations();
+    // The global vector, summed over ranks once per step and state (ledger_totals.hpp).
+    const std::vector<double>& global_vector();
     void refresh_stats(int i);
     void fold_tallies();
     void retire(int j);
@@ -173,20 +161,12 @@ private:
     int pack_state(int i, double* buf) const;
     // room: doubles readable at buf (restart); 0 for a record from another rank (exchange).
     void unpack_state(int i, const double* buf, long room = 0);
-    std::array<double, 4> initial_orientation(int i) const;
     [[noreturn]] void fail(const std::string& msg);
-    // atom_style superquadric (docs/sqhost.md, fix_ibd_sq_atoms.cpp): shape, blockiness and
-    // quaternion per atom; contacts as the superquadric surface model finds them.
-    void sq_check_atoms();
-    bool sq_touching(int i, int j) const;  // computes and keeps the pair's contact (sq_pairs_)
-    double sq_pair_geometry(int i, long tag, int j, std::array<double, 3>& offset) const;
-    bool sq_wall_touching(int i, int w) const;
-    double sq_wall_geometry(int i, int w, std::array<double, 3>& offset) const;
-    bool sq_mesh_touching(int i, const MeshHit& hit) const;
-    double sq_mesh_geometry(int i, const MeshHit& hit, std::array<double, 3>& offset) const;
-    bool sq_ = false;  // the host gives each atom its superquadric
-    // This step's pair contacts by (index of the lower tag, index of the other), local or ghost.
-    mutable std::map<std::pair<int, int>, ibd::lig::sq::Contact> sq_pairs_;
+    // Before solvers are made: every new group atom has a body and material values for its type.
+    void check_new_atoms();
+    // The hosts' thermal bodies (thermal_bodies.hpp): spheres with `shape`, or atom_style
+    // superquadric's own; chosen once, when the fix is made.
+    std::unique_ptr<ibd::lig::ThermalBodies> bodies_;
 
     std::string error_text_;  // the message handed to error->all / error->one
     ibd::lig::FixConfig cfg_;
@@ -197,10 +177,11 @@ private:
     // The particles' state lives in these pools; solvers_ are views of their slots.
     std::shared_ptr<ibd::PoolRegistry> pools_ = std::make_shared<ibd::PoolRegistry>();
     std::vector<std::unique_ptr<ibd::ParticleSolver>> solvers_;
-    std::vector<std::array<double, 4>> quat_;
+    std::vector<ibd::Quaternion> quat_;
     double** stats_ = nullptr;
     Tally pending_;       // this rank, not yet summed over ranks
     Tally removed_;       // all ranks, summed (identical on every rank)
+    ibd::lig::LedgerCache ledger_;  // the last global vector (invalidated by any change of state)
     // The lowest atom id on this rank whose restart record failed its check (0: none), and why.
     long bad_restart_atom_ = 0;
     std::string bad_restart_why_;
@@ -213,7 +194,7 @@ private:
     std::vector<std::vector<Contact>> contacts_;     // per owned atom, sorted by partner tag
     std::vector<std::vector<ibd::ContactPatch>> patches_;  // this step's patches, as contacts_
     std::vector<std::vector<int>> partner_index_;    // this step's partner index (local/ghost)
-    double** slots_ = nullptr;                       // per atom incl. ghosts: kSlotColumns
+    std::vector<ibd::lig::ContactSlots> slots_;      // per atom incl. ghosts (forward comm)
     // One mesh of a mesh wall, or the primitive of a primitive wall (mesh null).
     struct WallSurface {
         class FixMeshSurface* mesh = nullptr;
@@ -228,11 +209,11 @@ private:
         std::vector<WallSurface> surfaces;         // one per mesh (one for a primitive)
         bool thermal() const;
     };
-    std::vector<Wall> walls_;  // every fix wall/gran before this fix; contact keys: wall_keys.hpp
+    std::vector<Wall> walls_;  // every fix wall/gran before this fix; partners: Partner::wall
     std::vector<std::vector<MeshHit>> mesh_hits_;  // per owned atom, this thermal step
     std::vector<double> wall_J_;                   // this rank's heat in through each wall (J)
     std::array<double, kBooked> booked_J_{};       // this rank's f_ID[11..13] (J)
-    std::vector<double> overlap_ratio_;            // ntypes x ntypes (area_correction), or empty
+    ibd::lig::AreaRule area_rule_;                 // contact_area and area_correction
     // Temp, heatFlux (kept current), heatSource, convectiveHeatFlux (read when they exist).
     class FixPropertyAtom *fix_temp_ = nullptr, *fix_heat_flux_ = nullptr;
     class FixPropertyAtom *fix_heat_source_ = nullptr, *fix_convective_ = nullptr;
@@ -243,7 +224,7 @@ private:
     std::vector<std::pair<bigint, int>> vtk_series_;  // (step, rank) on rank 0
     std::vector<int> vtk_blocks_;                       // blocks per entry on rank 0
     // Last thermal step on this rank: particles resolved, skipped, lumped (StepEconomy).
-    std::array<long, 3> plan_counts_{0, 0, 0};  // this thermal step's ibd::StepPlan counts, f_ID[7..9]
+    ibd::lig::PlanCounts plan_counts_;  // this thermal step's, by ibd::StepPlan: f_ID[7..9]
     std::vector<char> restat_;  // per local atom: stats must be refreshed after this thermal step
     void count_plan(const ibd::AdvanceResult& r, int i);
     ibd::lig::FixTiming timing_;  // the run's timing breakdown, printed by post_run
@@ -261,7 +242,6 @@ private:
     } contact_bound_;
     void report_contact_bound();
     bool scheme_rings_ = false;  // the scheme's stiff modes flip sign (SchemeEntry::rings: CN)
-    double resident_bytes_per_particle() const;
     // error_estimate (fix_ibd_error_estimate.cpp; docs/accuracy.md): f_ID[14 + walls ...] are
     // the last estimate's time max / mean and grid max / mean (K), after the wall entries.
     static constexpr int kEstimateEntries = 4;

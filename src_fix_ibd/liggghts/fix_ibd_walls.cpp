@@ -152,84 +152,49 @@ void FixIbdSuperquadric::find_mesh_hits() {
                                                                          bary, barysign, true);
                     if (!(gap < 0)) continue;
                     MeshHit hit;
-                    hit.key = ibd::lig::wall_key({static_cast<int>(w), static_cast<int>(m), mesh->id(t)});
+                    hit.surface = Partner::wall({static_cast<int>(w), static_cast<int>(m), mesh->id(t)});
                     hit.tri = t;
                     hit.to_wall = {to_wall[0], to_wall[1], to_wall[2]};
                     hit.overlap = -gap;
-                    if (sq_ && !sq_mesh_touching(i, hit)) continue;
-                    add_mesh_hit(mesh_hits_[i], hit, atom->radius[i]);
+                    if (!bodies_->triangle_touches(i, mesh, hit)) continue;
+                    ibd::lig::add_mesh_hit(mesh_hits_[i], hit, atom->radius[i]);
                 }
             }
         }
     }
 }
 
-// A particle on an edge or vertex that several triangles of one mesh share touches them all at
-// the same point (the hub of a disc: dozens of triangles): that is one contact, kept under the
-// lowest key. Triangles touched at distinct points (a bed resting in the fold of two facets)
-// stay separate contacts, as fix wall/gran counts them.
-void FixIbdSuperquadric::add_mesh_hit(std::vector<MeshHit>& hits, const MeshHit& hit, double radius) {
-    const ibd::lig::WallKey k = ibd::lig::decode_wall_key(hit.key);
-    const double same = 1e-9 * radius;
-    for (MeshHit& other : hits) {
-        const ibd::lig::WallKey o = ibd::lig::decode_wall_key(other.key);
-        if (o.wall != k.wall || o.mesh != k.mesh) continue;
-        double d2 = 0;
-        for (int d = 0; d < 3; ++d) d2 += (other.to_wall[d] - hit.to_wall[d]) * (other.to_wall[d] - hit.to_wall[d]);
-        if (d2 > same * same) continue;
-        if (hit.key > other.key) other = hit;  // keys are negative: the larger key has the lower triangle id
-        return;
-    }
-    hits.push_back(hit);
+// Contact point (offset from the centre of i) and area of atom i against the wall surface
+// `wall` (`hit` indexes mesh_hits_[i] for a triangle, -1 for a primitive wall).
+double FixIbdSuperquadric::wall_geometry(int i, Partner wall, int hit, ibd::lig::Offset& offset) const {
+    const ibd::lig::WallKey k = wall.surface();
+    const WallSurface& surface = walls_[k.wall].surfaces[k.mesh];
+    if (k.triangle < 0)
+        return bodies_->wall_geometry(i, walls_[k.wall].primitive, walls_[k.wall].fix->atom_type_wall(), area_rule_,
+                                      offset);
+    return bodies_->triangle_geometry(i, surface.mesh->triMesh(), mesh_hits_[i][hit], surface.mesh->atomTypeWall(),
+                                      area_rule_, offset);
 }
 
-// Contact point (offset from the centre of i) and area of atom i against the wall surface of
-// `key` (`hit` indexes mesh_hits_[i] for a triangle, -1 for a primitive wall).
-double FixIbdSuperquadric::wall_geometry(int i, long key, int hit, std::array<double, 3>& offset) const {
-    const ibd::lig::WallKey k = ibd::lig::decode_wall_key(key);
-    const int wall_type = walls_[k.wall].surfaces[k.mesh].mesh
-                              ? walls_[k.wall].surfaces[k.mesh].mesh->atomTypeWall()
-                              : walls_[k.wall].fix->atom_type_wall();
-    const double r = atom->radius[i];
-    double delta = 0, n[3];
-    if (k.triangle < 0) {
-        if (sq_) return sq_wall_geometry(i, k.wall, offset);
-        double v[3] = {0, 0, 0};
-        delta = -walls_[k.wall].primitive->resolveContact(atom->x[i], r, v);
-        const double len = std::sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-        for (int d = 0; d < 3; ++d) n[d] = v[d] / len;
-    } else {
-        const MeshHit& h = mesh_hits_[i][hit];
-        if (sq_) return sq_mesh_geometry(i, h, offset);
-        delta = h.overlap;
-        const double len = std::sqrt(h.to_wall[0] * h.to_wall[0] + h.to_wall[1] * h.to_wall[1] + h.to_wall[2] * h.to_wall[2]);
-        for (int d = 0; d < 3; ++d) n[d] = h.to_wall[d] / len;
-    }
-    offset = ibd::lig::contact_offset(n, r, delta);
-    return ibd::lig::wall_contact_area(cfg_.contact_area, r, corrected_overlap(atom->type[i], wall_type, delta));
-}
-
-// The wall side of a contact: the surface's conductivity and temperature, the particle's alpha
-// and patch radius from its own slot; infinite heat capacity (a wall does not warm), 1e100 J/K
-// keeping the exchange bound that of the particle's patch alone.
-ibd::ContactSide FixIbdSuperquadric::wall_side(long key, const double* own_slot) const {
-    const ibd::lig::WallKey k = ibd::lig::decode_wall_key(key);
+// The wall side of a contact (contact_exchange.hpp) with the surface's conductivity and temperature.
+ibd::ContactSide FixIbdSuperquadric::wall_side(Partner wall, const ibd::lig::ContactSlot& own) const {
+    const ibd::lig::WallKey k = wall.surface();
     const WallSurface& s = walls_[k.wall].surfaces[k.mesh];
-    return ibd::ContactSide{s.k, own_slot[3], s.temperature, own_slot[4], 1e100};
+    return ibd::lig::wall_side(s.k, s.temperature, own);
 }
 
 // A new triangle contact continues the contact of a coplanar neighbour triangle of the same mesh
 // that the particle just left (it rolled across the shared edge): one contact, one age, as
 // fix wall/gran carries its contact history across coplanar triangles.
 void FixIbdSuperquadric::inherit_mesh_history(int i, Contact& c) const {
-    const ibd::lig::WallKey k = ibd::lig::decode_wall_key(c.partner);
+    const ibd::lig::WallKey k = c.partner.surface();
     TriMesh* mesh = walls_[k.wall].surfaces[k.mesh].mesh->triMesh();
     for (const Contact& old : contacts_[i]) {
-        if (!ibd::lig::is_wall_key(old.partner) || old.partner == c.partner) continue;
-        const ibd::lig::WallKey o = ibd::lig::decode_wall_key(old.partner);
+        if (!old.partner.is_wall() || old.partner == c.partner) continue;
+        const ibd::lig::WallKey o = old.partner.surface();
         if (o.wall != k.wall || o.mesh != k.mesh || o.triangle < 0) continue;
         const bool still = std::any_of(mesh_hits_[i].begin(), mesh_hits_[i].end(),
-                                       [&](const MeshHit& h) { return h.key == old.partner; });
+                                       [&](const MeshHit& h) { return h.surface == old.partner; });
         if (still || mesh->map(static_cast<int>(o.triangle), 0) < 0) continue;
         if (mesh->areCoplanarNodeNeighs(static_cast<int>(o.triangle), static_cast<int>(k.triangle))) {
             c.history = old.history;
@@ -243,7 +208,7 @@ void FixIbdSuperquadric::inherit_mesh_history(int i, Contact& c) const {
 //   delta_orig = delta (Y*/Y*_orig)^(1/e),  1/Y* = (1 - nu_i^2)/Y_i + (1 - nu_j^2)/Y_j,
 // e the normal model's stress-strain exponent (Hertz 3/2: delta ~ F^(2/3) Y*^(-2/3)).
 void FixIbdSuperquadric::resolve_area_correction() {
-    overlap_ratio_.clear();
+    area_rule_ = {cfg_.contact_area, atom->ntypes, {}};
     if (!cfg_.area_correction) return;
     const int nt = atom->ntypes;
     auto table = [&](const char* name) {
@@ -260,18 +225,14 @@ void FixIbdSuperquadric::resolve_area_correction() {
     auto* pair = static_cast<PairGran*>(force->pair_match("gran", 0));
     if (!pair) fail("keyword 'area_correction yes' needs a granular pair style (its stress-strain exponent)");
     const double expo = 1.0 / pair->stressStrainExponent();
-    overlap_ratio_.resize(static_cast<std::size_t>(nt) * nt);
+    std::vector<double>& ratio = area_rule_.overlap_ratio;
+    ratio.resize(static_cast<std::size_t>(nt) * nt);
     for (int i = 0; i < nt; ++i)
         for (int j = 0; j < nt; ++j) {
             if (!(y[i] > 0 && y[j] > 0 && y0[i] > 0 && y0[j] > 0))
                 fail("keyword 'area_correction yes': youngsModulus and youngsModulusOriginal must be > 0");
             const double yeff = 1. / ((1. - std::pow(nu[i], 2.)) / y[i] + (1. - std::pow(nu[j], 2.)) / y[j]);
             const double yeff0 = 1. / ((1. - std::pow(nu[i], 2.)) / y0[i] + (1. - std::pow(nu[j], 2.)) / y0[j]);
-            overlap_ratio_[static_cast<std::size_t>(i) * nt + j] = std::pow(yeff / yeff0, expo);
+            ratio[static_cast<std::size_t>(i) * nt + j] = std::pow(yeff / yeff0, expo);
         }
-}
-
-double FixIbdSuperquadric::corrected_overlap(int type_i, int type_j, double delta) const {
-    if (overlap_ratio_.empty()) return delta;
-    return delta * overlap_ratio_[static_cast<std::size_t>(type_i - 1) * atom->ntypes + (type_j - 1)];
 }
