@@ -11,7 +11,7 @@ message(STATUS "LIGGGHTS: ${LIGGGHTS_LIBRARY} (${LIGGGHTS_INCLUDE_DIR})")
 
 # The argument parser and the per-atom restart record have no LIGGGHTS dependency (unit-tested
 # and fuzzed on their own).
-add_library(ibd_liggghts_args STATIC fix_args.cpp restart_record.cpp)
+add_library(ibd_liggghts_args STATIC fix_args.cpp restart_record.cpp contact_exchange.cpp)
 target_include_directories(ibd_liggghts_args PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ibd_liggghts_args PUBLIC ibd_core PRIVATE ibd_warnings)
 

@@ -5,6 +5,8 @@
 #pragma once
 #include <algorithm>
 #include <array>
+#include <functional>
+#include <utility>
 #include <vector>
 
 #include "ibd/contact.hpp"
@@ -170,5 +172,69 @@ inline void add_mesh_hit(std::vector<MeshHit>& hits, const MeshHit& hit, double 
     }
     hits.push_back(hit);
 }
+
+// This run's contact evaluations and those the exchange bound limited (ContactHeat::stretch;
+// docs/contacts.md, "Explicit coupling and the scheme").
+struct ContactBound {
+    double evaluations = 0, bounded = 0, worst = 1;
+    void add(const ContactHeat& h) {
+        evaluations += 1;
+        if (h.stretch > 1 && h.q1 != 0) bounded += 1, worst = std::max(worst, h.stretch);
+    }
+};
+
+using Offset = std::array<double, 3>;
+
+// The per-atom contact state of the fix, three phases per thermal step: each owner lists its
+// touching partners and update() fills its slots; ghosts receive them (pack / unpack of
+// ContactSlots); evaluate() gives each owner its contact heat, both owners of a pair evaluating
+// the model on the same two slots in the same order (side 1 = lower tag, geometry from side 1),
+// so that the heat into one is bitwise the heat out of the other. Indices are the fix's atom
+// indices (owned first, then ghosts); contacts are kept for owned atoms only.
+class ContactExchange {
+public:
+    // (partner, index): the partner atom's index (owned or ghost), a mesh hit's, or -1.
+    using Touching = std::vector<std::pair<Partner, int>>;
+    // Area of owned atom i's contact with a partner (given its index) and the contact point's
+    // offset from i's centre (world frame).
+    using Geometry = std::function<double(Partner, int index, Offset& offset)>;
+    // A new triangle contact may continue a contact of the old list (fix wall/gran's history
+    // across coplanar triangles).
+    using Inherit = std::function<void(const std::vector<Contact>& old, Contact& fresh)>;
+    // The wall's side of owned atom i's contact with a wall surface.
+    using WallSide = std::function<ContactSide(Partner wall, const ContactSlot& own)>;
+
+    struct Settings {
+        const ContactModel* model = nullptr;
+        double reuse = 0;    // contact_reuse F (FixConfig): a patch is kept while its point moves less
+        bool rings = false;  // the scheme's stiff modes flip sign (Crank-Nicolson)
+    };
+    void configure(const Settings& s) { settings_ = s; }
+
+    void resize(std::size_t atoms);
+    void move(int from, int to);  // atom `from` moves into slot `to`
+    void forget(int i) { contacts_[i].clear(); }
+    const std::vector<Contact>& contacts(int i) const { return contacts_[i]; }
+    void set_contacts(int i, std::vector<Contact> c) { contacts_[i] = std::move(c); }
+    ContactSlots& slots(int i) { return slots_[i]; }
+
+    // Phase 1 for owned atom i with body `body` at orientation q: the new contact list
+    // (histories carried over by partner), its patches and slots; `touching` sorted by partner.
+    void update(int i, const Touching& touching, double now, double dt, const ParticleSolver& body,
+                const Quaternion& q, const Geometry& geometry, const Inherit& inherit);
+    // Phase 3 for owned atom i (tag): the patch sources of its contacts; heat through walls into
+    // wall_J[wall] (J), evaluations into `bound`.
+    void evaluate(int i, long tag, double dt, const WallSide& wall_side, std::vector<double>& wall_J,
+                  ContactBound& bound, std::vector<PointSource>& sources) const;
+
+private:
+    void fill_slot(int i, int c, Contact& contact, const ParticleSolver& body, const Quaternion& q,
+                   const Offset& offset, double area, double age);
+    Settings settings_;
+    std::vector<std::vector<Contact>> contacts_;     // per owned atom, sorted by partner
+    std::vector<std::vector<ContactPatch>> patches_;  // this step's patches, as contacts_
+    std::vector<std::vector<int>> partner_index_;     // this step's partner index (owned/ghost)
+    std::vector<ContactSlots> slots_;                 // per atom, ghosts included
+};
 
 }  // namespace ibd::lig

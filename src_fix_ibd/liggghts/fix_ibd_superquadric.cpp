@@ -82,6 +82,7 @@ FixIbdSuperquadric::FixIbdSuperquadric(LAMMPS* lammps, int narg, char** arg) : F
     bodies_ = ibd::lig::make_thermal_bodies(atom, error, cfg_);
     if (cfg_.contact_model != "none") model_ = ibd::make_contact_model(cfg_.contact_model);
     if (const ibd::SchemeEntry* scheme = ibd::find_scheme(cfg_.scheme)) scheme_rings_ = scheme->rings;
+    exchange_.configure({model_.get(), cfg_.contact_reuse, scheme_rings_});
     if (cfg_.density == ibd::lig::DensitySource::Atom && !atom->density_flag)
         fail("keyword 'density atom' needs per-atom density (atom_style granular)");
     resolve_regions();
@@ -233,11 +234,6 @@ void FixIbdSuperquadric::post_run() {
     timing_.report(world, id, screen, logfile);
 }
 
-void FixIbdSuperquadric::ContactBound::add(const ibd::ContactHeat& h) {
-    evaluations += 1;
-    if (h.stretch > 1 && h.q1 != 0) bounded += 1, worst = std::max(worst, h.stretch);
-}
-
 // Where the bound binds, a contact's rate follows the thermal step, not the model: said once per
 // run so that a user sees it (shorter thermal steps, or for Crank-Nicolson an L-stable scheme).
 void FixIbdSuperquadric::report_contact_bound() {
@@ -245,7 +241,7 @@ void FixIbdSuperquadric::report_contact_bound() {
     double sum[2] = {0, 0}, worst = 1;
     MPI_Reduce(local, sum, 2, MPI_DOUBLE, MPI_SUM, 0, world);
     MPI_Reduce(&contact_bound_.worst, &worst, 1, MPI_DOUBLE, MPI_MAX, 0, world);
-    contact_bound_ = ContactBound{};
+    contact_bound_ = ibd::lig::ContactBound{};
     if (comm->me != 0 || sum[1] == 0) return;
     char line[400];
     std::snprintf(line, sizeof line,
@@ -667,7 +663,7 @@ void FixIbdSuperquadric::gather_sources() {
 void FixIbdSuperquadric::find_contacts(double now, double dt) {
     std::vector<Touching> touching = touching_pairs();
     for (int i = 0; i < atom->nlocal; ++i) {
-        slots_[i].clear();
+        exchange_.slots(i).clear();
         if (solvers_[i]) find_wall_contacts(i, touching[i]);
         std::sort(touching[i].begin(), touching[i].end());
         // One contact per partner: a second periodic image of the same partner is left out.
@@ -684,7 +680,17 @@ void FixIbdSuperquadric::find_contacts(double now, double dt) {
     // Each particle's contacts, patches and slots are its own (the patches are the costly part).
     const bool threaded = bodies_->threaded_contacts();
 #pragma omp parallel for schedule(dynamic, 16) if (threaded && atom->nlocal >= 64)
-    for (int i = 0; i < atom->nlocal; ++i) update_contacts(i, touching[i], now, dt);
+    for (int i = 0; i < atom->nlocal; ++i) {
+        if (!solvers_[i]) {
+            exchange_.set_contacts(i, {});
+            continue;
+        }
+        const auto geometry = [this, i](Partner p, int j, ibd::lig::Offset& offset) {
+            return contact_geometry(i, p, j, offset);
+        };
+        const auto inherit = [this, i](const std::vector<Contact>& old, Contact& c) { inherit_mesh_history(i, old, c); };
+        exchange_.update(i, touching[i], now, dt, *solvers_[i], quat_[i], geometry, inherit);
+    }
 }
 
 // (partner, index) of the group atoms whose bodies overlap each owned atom with a field.
@@ -709,28 +715,6 @@ std::vector<FixIbdSuperquadric::Touching> FixIbdSuperquadric::touching_pairs() {
     return touching;
 }
 
-// New contact list of owned atom i (histories carried over by partner), patches and slots.
-void FixIbdSuperquadric::update_contacts(int i, const Touching& touching, double now, double dt) {
-    std::vector<Contact> next;
-    patches_[i].clear();
-    partner_index_[i].clear();
-    for (const auto& [partner, j] : touching) {
-        Contact c;
-        c.partner = partner;
-        bool known = false;
-        for (Contact& old : contacts_[i])
-            if (old.partner == partner) c.history = old.history, c.patch = std::move(old.patch), known = true;
-        if (!known && partner.is_triangle()) inherit_mesh_history(i, c);
-        ibd::lig::Offset offset;
-        const double area = contact_geometry(i, partner, j, offset);
-        c.history.update(now, area);
-        fill_slot(i, static_cast<int>(next.size()), c, offset, area, c.history.effective_age(now + 0.5 * dt));
-        next.push_back(std::move(c));
-        partner_index_[i].push_back(j);
-    }
-    contacts_[i] = std::move(next);
-}
-
 // Contact area of atom i with `partner` (atom index j, or for a triangle its mesh hit) and the
 // contact point as an offset (world frame) from the centre of i (thermal_bodies.hpp).
 double FixIbdSuperquadric::contact_geometry(int i, Partner partner, int j, ibd::lig::Offset& offset) const {
@@ -752,60 +736,13 @@ void FixIbdSuperquadric::find_wall_contacts(int i, Touching& touching) const {
         touching.emplace_back(mesh_hits_[i][h].surface, static_cast<int>(h));
 }
 
-// Slot c of owned atom i: this side's patch around the contact point (offset from the centre,
-// world frame).
-void FixIbdSuperquadric::fill_slot(int i, int c, Contact& contact, const ibd::lig::Offset& offset, double area,
-                                   double age) {
-    const std::array<double, 3> p = ibd::lig::to_body(quat_[i], offset);
-    const ibd::ParticleSolver& body = *solvers_[i];
-    patches_[i].push_back(contact.patch.patch(body, {p[0], p[1], p[2]}, std::sqrt(area / ibd::lig::kPairPi),
-                                              model_->patch_rule(), cfg_.contact_reuse));
-    const ibd::ContactPatch& patch = patches_[i].back();
-    // Under Crank-Nicolson a held rate swings the patch cells by up to twice forward Euler's
-    // change, and an extrapolating probe reads more than the cells swing: the exchange bound sees
-    // the capacity per unit of what the probe reads (docs/contacts.md, "Explicit coupling and the
-    // scheme").
-    const double swing = scheme_rings_ ? 2 * ibd::probe_gain(patch) : 1.0;
-    ibd::lig::ContactSlot slot;
-    slot.partner = contact.partner;
-    slot.patch_T = ibd::patch_temperature(body, patch);
-    slot.k = body.material().k;
-    slot.alpha = body.material().diffusivity();
-    slot.patch_radius = patch.equivalent_radius;
-    slot.heat_capacity = contact.patch.heat_capacity() / swing;
-    slot.area = area;
-    slot.age = age;
-    slot.inverse_area = patch.inverse_area;
-    slot.cell_depth = patch.cell_depth;
-    slots_[i].set(c, slot);
-}
-
-// Phase 3 (owner): both owners of a pair evaluate the model on the same two slots in the same
-// order (side 1 = lower tag, geometry from side 1), so the heat into one is bitwise the heat
-// out of the other. A pair counts only when each side lists the other.
+// Phase 3 (owner): each owner's contact heat (ContactExchange::evaluate), with its sources.
 void FixIbdSuperquadric::evaluate_contacts(double dt) {
+    const auto wall_side_of = [this](Partner wall, const ibd::lig::ContactSlot& own) { return wall_side(wall, own); };
     for (int i = 0; i < atom->nlocal; ++i) {
         if (!solvers_[i]) continue;
         std::vector<ibd::PointSource> sources;
-        for (std::size_t c = 0; c < contacts_[i].size(); ++c) {
-            const ibd::lig::ContactSlot& own = slots_[i][static_cast<int>(c)];
-            const Partner partner = contacts_[i][c].partner;
-            if (partner.is_wall()) {  // a wall surface: side 2
-                const ibd::ContactHeat h = model_->evaluate(own.geometry(dt), own.side(), wall_side(partner, own));
-                contact_bound_.add(h);
-                ibd::add_patch_sources(patches_[i][c], h.q1, sources);
-                wall_J_[partner.surface().wall] += h.q1 * dt;
-                continue;
-            }
-            const ibd::lig::ContactSlot* other = slots_[partner_index_[i][c]].find(Partner::atom(atom->tag[i]));
-            if (!other) continue;
-            const bool first = atom->tag[i] < partner.tag();
-            const ibd::lig::ContactSlot& s1 = first ? own : *other;
-            const ibd::lig::ContactSlot& s2 = first ? *other : own;
-            const ibd::ContactHeat h = model_->evaluate(s1.geometry(dt), s1.side(), s2.side());
-            contact_bound_.add(h);
-            ibd::add_patch_sources(patches_[i][c], first ? h.q1 : -h.q1, sources);
-        }
+        exchange_.evaluate(i, atom->tag[i], dt, wall_side_of, wall_J_, contact_bound_, sources);
         add_property_sources(i, sources, dt);
         if (!sources.empty() || !solvers_[i]->sources().empty()) restat_[i] = 1;
         solvers_[i]->set_sources(std::move(sources));
@@ -997,10 +934,7 @@ void FixIbdSuperquadric::grow_arrays(int nmax) {
     solvers_.resize(std::max(nmax, old));
     quat_.resize(solvers_.size(), cfg_.q_fixed);
     memory->grow(stats_, static_cast<int>(solvers_.size()), kColumns, "ibd/superquadric:stats");
-    contacts_.resize(solvers_.size());
-    patches_.resize(solvers_.size());
-    partner_index_.resize(solvers_.size());
-    slots_.resize(solvers_.size());
+    exchange_.resize(solvers_.size());
     for (int i = old; i < static_cast<int>(solvers_.size()); ++i)
         std::fill(stats_[i], stats_[i] + kColumns, 0.0);
     array_atom = stats_;
@@ -1018,15 +952,14 @@ void FixIbdSuperquadric::copy_arrays(int i, int j, int delflag) {
     solvers_[j] = std::move(solvers_[i]);
     quat_[j] = quat_[i];
     std::copy(stats_[i], stats_[i] + kColumns, stats_[j]);
-    contacts_[j] = std::move(contacts_[i]);
-    contacts_[i].clear();
+    exchange_.move(i, j);
 }
 
 int FixIbdSuperquadric::pack_comm(int n, int* list, double* buf, int, int*) {
     const int m = comm_forward;
     for (int k = 0; k < n; ++k) {
         std::copy(stats_[list[k]], stats_[list[k]] + kColumns, buf + k * m);
-        if (model_) slots_[list[k]].pack(buf + k * m + kColumns);
+        if (model_) exchange_.slots(list[k]).pack(buf + k * m + kColumns);
     }
     return m;  // LIGGGHTS 3.8 Comm::forward_comm_fix wants datums per atom
 }
@@ -1035,7 +968,7 @@ void FixIbdSuperquadric::unpack_comm(int n, int first, double* buf) {
     const int m = comm_forward;
     for (int k = 0; k < n; ++k) {
         std::copy(buf + k * m, buf + k * m + kColumns, stats_[first + k]);
-        if (model_) slots_[first + k].unpack(buf + k * m + kColumns);
+        if (model_) exchange_.slots(first + k).unpack(buf + k * m + kColumns);
     }
 }
 
@@ -1062,7 +995,7 @@ int FixIbdSuperquadric::pack_state(int i, double* buf) const {
     if (s) s->pack(buf + record::kHeader);
     int n = record::kHeader + (s ? static_cast<int>(s->state_size()) : 0);
     if (s && model_) {  // contact records: partner key + area history, kMaxContacts of them
-        ibd::lig::pack_contacts(contacts_[i], buf + n);
+        ibd::lig::pack_contacts(exchange_.contacts(i), buf + n);
         n += kContactBlock;
     }
     return record::seal(buf, n);
@@ -1075,7 +1008,7 @@ int FixIbdSuperquadric::pack_state(int i, double* buf) const {
 void FixIbdSuperquadric::unpack_state(int i, const double* buf, long room) {
     ledger_.invalidate();
     solvers_[i].reset();
-    contacts_[i].clear();
+    exchange_.forget(i);
     const std::string why = record::check(buf, room > 0 ? room : state_doubles(), record_definition(cfg_, *bodies_, i));
     if (!why.empty()) {
         const long tag = static_cast<long>(atom->tag[i]);
@@ -1101,7 +1034,7 @@ void FixIbdSuperquadric::unpack_state(int i, const double* buf, long room) {
     solvers_[i] = build_solver(i);
     if (!solvers_[i]) return;
     solvers_[i]->unpack(record::body(buf));
-    if (model_) contacts_[i] = ibd::lig::unpack_contacts(record::contacts(buf, solvers_[i]->state_size()));
+    if (model_) exchange_.set_contacts(i, ibd::lig::unpack_contacts(record::contacts(buf, solvers_[i]->state_size())));
     refresh_stats(i);
 }
 
@@ -1110,7 +1043,7 @@ int FixIbdSuperquadric::pack_exchange(int i, double* buf) {
     ledger_.invalidate();
     if (solvers_[i]) pending_.add(*solvers_[i], +1);  // leaves this rank; -1 where it arrives
     solvers_[i].reset();
-    contacts_[i].clear();
+    exchange_.forget(i);
     return n;
 }
 
@@ -1161,16 +1094,14 @@ int FixIbdSuperquadric::maxsize_restart() { return state_doubles(); }
 
 // Global restart data: the ledger of particles that already left (the same on every rank).
 // Every rank calls this (WriteRestart::write), so the pending tallies can be summed first.
-// Layout: count, removed (energy, initial, boundary), f_ID[11..13], one entry per wall.
+// Layout: ibd::lig::ledger_record (ledger_totals.hpp).
 void FixIbdSuperquadric::write_restart(FILE* fp) {
     fold_tallies();
     std::vector<double> local(booked_J_.begin(), booked_J_.end()), sum(kBooked + walls_.size());
     local.insert(local.end(), wall_J_.begin(), wall_J_.end());
     MPI_Allreduce(local.data(), sum.data(), static_cast<int>(local.size()), MPI_DOUBLE, MPI_SUM, world);
     if (comm->me != 0) return;
-    std::vector<double> list = {0.0, removed_.energy, removed_.initial, removed_.boundary};
-    list.insert(list.end(), sum.begin(), sum.end());
-    list[0] = static_cast<double>(list.size());
+    const std::vector<double> list = ibd::lig::ledger_record(removed_, sum);
     const int size = static_cast<int>(list.size() * sizeof(double));
     fwrite(&size, sizeof(int), 1, fp);
     fwrite(list.data(), sizeof(double), list.size(), fp);
@@ -1178,23 +1109,16 @@ void FixIbdSuperquadric::write_restart(FILE* fp) {
 
 // Every rank reads the record; the sums restart on rank 0 only (compute_vector adds ranks up).
 void FixIbdSuperquadric::restart(char* buf) {
-    double count = 0;
-    std::memcpy(&count, buf, sizeof(double));
-    const double expected = 4.0 + kBooked + static_cast<double>(walls_.size());
-    if (count != expected)
-        fail("restart file: the global ledger record has " + std::to_string(count) + " entries, this deck needs " +
-             std::to_string(static_cast<long>(expected)) + " (the walls before the fix changed, or the file is damaged)");
-    std::vector<double> list(static_cast<std::size_t>(expected));
-    std::memcpy(list.data(), buf, list.size() * sizeof(double));
-    for (double v : list)
-        if (!std::isfinite(v)) fail("restart file: the global ledger record is not finite (damaged file)");
-    removed_ = {list[1], list[2], list[3]};
+    std::vector<double> booked;
+    if (const std::string bad = ibd::lig::read_ledger_record(buf, static_cast<int>(walls_.size()), removed_, booked);
+        !bad.empty())
+        fail(bad);
     ledger_.invalidate();
     booked_J_.fill(0.0);
     std::fill(wall_J_.begin(), wall_J_.end(), 0.0);
     if (comm->me != 0) return;
-    std::copy(list.begin() + 4, list.begin() + 4 + kBooked, booked_J_.begin());
-    std::copy(list.begin() + 4 + kBooked, list.end(), wall_J_.begin());
+    std::copy(booked.begin(), booked.begin() + kBooked, booked_J_.begin());
+    std::copy(booked.begin() + kBooked, booked.end(), wall_J_.begin());
 }
 
 double FixIbdSuperquadric::memory_usage() {

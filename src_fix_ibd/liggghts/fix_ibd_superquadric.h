@@ -104,12 +104,10 @@ private:
     // Contact heat, three phases per thermal step: each owner finds its touching partners and
     // fills its slots, ghosts receive them, each owner evaluates its pairs (side 1 = lower tag).
     // Touching partners of one owned atom: (partner, atom index; a mesh hit's index for a triangle).
-    using Touching = std::vector<std::pair<Partner, int>>;
+    using Touching = ibd::lig::ContactExchange::Touching;
     void find_contacts(double now, double dt);
     std::vector<Touching> touching_pairs();
-    void update_contacts(int i, const Touching& touching, double now, double dt);
     double contact_geometry(int i, Partner partner, int j, ibd::lig::Offset& offset) const;
-    void fill_slot(int i, int c, Contact& contact, const ibd::lig::Offset& offset, double area, double age);
     void find_wall_contacts(int i, Touching& touching) const;
     // Walls (fix_ibd_walls.cpp; docs/contacts.md): every fix wall/gran defined before this fix,
     // in deck order; primitive or mesh, each mesh with its temperature.
@@ -119,7 +117,7 @@ private:
     void find_mesh_hits();
     double wall_geometry(int i, Partner wall, int hit, ibd::lig::Offset& offset) const;
     ibd::ContactSide wall_side(Partner wall, const ibd::lig::ContactSlot& own) const;
-    void inherit_mesh_history(int i, Contact& c) const;
+    void inherit_mesh_history(int i, const std::vector<Contact>& old, Contact& c) const;
     // area_correction (fix_ibd_walls.cpp): overlap factor per pair of atom types (wall types too).
     void resolve_area_correction();
     // heat/gran's per-atom properties (fix_ibd_properties.cpp, docs/liggghts.md).
@@ -191,10 +189,7 @@ private:
     std::unique_ptr<ibd::PoolEngine<double>> engine_double_;
     std::unique_ptr<ibd::PoolEngine<float>> engine_float_;
     class NeighList* list_ = nullptr;                // full list of the fix (contacts only)
-    std::vector<std::vector<Contact>> contacts_;     // per owned atom, sorted by partner tag
-    std::vector<std::vector<ibd::ContactPatch>> patches_;  // this step's patches, as contacts_
-    std::vector<std::vector<int>> partner_index_;    // this step's partner index (local/ghost)
-    std::vector<ibd::lig::ContactSlots> slots_;      // per atom incl. ghosts (forward comm)
+    ibd::lig::ContactExchange exchange_;             // contacts, patches and slots per atom
     // One mesh of a mesh wall, or the primitive of a primitive wall (mesh null).
     struct WallSurface {
         class FixMeshSurface* mesh = nullptr;
@@ -234,12 +229,9 @@ private:
         long thermal_steps = 0;
     } engine_traffic_;
     void report_engine_traffic() const;
-    // This run's contact evaluations and those the exchange bound limited (ContactHeat::stretch),
-    // reported by post_run when any was (docs/contacts.md, "Explicit coupling and the scheme").
-    struct ContactBound {
-        double evaluations = 0, bounded = 0, worst = 1;
-        void add(const ibd::ContactHeat& h);
-    } contact_bound_;
+    // This run's contact evaluations and those the exchange bound limited, reported by post_run
+    // when any was.
+    ibd::lig::ContactBound contact_bound_;
     void report_contact_bound();
     bool scheme_rings_ = false;  // the scheme's stiff modes flip sign (SchemeEntry::rings: CN)
     // error_estimate (fix_ibd_error_estimate.cpp; docs/accuracy.md): f_ID[14 + walls ...] are

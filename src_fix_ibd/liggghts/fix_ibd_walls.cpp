@@ -186,10 +186,10 @@ ibd::ContactSide FixIbdSuperquadric::wall_side(Partner wall, const ibd::lig::Con
 // A new triangle contact continues the contact of a coplanar neighbour triangle of the same mesh
 // that the particle just left (it rolled across the shared edge): one contact, one age, as
 // fix wall/gran carries its contact history across coplanar triangles.
-void FixIbdSuperquadric::inherit_mesh_history(int i, Contact& c) const {
+void FixIbdSuperquadric::inherit_mesh_history(int i, const std::vector<Contact>& contacts, Contact& c) const {
     const ibd::lig::WallKey k = c.partner.surface();
     TriMesh* mesh = walls_[k.wall].surfaces[k.mesh].mesh->triMesh();
-    for (const Contact& old : contacts_[i]) {
+    for (const Contact& old : contacts) {
         if (!old.partner.is_wall() || old.partner == c.partner) continue;
         const ibd::lig::WallKey o = old.partner.surface();
         if (o.wall != k.wall || o.mesh != k.mesh || o.triangle < 0) continue;

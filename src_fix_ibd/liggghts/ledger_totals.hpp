@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
+#include <string>
 #include <vector>
 
 #include "ibd/solver.hpp"
@@ -96,6 +98,34 @@ inline std::vector<double> global_vector(const std::vector<double>& sum, const T
     v.push_back(sum[T::kParticles] > 0 ? sum[T::kBytes] / sum[T::kParticles] : 0.0);
     v.insert(v.end(), sum.begin() + T::kBooked0, sum.end());  // booked, then walls
     return v;
+}
+
+// The ledger's global restart record (the same on every rank): count (this entry included),
+// removed (energy, initial, boundary), then `booked` (f_ID[11..13] and one entry per wall,
+// summed over ranks).
+inline std::vector<double> ledger_record(const Tally& removed, const std::vector<double>& booked) {
+    std::vector<double> list = {0.0, removed.energy, removed.initial, removed.boundary};
+    list.insert(list.end(), booked.begin(), booked.end());
+    list[0] = static_cast<double>(list.size());
+    return list;
+}
+
+// Reads a ledger_record for `walls` walls: "" or why it cannot be used.
+inline std::string read_ledger_record(const char* buf, int walls, Tally& removed, std::vector<double>& booked) {
+    double count = 0;
+    std::memcpy(&count, buf, sizeof(double));
+    const double expected = 4.0 + kBooked + static_cast<double>(walls);
+    if (count != expected)
+        return "restart file: the global ledger record has " + std::to_string(count) + " entries, this deck needs " +
+               std::to_string(static_cast<long>(expected)) +
+               " (the walls before the fix changed, or the file is damaged)";
+    std::vector<double> list(static_cast<std::size_t>(expected));
+    std::memcpy(list.data(), buf, list.size() * sizeof(double));
+    for (double v : list)
+        if (!std::isfinite(v)) return "restart file: the global ledger record is not finite (damaged file)";
+    removed = {list[1], list[2], list[3]};
+    booked.assign(list.begin() + 4, list.end());
+    return "";
 }
 
 // The last global vector, valid for one step until invalidated (a change of the particles,

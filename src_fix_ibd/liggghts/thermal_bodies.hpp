@@ -33,8 +33,6 @@ class TriMesh;
 
 namespace ibd::lig {
 
-using Offset = std::array<double, 3>;
-
 class ThermalBodies {
 public:
     virtual ~ThermalBodies() = default;

@@ -258,3 +258,27 @@ TEST(PlanCounts, OrderOfStepPlan) {
     p.clear();
     EXPECT_EQ(p[ibd::StepPlan::Skip], 0);
 }
+
+// The global restart record keeps its layout (count, removed energy / initial / boundary,
+// f_ID[11..13], walls), so restart files written before still read.
+TEST(LedgerRecord, OldLayoutRoundTripAndRefusals) {
+    const lig::Tally removed{1.25, -2.5, 0.75};
+    const std::vector<double> booked = {0.5, 0.25, 0.125, 7.0, 8.0};  // three booked, two walls
+    const std::vector<double> list = lig::ledger_record(removed, booked);
+    const std::vector<double> old = {9, 1.25, -2.5, 0.75, 0.5, 0.25, 0.125, 7.0, 8.0};
+    EXPECT_EQ(list, old);
+    lig::Tally back;
+    std::vector<double> booked_back;
+    const char* buf = reinterpret_cast<const char*>(list.data());
+    EXPECT_EQ(lig::read_ledger_record(buf, 2, back, booked_back), "");
+    EXPECT_EQ(back.energy, removed.energy);
+    EXPECT_EQ(back.initial, removed.initial);
+    EXPECT_EQ(back.boundary, removed.boundary);
+    EXPECT_EQ(booked_back, booked);
+    const std::string walls = lig::read_ledger_record(buf, 3, back, booked_back);
+    EXPECT_NE(walls.find("this deck needs 10"), std::string::npos) << walls;
+    std::vector<double> damaged = list;
+    damaged[5] = std::nan("");
+    EXPECT_NE(lig::read_ledger_record(reinterpret_cast<const char*>(damaged.data()), 2, back, booked_back).find("not finite"),
+              std::string::npos);
+}
