@@ -289,7 +289,7 @@ std::unique_ptr<ibd::ParticleSolver> FixIbdSuperquadric::build_solver(int i) {
             ibd::split_conductivity(k->second, tensor);  // validated by the parser
             material.k = tensor.k;
         }
-        auto solver = ibd::make_solver(shape, cfg_.grid, material, boundary_for(region_mask(i)).boundary,
+        auto solver = ibd::make_solver(shape, cfg_.grid, material, regions_.choice(regions_.mask(atom->x[i])).boundary,
                                        cfg_.precision, tensor.ratio, pools_);
         solver->set_economy(cfg_.economy);
         if (const auto g = cfg_.generation.find(atom->type[i]); g != cfg_.generation.end())
@@ -563,52 +563,17 @@ void FixIbdSuperquadric::report_engine_traffic() const {
 
 // Region IDs of surface_temperature / surface_flux rules (the parser took them as IDs).
 void FixIbdSuperquadric::resolve_regions() {
-    rule_region_.assign(cfg_.rules.size(), -1);
-    for (std::size_t r = 0; r < cfg_.rules.size(); ++r) {
-        if (cfg_.rule_regions[r].empty()) continue;
-        const char* key = cfg_.rules[r].second.type == IBD_BC_NEUMANN ? "surface_flux" : "surface_temperature";
-        rule_region_[r] = domain->find_region(cfg_.rule_regions[r].c_str());
-        if (rule_region_[r] < 0)
-            fail(std::string("keyword '") + key + "': '" + cfg_.rule_regions[r] +
-                 "' is neither a patch (all|+x|-x|+y|-y|+z|-z|corners|rest) nor a region ID");
-        if (r >= 64) fail(std::string("keyword '") + key + "': at most 64 boundary rules with regions");
-    }
-}
-
-// Bit r set when rule r is bound to a region that contains the centre of atom i.
-std::uint64_t FixIbdSuperquadric::region_mask(int i) const {
-    std::uint64_t mask = 0;
-    const double* x = atom->x[i];
-    for (std::size_t r = 0; r < rule_region_.size(); ++r)
-        if (rule_region_[r] >= 0 && domain->regions[rule_region_[r]]->match(x[0], x[1], x[2]))
-            mask |= std::uint64_t(1) << r;
-    return mask;
-}
-
-const FixIbdSuperquadric::BoundaryChoice& FixIbdSuperquadric::boundary_for(std::uint64_t mask) {
-    auto it = boundaries_.find(mask);
-    if (it != boundaries_.end()) return it->second;
-    BoundaryChoice choice;
-    std::vector<std::pair<ibd::PatchSelector, ibd::PatchBc>> active;
-    for (std::size_t r = 0; r < cfg_.rules.size(); ++r) {
-        if (rule_region_[r] >= 0 && !(mask >> r & 1)) continue;
-        if (static_cast<int>(r) == cfg_.convection_rule) choice.convection_slot = static_cast<int>(active.size()) + 1;
-        active.push_back(cfg_.rules[r]);
-    }
-    choice.boundary = ibd::Boundary::from_rules(cfg_.grid, active, cfg_.corner_width);
-    return boundaries_.emplace(mask, std::move(choice)).first->second;
+    if (const std::string bad = regions_.resolve(cfg_, domain); !bad.empty()) fail(bad);
 }
 
 // Before each thermal step: region rules follow the particle centres, and Robin coefficients
 // come from fix property/atom (convection property/atom HNAME TNAME).
 void FixIbdSuperquadric::apply_boundaries() {
-    const bool regions = std::any_of(rule_region_.begin(), rule_region_.end(), [](int r) { return r >= 0; });
-    if (!regions && cfg_.convection_rule < 0) return;
-    for (int r : rule_region_)
-        if (r >= 0) domain->regions[r]->prematch();
+    if (!regions_.any_region() && cfg_.convection_rule < 0) return;
+    regions_.prematch();
     for (int i = 0; i < atom->nlocal; ++i) {
         if (!solvers_[i]) continue;
-        const BoundaryChoice& choice = boundary_for(region_mask(i));
+        const ibd::lig::RegionBoundaries::Choice& choice = regions_.choice(regions_.mask(atom->x[i]));
         ibd::Boundary b = choice.boundary;
         if (choice.convection_slot > 0)
             b.values[choice.convection_slot] =

@@ -23,6 +23,7 @@
 #include "liggghts/fix_args.hpp"
 #include "liggghts/fix_ibd_timing.hpp"
 #include "liggghts/ledger_totals.hpp"
+#include "liggghts/region_boundaries.hpp"
 #include "liggghts/thermal_bodies.hpp"
 
 
@@ -90,15 +91,8 @@ private:
     void create_for(int i, double t0);
     std::vector<double> initial_temperatures();
     void thermal_step();
-    // Boundary of a particle: the rules that hold for it (patch rules always, region rules when
-    // its centre is inside the region), one shared PatchMap per combination.
-    struct BoundaryChoice {
-        ibd::Boundary boundary;
-        int convection_slot = -1;  // index into Boundary::values of `convection property/atom`
-    };
+    // Boundary of a particle: the rules that hold for it (region_boundaries.hpp).
     void resolve_regions();
-    std::uint64_t region_mask(int i) const;
-    const BoundaryChoice& boundary_for(std::uint64_t mask);
     void apply_boundaries();
     void gather_sources();
     // Contact heat, three phases per thermal step: each owner finds its touching partners and
@@ -168,8 +162,7 @@ private:
 
     std::string error_text_;  // the message handed to error->all / error->one
     ibd::lig::FixConfig cfg_;
-    std::vector<int> rule_region_;                     // per rule: domain region index or -1
-    std::map<std::uint64_t, BoundaryChoice> boundaries_;  // by mask of active region rules
+    ibd::lig::RegionBoundaries regions_;  // boundary rules bound to regions, a Boundary per combination
     std::vector<double> conductivity_, capacity_;  // per atom type (index type - 1)
     class FixPropertyAtom *fix_h_ = nullptr, *fix_tinf_ = nullptr;
     // The particles' state lives in these pools; solvers_ are views of their slots.
