@@ -10,7 +10,6 @@
 #include <climits>
 #include <cstring>
 #include <set>
-#include <fstream>
 #include <sstream>
 #include <stdexcept>
 
@@ -36,7 +35,7 @@
 #include "region.h"
 #include "update.h"
 #include "variable.h"
-#include "io/vtk_writer.hpp"
+#include "liggghts/collective.hpp"
 #include "liggghts/contact_pairs.hpp"
 #include "liggghts/restart_record.hpp"
 #include "liggghts/wall_keys.hpp"
@@ -179,17 +178,8 @@ void FixIbdSuperquadric::init() {
     }
     // Restart records that failed their check (unpack_restart): the lowest atom id of all ranks,
     // with the reason its rank found (error->all prints on rank 0).
-    long mine = bad_restart_atom_ > 0 ? bad_restart_atom_ : LONG_MAX, lowest = LONG_MAX;
-    MPI_Allreduce(&mine, &lowest, 1, MPI_LONG, MPI_MIN, world);
-    if (lowest != LONG_MAX) {
-        int holder = mine == lowest ? comm->me : comm->nprocs, root = 0;
-        MPI_Allreduce(&holder, &root, 1, MPI_INT, MPI_MIN, world);
-        int size = static_cast<int>(bad_restart_why_.size());
-        MPI_Bcast(&size, 1, MPI_INT, root, world);
-        std::string why = comm->me == root ? bad_restart_why_ : std::string(size, ' ');
-        MPI_Bcast(why.data(), size, MPI_CHAR, root, world);
-        fail(why);
-    }
+    if (const long lowest = ibd::lig::lowest_tag(world, bad_restart_atom_))
+        fail(ibd::lig::from_owner(world, lowest, bad_restart_atom_, bad_restart_why_));
     if (!cfg_.t0_variable.empty()) {
         const int iv = input->variable->find(const_cast<char*>(cfg_.t0_variable.c_str()));
         if (iv < 0) fail("keyword 'initial_temperature': variable '" + cfg_.t0_variable + "' does not exist");
@@ -197,7 +187,8 @@ void FixIbdSuperquadric::init() {
             fail("keyword 'initial_temperature': variable '" + cfg_.t0_variable +
                  "' is neither equal- nor atom-style");
     }
-    check_vtk_prefix();
+    vtk_.configure(cfg_.vtk_prefix, cfg_.vtk_every, world);
+    if (const std::string bad = vtk_.check_prefix(); !bad.empty()) fail(bad);
     create_engine();
     if (cfg_.convection_rule >= 0) {
         fix_h_ = static_cast<FixPropertyAtom*>(modify->find_fix_property(
@@ -348,26 +339,20 @@ void FixIbdSuperquadric::check_memory(int count) {
 
 // Collective; names the lowest offending atom id on every rank.
 void FixIbdSuperquadric::check_new_atoms() {
-    int bad[2] = {INT_MAX, comm->me}, worst[2];
+    long local = 0;
     std::string why;
     for (int i = 0; i < atom->nlocal; ++i) {
-        if (!(atom->mask[i] & groupbit) || solvers_[i] || atom->tag[i] >= bad[0]) continue;
+        if (!(atom->mask[i] & groupbit) || solvers_[i] || (local && atom->tag[i] >= local)) continue;
         std::string msg = bodies_->shape_problem(i);
         const int t = atom->type[i] - 1;
         if (msg.empty() && !(conductivity_[t] > 0 && capacity_[t] > 0))
             msg = "atom " + std::to_string(atom->tag[i]) + ": thermalConductivity and thermalCapacity of atom type " +
                   std::to_string(t + 1) + " must be > 0";
         if (msg.empty()) continue;
-        bad[0] = static_cast<int>(atom->tag[i]);
+        local = static_cast<long>(atom->tag[i]);
         why = msg;
     }
-    MPI_Allreduce(bad, worst, 1, MPI_2INT, MPI_MINLOC, world);
-    if (worst[0] == INT_MAX) return;
-    int len = static_cast<int>(why.size());
-    MPI_Bcast(&len, 1, MPI_INT, worst[1], world);
-    why.resize(len);
-    MPI_Bcast(why.data(), len, MPI_CHAR, worst[1], world);
-    fail(why);
+    if (const long lowest = ibd::lig::lowest_tag(world, local)) fail(ibd::lig::from_owner(world, lowest, local, why));
 }
 
 // Initial temperatures per local atom when initial_temperature names a variable (collective).
@@ -727,7 +712,7 @@ void FixIbdSuperquadric::check_finite(const std::vector<long>& bad_cell) {
     for (int i = 0; i < static_cast<int>(bad_cell.size()); ++i)
         if ((bad_cell[i] >= 0 || below_zero(i)) && (local == 0 || atom->tag[i] < local))
             local = atom->tag[i], owner = i;
-    global = lowest_tag(local);
+    global = ibd::lig::lowest_tag(world, local);
     if (global == 0) return;
     std::string why;
     if (owner >= 0 && global == local) {
@@ -745,7 +730,7 @@ void FixIbdSuperquadric::check_finite(const std::vector<long>& bad_cell) {
             why = text;
         }
     }
-    const std::string reason = from_owner(global, local, why);
+    const std::string reason = ibd::lig::from_owner(world, global, local, why);
     char step[64];
     std::snprintf(step, sizeof step, "%g s = every x timestep", cfg_.every * update->dt);
     fail("thermal step failed for atom id " + std::to_string(global) + " at step " +
@@ -762,7 +747,7 @@ void FixIbdSuperquadric::check_runaway() {
     for (int i = 0; i < atom->nlocal; ++i)
         if (solvers_[i] && stats_[i][2] > cfg_.stop_above && (local == 0 || atom->tag[i] < local))
             local = atom->tag[i], owner = i;
-    const long global = lowest_tag(local);
+    const long global = ibd::lig::lowest_tag(world, local);
     if (global == 0) return;
     char text[200] = "";
     if (owner >= 0 && global == local)
@@ -771,23 +756,7 @@ void FixIbdSuperquadric::check_runaway() {
     char limit[64];
     std::snprintf(limit, sizeof limit, " is above stop_above %g K", cfg_.stop_above);
     fail("thermal runaway of atom id " + std::to_string(global) + " at step " +
-         std::to_string(update->ntimestep) + ": " + from_owner(global, local, text) + limit);
-}
-
-long FixIbdSuperquadric::lowest_tag(long local) const {
-    // Ids are > 0: the maximum of -id is the lowest id; LONG_MIN stands for none.
-    long key = local ? -local : LONG_MIN, global = LONG_MIN;
-    MPI_Allreduce(&key, &global, 1, MPI_LONG, MPI_MAX, world);
-    return global == LONG_MIN ? 0 : -global;
-}
-
-std::string FixIbdSuperquadric::from_owner(long tag, long local, const std::string& mine) const {
-    char text[512] = "";
-    int from = tag == local ? comm->me : -1, root = -1;
-    MPI_Allreduce(&from, &root, 1, MPI_INT, MPI_MAX, world);
-    if (comm->me == root) std::snprintf(text, sizeof text, "%s", mine.c_str());
-    MPI_Bcast(text, sizeof text, MPI_CHAR, root, world);
-    return text;
+         std::to_string(update->ntimestep) + ": " + ibd::lig::from_owner(world, global, local, text) + limit);
 }
 
 void FixIbdSuperquadric::rotate_orientations() {
@@ -845,51 +814,16 @@ const std::vector<double>& FixIbdSuperquadric::global_vector() {
     return ledger_.values();
 }
 
-// Internal fields as VTK: PREFIX_STEP_RANK.vts/.vtm per rank, listed in PREFIX.pvd.
+// Internal fields as VTK (vtk_series.hpp).
 void FixIbdSuperquadric::write_vtk() {
     const bigint step = update->ntimestep;
-    if (cfg_.vtk_every <= 0 || step % cfg_.vtk_every != 0 || step == last_vtk_step_) return;
-    last_vtk_step_ = step;
+    if (!vtk_.due(step)) return;
     std::vector<ibd::io::FieldBlock> blocks;
     for (int i = 0; i < atom->nlocal; ++i)
         if (solvers_[i])
             blocks.push_back({solvers_[i].get(), {{atom->x[i][0], atom->x[i][1], atom->x[i][2]}, quat_[i]},
                               static_cast<long>(atom->tag[i])});
-    const std::string ext = blocks.size() == 1 ? ".vts" : ".vtm";
-    std::string why;
-    int ok = 1, all_ok = 1, nb = static_cast<int>(blocks.size());
-    if (!blocks.empty())
-        ok = ibd::io::write_fields(cfg_.vtk_prefix + "_" + std::to_string(step) + "_" +
-                                       std::to_string(comm->me) + ext, blocks, why);
-    MPI_Allreduce(&ok, &all_ok, 1, MPI_INT, MPI_MIN, world);
-    if (!all_ok) fail("keyword 'vtk_prefix': " + (why.empty() ? "writing failed on a rank" : why));
-    std::vector<int> counts(comm->nprocs);
-    MPI_Gather(&nb, 1, MPI_INT, counts.data(), 1, MPI_INT, 0, world);
-    if (comm->me != 0) return;
-    for (int r = 0; r < comm->nprocs; ++r)
-        if (counts[r]) vtk_series_.emplace_back(step, r), vtk_blocks_.push_back(counts[r]);
-    write_pvd();
-}
-
-// The VTK writer does not report a missing directory, so probe PREFIX.pvd once per run.
-void FixIbdSuperquadric::check_vtk_prefix() {
-    if (cfg_.vtk_every <= 0) return;
-    int ok = 1;
-    if (comm->me == 0) ok = std::ofstream(cfg_.vtk_prefix + ".pvd", std::ios::app) ? 1 : 0;
-    MPI_Bcast(&ok, 1, MPI_INT, 0, world);
-    if (!ok) fail("keyword 'vtk_prefix': cannot write '" + cfg_.vtk_prefix + ".pvd' (does the directory exist?)");
-}
-
-// PREFIX.pvd: every file written so far, by time and rank (rank 0 only).
-void FixIbdSuperquadric::write_pvd() const {
-    std::ofstream pvd(cfg_.vtk_prefix + ".pvd");
-    pvd << "<?xml version=\"1.0\"?>\n<VTKFile type=\"Collection\" version=\"0.1\">\n<Collection>\n";
-    const std::string base = cfg_.vtk_prefix.substr(cfg_.vtk_prefix.find_last_of('/') + 1);
-    for (std::size_t e = 0; e < vtk_series_.size(); ++e)
-        pvd << "  <DataSet timestep=\"" << vtk_series_[e].first * update->dt << "\" part=\""
-            << vtk_series_[e].second << "\" file=\"" << base << "_" << vtk_series_[e].first << "_"
-            << vtk_series_[e].second << (vtk_blocks_[e] == 1 ? ".vts" : ".vtm") << "\"/>\n";
-    pvd << "</Collection>\n</VTKFile>\n";
+    if (const std::string bad = vtk_.write(step, update->dt, blocks); !bad.empty()) fail(bad);
 }
 
 // ---------------------------------------------------------------- per-atom data

@@ -25,6 +25,7 @@
 #include "liggghts/ledger_totals.hpp"
 #include "liggghts/region_boundaries.hpp"
 #include "liggghts/thermal_bodies.hpp"
+#include "liggghts/vtk_series.hpp"
 
 
 namespace LAMMPS_NS {
@@ -131,10 +132,6 @@ private:
     int contact_doubles() const { return model_ ? kContactBlock : 0; }
     void check_finite(const std::vector<long>& bad_cell);
     void check_runaway();
-    // Lowest atom id over all ranks of the locally offending `local` (0: none here); 0 if none.
-    long lowest_tag(long local) const;
-    // The owner's (`mine` on the rank owning atom id `tag`) message, on every rank.
-    std::string from_owner(long tag, long local, const std::string& mine) const;
     void create_engine();
     template <class Real>
     void advance_on_engine(ibd::PoolEngine<Real>& engine, double dt, std::vector<long>& bad_cell);
@@ -147,8 +144,6 @@ private:
     void fold_tallies();
     void retire(int j);
     void write_vtk();
-    void write_pvd() const;
-    void check_vtk_prefix();
     int state_doubles() const;
     int pack_state(int i, double* buf) const;
     // room: doubles readable at buf (restart); 0 for a record from another rank (exchange).
@@ -176,7 +171,6 @@ private:
     // The lowest atom id on this rank whose restart record failed its check (0: none), and why.
     long bad_restart_atom_ = 0;
     std::string bad_restart_why_;
-    bigint last_vtk_step_ = -1;
     std::unique_ptr<ibd::ContactModel> model_;      // null for contact_model none
     // backend opencl: the pool engine (per precision); null for backend cpu.
     std::unique_ptr<ibd::PoolEngine<double>> engine_double_;
@@ -209,8 +203,7 @@ private:
     bool temp_adopted_ = false;   // the deck defined Temp: its values are initial temperatures
     double temp_default_ = 0;     // default value of the Temp this fix created
     bool temp_synced_ = false;    // a setup ran since post_create (Temp then holds our values)
-    std::vector<std::pair<bigint, int>> vtk_series_;  // (step, rank) on rank 0
-    std::vector<int> vtk_blocks_;                       // blocks per entry on rank 0
+    ibd::lig::VtkSeries vtk_;  // vtk_every / vtk_prefix
     // Last thermal step on this rank: particles resolved, skipped, lumped (StepEconomy).
     ibd::lig::PlanCounts plan_counts_;  // this thermal step's, by ibd::StepPlan: f_ID[7..9]
     std::vector<char> restat_;  // per local atom: stats must be refreshed after this thermal step

@@ -40,7 +40,7 @@ add_library(ibd_liggghts_sq STATIC
   ${_lig}/fix_args.cpp ${_lig}/restart_record.cpp ${_lig}/contact_exchange.cpp ${_lig}/fix_ibd_superquadric.cpp
   ${_lig}/fix_ibd_walls.cpp ${_lig}/fix_ibd_properties.cpp
   ${_lig}/fix_ibd_error_estimate.cpp
-  ${_lig}/sq_bodies.cpp ${_lig}/thermal_bodies.cpp ${_lig}/region_boundaries.cpp ${_lig}/sq_atoms.cpp ${_lig}/register.cpp ${_lig}/fix_ibd_timing.cpp)
+  ${_lig}/sq_bodies.cpp ${_lig}/thermal_bodies.cpp ${_lig}/region_boundaries.cpp ${_lig}/vtk_series.cpp ${_lig}/sq_atoms.cpp ${_lig}/register.cpp ${_lig}/fix_ibd_timing.cpp)
 target_include_directories(ibd_liggghts_sq PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ibd_liggghts_sq PUBLIC ibd_core ibd_io ibd_liggghts_sq_host MPI::MPI_CXX
                       PRIVATE ibd_warnings)
