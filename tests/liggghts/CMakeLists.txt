@@ -19,6 +19,9 @@ gtest_discover_tests(test_embedded PROPERTIES LABELS liggghts DISCOVERY_TIMEOUT 
 add_executable(test_embedded_estimate test_embedded_estimate.cpp)
 target_link_libraries(test_embedded_estimate PRIVATE ibd_liggghts ibd_test_mpi_main)
 gtest_discover_tests(test_embedded_estimate PROPERTIES LABELS liggghts DISCOVERY_TIMEOUT 60)
+add_executable(test_thermal_bodies test_thermal_bodies.cpp)
+target_link_libraries(test_thermal_bodies PRIVATE ibd_liggghts ibd_test_mpi_main)
+gtest_discover_tests(test_thermal_bodies PROPERTIES LABELS liggghts DISCOVERY_TIMEOUT 60)
 
 set(run ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_case.py)
 set(exe --exe $<TARGET_FILE:liggghts-ibd>)
