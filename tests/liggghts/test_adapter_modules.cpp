@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <memory>
 #include <vector>
 
 #include "ibd/boundary.hpp"
@@ -281,4 +282,100 @@ TEST(LedgerRecord, OldLayoutRoundTripAndRefusals) {
     damaged[5] = std::nan("");
     EXPECT_NE(lig::read_ledger_record(reinterpret_cast<const char*>(damaged.data()), 2, back, booked_back).find("not finite"),
               std::string::npos);
+}
+
+namespace {
+
+double total_watts(const std::vector<ibd::PointSource>& sources) {
+    double w = 0;
+    for (const ibd::PointSource& s : sources) w += s.watts;
+    return w;
+}
+
+// Two spheres (tags 1 and 2, indices 0 and 1) touching on the x axis; index 2 is a ghost copy of
+// atom 2, its slots received as packed doubles.
+struct PairScene {
+    static constexpr double r = 1e-3, area = 2e-8, dt = 1e-3;
+    std::unique_ptr<ibd::ContactModel> model = ibd::make_contact_model("slab_pointsource");
+    std::unique_ptr<ibd::ParticleSolver> body1, body2;
+    lig::ContactExchange exchange;
+    PairScene() {
+        const ibd::Material m{2.0, 2500, 800};
+        body1 = ibd::make_solver({r, r, r, 2}, 6, m, ibd::Boundary::adiabatic(6));
+        body2 = ibd::make_solver({r, r, r, 2}, 6, m, ibd::Boundary::adiabatic(6));
+        body1->fill(300);
+        body2->fill(400);
+        exchange.configure({model.get(), 0.05, false});
+        exchange.resize(3);
+    }
+    void update(int i, const ibd::ParticleSolver& body, lig::Partner partner, int j, double side) {
+        const auto geometry = [side](lig::Partner, int, lig::Offset& o) {
+            o = {side * (r - 1e-5), 0, 0};
+            return area;
+        };
+        const auto inherit = [](const std::vector<lig::Contact>&, lig::Contact&) {};
+        exchange.update(i, {{partner, j}}, 0.0, dt, body, {1, 0, 0, 0}, geometry, inherit);
+    }
+};
+
+const lig::ContactExchange::WallSide no_wall = [](lig::Partner, const lig::ContactSlot& own) {
+    return lig::wall_side(1, 1, own);
+};
+
+}  // namespace
+
+// The heat into one side is the heat out of the other, and the same to the bit with the partner
+// local or a ghost whose slots came through the forward-communication layout.
+TEST(ContactExchange, PairIsConservativeBitwiseLocalOrGhost) {
+    PairScene p;
+    p.update(0, *p.body1, lig::Partner::atom(2), 1, +1);
+    p.update(1, *p.body2, lig::Partner::atom(1), 0, -1);
+    std::vector<double> walls;
+    lig::ContactBound bound;
+    std::vector<ibd::PointSource> s1, s2;
+    p.exchange.evaluate(0, 1, p.dt, no_wall, walls, bound, s1);
+    p.exchange.evaluate(1, 2, p.dt, no_wall, walls, bound, s2);
+    const double q1 = total_watts(s1), q2 = total_watts(s2);
+    EXPECT_GT(q1, 0);  // 300 K takes heat from 400 K
+    // Both owners evaluated the model on the same slots in the same order (one q1); spread over
+    // each side's own patch cells, the totals agree to round-off of the spreading.
+    EXPECT_NEAR(q1, -q2, 1e-12 * std::fabs(q1));
+    EXPECT_EQ(bound.evaluations, 2);
+    ASSERT_EQ(p.exchange.contacts(0).size(), 1u);
+    EXPECT_EQ(p.exchange.contacts(0)[0].partner, lig::Partner::atom(2));
+    EXPECT_EQ(p.exchange.slots(0)[0].area, PairScene::area);
+    EXPECT_EQ(p.exchange.slots(0)[0].k, 2.0);
+
+    std::vector<double> buf(lig::ContactSlots::kColumns);
+    p.exchange.slots(1).pack(buf.data());
+    p.exchange.slots(2).unpack(buf.data());
+    p.update(0, *p.body1, lig::Partner::atom(2), 2, +1);  // the partner is now the ghost
+    std::vector<ibd::PointSource> g1;
+    p.exchange.evaluate(0, 1, p.dt, no_wall, walls, bound, g1);
+    EXPECT_EQ(total_watts(g1), q1);
+}
+
+// A contact counts only when each side lists the other; a wall is evaluated against its side and
+// its heat booked on the wall.
+TEST(ContactExchange, OneSidedPairIsLeftOutWallHeatIsBooked) {
+    PairScene p;
+    p.update(0, *p.body1, lig::Partner::atom(2), 1, +1);
+    p.exchange.slots(1).clear();  // atom 2 does not list atom 1
+    std::vector<double> walls(3, 0.0);
+    lig::ContactBound bound;
+    std::vector<ibd::PointSource> s;
+    p.exchange.evaluate(0, 1, p.dt, no_wall, walls, bound, s);
+    EXPECT_TRUE(s.empty());
+    EXPECT_EQ(bound.evaluations, 0);
+
+    p.update(0, *p.body1, lig::Partner::wall({2, 0, -1}), -1, -1);
+    const lig::ContactExchange::WallSide hot = [](lig::Partner w, const lig::ContactSlot& own) {
+        EXPECT_EQ(w.surface().wall, 2);
+        return lig::wall_side(20.0, 500.0, own);
+    };
+    p.exchange.evaluate(0, 1, p.dt, hot, walls, bound, s);
+    const double q = total_watts(s);
+    EXPECT_GT(q, 0);
+    EXPECT_NEAR(walls[2], q * p.dt, 1e-12 * q * p.dt);
+    EXPECT_EQ(walls[0], 0.0);
 }
