@@ -32,7 +32,6 @@
 #include "neigh_list.h"
 #include "neigh_request.h"
 #include "neighbor.h"
-#include "region.h"
 #include "update.h"
 #include "variable.h"
 #include "liggghts/collective.hpp"

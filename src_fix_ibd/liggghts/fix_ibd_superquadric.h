@@ -1,14 +1,15 @@
 // fix ID group ibd/superquadric ...: heat conduction inside each particle of the group on a
 // body-fitted grid (docs/liggghts.md). A thin adapter: the numerics live in the core library
-// (ibd::ParticleSolver); this class owns one solver per owned atom (a view of a slot in the
-// fix's pools, ibd::PoolRegistry), moves it with the atom (exchange, sort, restart) and reports
-// per-atom statistics and the group's energy ledger.
+// (ibd::ParticleSolver); this class parses, checks, schedules and packs: it owns one solver per
+// owned atom (a view of a slot in the fix's pools, ibd::PoolRegistry), moves it with the atom
+// (exchange, sort, restart) and reports per-atom statistics and the group's energy ledger. Contact
+// exchange, the hosts' thermal bodies, the ledger totals, region boundaries and the VTK series
+// are modules of their own (docs/liggghts.md, "Layout of the adapter").
 // With contact_model, touching particles (and wall_temperature walls) exchange heat through
 // the core contact models, conservatively and independent of the decomposition (docs/contacts.md).
 #pragma once
 #include <array>
 #include <cstdint>
-#include <map>
 #include <memory>
 #include <string>
 #include <vector>
