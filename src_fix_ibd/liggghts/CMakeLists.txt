@@ -15,7 +15,7 @@ add_library(ibd_liggghts_args STATIC fix_args.cpp restart_record.cpp contact_exc
 target_include_directories(ibd_liggghts_args PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(ibd_liggghts_args PUBLIC ibd_core PRIVATE ibd_warnings)
 
-add_library(ibd_liggghts STATIC fix_ibd_superquadric.cpp fix_ibd_walls.cpp fix_ibd_properties.cpp
+add_library(ibd_liggghts STATIC fix_ibd_superquadric.cpp fix_ibd_area_correction.cpp thermal_walls.cpp fix_ibd_properties.cpp
             sq_bodies.cpp thermal_bodies.cpp region_boundaries.cpp vtk_series.cpp fix_ibd_error_estimate.cpp sq_atoms.cpp register.cpp fix_ibd_timing.cpp)
 target_include_directories(ibd_liggghts PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_include_directories(ibd_liggghts SYSTEM PUBLIC ${LIGGGHTS_INCLUDE_DIR})

@@ -24,8 +24,6 @@
 #include "error.h"
 #include "fix_property_atom.h"
 #include "fix_property_global.h"
-#include "fix_wall_gran.h"
-#include "primitive_wall.h"
 #include "input.h"
 #include "memory.h"
 #include "modify.h"
@@ -85,7 +83,8 @@ FixIbdSuperquadric::FixIbdSuperquadric(LAMMPS* lammps, int narg, char** arg) : F
         fail("keyword 'density atom' needs per-atom density (atom_style granular)");
     resolve_regions();
     fetch_material();
-    count_walls();
+    if (const std::string bad = walls_.count(modify); !bad.empty()) fail(bad);
+    wall_J_.assign(walls_.size(), 0.0);
 
     scalar_flag = vector_flag = 1;
     size_vector = first_estimate_entry() + estimate_entries();
@@ -164,7 +163,8 @@ void FixIbdSuperquadric::fetch_material() {
 
 void FixIbdSuperquadric::init() {
     resolve_regions();
-    resolve_walls();
+    if (const std::string bad = walls_.resolve(modify, atom, cfg_, conductivity_, model_ != nullptr); !bad.empty())
+        fail(bad);
     resolve_area_correction();
     find_properties();
     check_generation_variables();
@@ -595,7 +595,7 @@ void FixIbdSuperquadric::gather_sources() {
     // Contact start times are absolute: step * dt survives read_restart (update->atime does not).
     const double now = static_cast<double>(update->ntimestep) * update->dt;
     timing_.begin(ibd::lig::kContactSearch);
-    find_mesh_hits();
+    walls_.find_mesh_hits(atom, [this](int i) { return solvers_[i] != nullptr; }, *bodies_);
     find_contacts(now, dt);
     timing_.end();
     timing_.begin(ibd::lig::kCommunication);
@@ -613,7 +613,7 @@ void FixIbdSuperquadric::find_contacts(double now, double dt) {
     std::vector<Touching> touching = touching_pairs();
     for (int i = 0; i < atom->nlocal; ++i) {
         exchange_.slots(i).clear();
-        if (solvers_[i]) find_wall_contacts(i, touching[i]);
+        if (solvers_[i]) walls_.touching(i, atom, *bodies_, touching[i]);
         std::sort(touching[i].begin(), touching[i].end());
         // One contact per partner: a second periodic image of the same partner is left out.
         touching[i].erase(std::unique(touching[i].begin(), touching[i].end(),
@@ -637,7 +637,7 @@ void FixIbdSuperquadric::find_contacts(double now, double dt) {
         const auto geometry = [this, i](Partner p, int j, ibd::lig::Offset& offset) {
             return contact_geometry(i, p, j, offset);
         };
-        const auto inherit = [this, i](const std::vector<Contact>& old, Contact& c) { inherit_mesh_history(i, old, c); };
+        const auto inherit = [this, i](const std::vector<Contact>& old, Contact& c) { walls_.inherit(i, old, c); };
         exchange_.update(i, touching[i], now, dt, *solvers_[i], quat_[i], geometry, inherit);
     }
 }
@@ -667,27 +667,13 @@ std::vector<FixIbdSuperquadric::Touching> FixIbdSuperquadric::touching_pairs() {
 // Contact area of atom i with `partner` (atom index j, or for a triangle its mesh hit) and the
 // contact point as an offset (world frame) from the centre of i (thermal_bodies.hpp).
 double FixIbdSuperquadric::contact_geometry(int i, Partner partner, int j, ibd::lig::Offset& offset) const {
-    if (partner.is_wall()) return wall_geometry(i, partner, j, offset);
+    if (partner.is_wall()) return walls_.geometry(i, partner, j, *bodies_, area_rule_, offset);
     return bodies_->pair_geometry(i, partner.tag(), j, area_rule_, offset);
-}
-
-// Thermal walls whose surfaces atom i's body overlaps: primitive walls with no index (-1),
-// triangles with their index in mesh_hits_[i].
-void FixIbdSuperquadric::find_wall_contacts(int i, Touching& touching) const {
-    for (std::size_t w = 0; w < walls_.size(); ++w) {
-        if (!walls_[w].primitive || !walls_[w].surfaces[0].thermal) continue;
-        double v[3] = {0, 0, 0};
-        if (walls_[w].primitive->resolveContact(atom->x[i], atom->radius[i], v) < 0 &&
-            bodies_->wall_touches(i, walls_[w].primitive))
-            touching.emplace_back(Partner::wall({static_cast<int>(w), 0, -1}), -1);
-    }
-    for (std::size_t h = 0; h < mesh_hits_[i].size(); ++h)
-        touching.emplace_back(mesh_hits_[i][h].surface, static_cast<int>(h));
 }
 
 // Phase 3 (owner): each owner's contact heat (ContactExchange::evaluate), with its sources.
 void FixIbdSuperquadric::evaluate_contacts(double dt) {
-    const auto wall_side_of = [this](Partner wall, const ibd::lig::ContactSlot& own) { return wall_side(wall, own); };
+    const auto wall_side_of = [this](Partner wall, const ibd::lig::ContactSlot& own) { return walls_.side(wall, own); };
     for (int i = 0; i < atom->nlocal; ++i) {
         if (!solvers_[i]) continue;
         std::vector<ibd::PointSource> sources;

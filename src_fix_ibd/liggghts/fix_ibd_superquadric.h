@@ -2,9 +2,9 @@
 // body-fitted grid (docs/liggghts.md). A thin adapter: the numerics live in the core library
 // (ibd::ParticleSolver); this class parses, checks, schedules and packs: it owns one solver per
 // owned atom (a view of a slot in the fix's pools, ibd::PoolRegistry), moves it with the atom
-// (exchange, sort, restart) and reports per-atom statistics and the group's energy ledger. Contact
-// exchange, the hosts' thermal bodies, the ledger totals, region boundaries and the VTK series
-// are modules of their own (docs/liggghts.md, "Layout of the adapter").
+// (exchange, sort, restart) and reports per-atom statistics and the group's energy ledger.
+// Contact exchange, the hosts' thermal bodies, the walls, the ledger totals, region boundaries
+// and the VTK series are modules of their own (docs/liggghts.md, "Layout of the adapter").
 // With contact_model, touching particles (and wall_temperature walls) exchange heat through
 // the core contact models, conservatively and independent of the decomposition (docs/contacts.md).
 #pragma once
@@ -26,6 +26,7 @@
 #include "liggghts/ledger_totals.hpp"
 #include "liggghts/region_boundaries.hpp"
 #include "liggghts/thermal_bodies.hpp"
+#include "liggghts/thermal_walls.hpp"
 #include "liggghts/vtk_series.hpp"
 
 
@@ -81,7 +82,6 @@ public:
 private:
     using Tally = ibd::lig::Tally;
     using Contact = ibd::lig::Contact;
-    using MeshHit = ibd::lig::MeshHit;
     using Partner = ibd::lig::Partner;
 
     void fetch_material();
@@ -104,17 +104,7 @@ private:
     void find_contacts(double now, double dt);
     std::vector<Touching> touching_pairs();
     double contact_geometry(int i, Partner partner, int j, ibd::lig::Offset& offset) const;
-    void find_wall_contacts(int i, Touching& touching) const;
-    // Walls (fix_ibd_walls.cpp; docs/contacts.md): every fix wall/gran defined before this fix,
-    // in deck order; primitive or mesh, each mesh with its temperature.
-    void count_walls();
-    void resolve_walls();
-    void add_wall(int w, class FixWallGran* wall);
-    void find_mesh_hits();
-    double wall_geometry(int i, Partner wall, int hit, ibd::lig::Offset& offset) const;
-    ibd::ContactSide wall_side(Partner wall, const ibd::lig::ContactSlot& own) const;
-    void inherit_mesh_history(int i, const std::vector<Contact>& old, Contact& c) const;
-    // area_correction (fix_ibd_walls.cpp): overlap factor per pair of atom types (wall types too).
+    // area_correction (fix_ibd_area_correction.cpp): overlap factor per pair of atom types (wall types too).
     void resolve_area_correction();
     // heat/gran's per-atom properties (fix_ibd_properties.cpp, docs/liggghts.md).
     void adopt_properties();
@@ -178,22 +168,7 @@ private:
     std::unique_ptr<ibd::PoolEngine<float>> engine_float_;
     class NeighList* list_ = nullptr;                // full list of the fix (contacts only)
     ibd::lig::ContactExchange exchange_;             // contacts, patches and slots per atom
-    // One mesh of a mesh wall, or the primitive of a primitive wall (mesh null).
-    struct WallSurface {
-        class FixMeshSurface* mesh = nullptr;
-        double temperature = 0;  // K (from the mesh's Temp, the wall's own, or wall_temperature)
-        double k = 0;            // thermalConductivity of the surface's atom type
-        bool thermal = false;    // exchanges heat (else adiabatic)
-    };
-    struct Wall {
-        std::string id;
-        class FixWallGran* fix = nullptr;
-        class PrimitiveWall* primitive = nullptr;  // null for a mesh wall
-        std::vector<WallSurface> surfaces;         // one per mesh (one for a primitive)
-        bool thermal() const;
-    };
-    std::vector<Wall> walls_;  // every fix wall/gran before this fix; partners: Partner::wall
-    std::vector<std::vector<MeshHit>> mesh_hits_;  // per owned atom, this thermal step
+    ibd::lig::ThermalWalls walls_;  // every fix wall/gran before this fix, and this step's mesh hits
     std::vector<double> wall_J_;                   // this rank's heat in through each wall (J)
     std::array<double, kBooked> booked_J_{};       // this rank's f_ID[11..13] (J)
     ibd::lig::AreaRule area_rule_;                 // contact_area and area_correction

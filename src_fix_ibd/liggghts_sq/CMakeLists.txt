@@ -38,7 +38,7 @@ set_target_properties(ibd_liggghts_sq_host PROPERTIES
 set(_lig ${CMAKE_CURRENT_SOURCE_DIR}/../liggghts)
 add_library(ibd_liggghts_sq STATIC
   ${_lig}/fix_args.cpp ${_lig}/restart_record.cpp ${_lig}/contact_exchange.cpp ${_lig}/fix_ibd_superquadric.cpp
-  ${_lig}/fix_ibd_walls.cpp ${_lig}/fix_ibd_properties.cpp
+  ${_lig}/fix_ibd_area_correction.cpp ${_lig}/thermal_walls.cpp ${_lig}/fix_ibd_properties.cpp
   ${_lig}/fix_ibd_error_estimate.cpp
   ${_lig}/sq_bodies.cpp ${_lig}/thermal_bodies.cpp ${_lig}/region_boundaries.cpp ${_lig}/vtk_series.cpp ${_lig}/sq_atoms.cpp ${_lig}/register.cpp ${_lig}/fix_ibd_timing.cpp)
 target_include_directories(ibd_liggghts_sq PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
