@@ -1,12 +1,14 @@
 # Tests of the LIGGGHTS adapter (label: liggghts). Decks in liggghts_inputs/ and bad_inputs/,
 # driven by run_case.py (Debian's /usr/bin/python3 with numpy), compared by dumpcompare.py.
 ibd_gtest(test_fix_args liggghts ibd_liggghts_args GTest::gtest_main)
+ibd_gtest(test_adapter_modules liggghts ibd_liggghts_args GTest::gtest_main)
 
 if(NOT TARGET liggghts-ibd)
   return()
 endif()
 ibd_gtest(test_embedded liggghts ibd_liggghts ibd_test_mpi_main)
 ibd_gtest(test_embedded_estimate liggghts ibd_liggghts ibd_test_mpi_main)
+ibd_gtest(test_thermal_bodies liggghts ibd_liggghts ibd_test_mpi_main)
 
 set(run ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/run_case.py)
 set(work ${CMAKE_CURRENT_BINARY_DIR}/work)
