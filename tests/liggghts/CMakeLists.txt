@@ -1,7 +1,7 @@
 # Tests of the LIGGGHTS adapter (label: liggghts). Decks in liggghts_inputs/ and bad_inputs/,
 # driven by run_case.py (Debian's /usr/bin/python3 with numpy), compared by dumpcompare.py.
 ibd_gtest(test_fix_args liggghts ibd_liggghts_args GTest::gtest_main)
-ibd_gtest(test_adapter_modules liggghts ibd_liggghts_args GTest::gtest_main)
+ibd_gtest(test_adapter_modules liggghts ibd_liggghts_args ibd_test_support GTest::gtest_main)
 
 if(NOT TARGET liggghts-ibd)
   return()

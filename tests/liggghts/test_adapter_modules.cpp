@@ -12,6 +12,7 @@
 #include "liggghts/contact_exchange.hpp"
 #include "liggghts/ledger_totals.hpp"
 #include "liggghts/orientation.hpp"
+#include "test_metrics.hpp"
 
 namespace lig = ibd::lig;
 
