@@ -108,6 +108,7 @@ long peak_rss_bytes() {
 struct Settings {
     long particles, grid, steps, threads;
     std::string backend, precision, mode, device, scheme = "euler";
+    ibd::Scheme scheme_id = ibd::Scheme::Euler;  // `scheme`, parsed at the command line
     ibd::Shape shape;
     long packet, queues, residency, chunk, local;
     double swap_memory;
@@ -183,7 +184,7 @@ template <class Real> ibd::JsonObject run(const Settings& s) {
     auto pool = build_pool<Real>(s);
     ibd::set_sweep_block_cells(static_cast<int>(s.block_cells));
     auto engine = build_engine<Real>(s, out);
-    engine->set_scheme(s.scheme);
+    engine->set_scheme(s.scheme_id);
     const double limit = pool->substep_limit(0);
     std::cerr << "ibd-bench: warm-up (1 sub-step)\n";
     engine->advance(*pool, limit * 0.999);
@@ -315,6 +316,7 @@ Settings parse(int argc, char** argv) {
     s.scheme = args.text("--scheme", "euler");
     if (s.scheme != "euler" && s.scheme != "rkl2" && s.scheme != "euler-fct" && s.scheme != "auto")
         args.fail("--scheme", "'" + s.scheme + "' must be euler, rkl2, euler-fct or auto");
+    ibd::parse_scheme(s.scheme, s.scheme_id);  // one of the four above
     if (s.scheme != "euler" && s.backend == "cpu")
         args.fail("--scheme", "'" + s.scheme + "' runs on --backend opencl only (the cpu pool engine runs euler)");
     const bool swap_hint = s.packet > 0 || s.swap_memory > 0;

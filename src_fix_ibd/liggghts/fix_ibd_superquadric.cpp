@@ -465,10 +465,10 @@ void FixIbdSuperquadric::create_engine() {
     try {
         if (cfg_.precision == ibd::Precision::Double) {
             engine_double_ = ibd::make_pool_engine<double>(cfg_.backend, cfg_.backend_options);
-            engine_double_->set_scheme(cfg_.scheme);
+            engine_double_->set_scheme(cfg_.scheme_id);
         } else {
             engine_float_ = ibd::make_pool_engine<float>(cfg_.backend, cfg_.backend_options);
-            engine_float_->set_scheme(cfg_.scheme);
+            engine_float_->set_scheme(cfg_.scheme_id);
         }
     } catch (const std::exception& e) {
         fail("keyword 'backend " + cfg_.backend + "': " + e.what());

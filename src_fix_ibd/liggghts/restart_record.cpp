@@ -169,7 +169,7 @@ bool length_consistent(const double* buf, long room, int max_contacts) {
     if (room < kHeader || !whole(buf[0], kHeader, static_cast<double>(room), n)) return false;
     if (buf[kFlag] == 0) return n == kHeader;
     if (buf[kFlag] != 1 || !whole(buf[kGrid], 1, 2048, grid) || !std::isfinite(buf[kModel])) return false;
-    return n == kHeader + grid * grid * grid + ParticleSolver::kLedgerDoubles + (buf[kModel] == 0 ? 0 : contact_block(max_contacts));
+    return n == kHeader + grid * grid * grid + static_cast<long>(ParticleSolver::kLedgerDoubles) + (buf[kModel] == 0 ? 0 : contact_block(max_contacts));
 }
 
 std::string check(const double* buf, long room, const Definition& now) {

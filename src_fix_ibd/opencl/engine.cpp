@@ -68,6 +68,7 @@ template <class Real> struct OpenClEngine<Real>::Impl {
     EngineOptions opt;
     EngineMode mode = EngineMode::Resident;  // opt.mode, parsed once by the constructor
     DeviceChoice dev;
+    ProgramCache programs;  // this engine's builds (its own context): freed with the engine
     std::string options;
     cl::Program program;
     cl::Kernel kernel, fill_nan;
@@ -172,7 +173,7 @@ template <class Real> OpenClEngine<Real>::OpenClEngine(const EngineOptions& o) :
             throw std::runtime_error("OpenCL device '" + m.dev.device_name +
                                      "' has no cl_khr_fp64: use --precision float");
         m.options = build_options(dbl, o.contract);
-        m.program = ProgramCache::global().get(m.dev, kKernelFile, m.options);
+        m.program = m.programs.get(m.dev, kKernelFile, m.options);
         m.local_mem = m.dev.device.template getInfo<CL_DEVICE_LOCAL_MEM_SIZE>();
         m.kernel = cl::Kernel(m.program, "ibd_euler_packet");
         m.fill_nan = cl::Kernel(m.program, "ibd_fill_nan");
@@ -264,7 +265,7 @@ template <class Real> void OpenClEngine<Real>::Impl::prepare_programs(int n) {
     if (dev.has_fp64 && sizeof(Real) != sizeof(double)) o << " -D IBD_FP64=1";
     grid_options = o.str();
     if (fused) {
-        cl::Program f = ProgramCache::global().get(dev, kFusedFile, grid_options);
+        cl::Program f = programs.get(dev, kFusedFile, grid_options);
         euler_fused = cl::Kernel(f, "ibd_euler_fused");
         rkl2_fused = cl::Kernel(f, "ibd_rkl2_stage");
     }
@@ -291,7 +292,7 @@ void OpenClEngine<Real>::Impl::upload_plan(const PoolPlan<Real>& plan, std::size
                                  std::to_string(local_mem) + " B): use scheme euler or backend cpu");
     if (rkl2) upload(coef, coef_cap, plan.coef);
     if (fct_used && fct() == nullptr)
-        fct = cl::Kernel(ProgramCache::global().get(dev, kFctFile, grid_options), "ibd_fct_packet");
+        fct = cl::Kernel(programs.get(dev, kFctFile, grid_options), "ibd_fct_packet");
     if (fct_used) {  // h and 1 / (rho c_p L^3) in the kernel's accumulation type
         if (dev.has_fp64) upload(acc, acc_cap, plan.acc);
         else upload(acc, acc_cap, std::vector<float>(plan.acc.begin(), plan.acc.end()));

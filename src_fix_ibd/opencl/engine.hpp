@@ -70,7 +70,9 @@ public:
     ~OpenClEngine() override;
     std::string name() const override { return "opencl"; }
     // auto: per particle the choice of the scheme "auto" where that is euler, else rkl2.
-    std::string schemes() const override { return "euler|rkl2|euler-fct|auto"; }
+    std::vector<Scheme> schemes() const override {
+        return {Scheme::Euler, Scheme::Rkl2, Scheme::EulerFct, Scheme::Auto};
+    }
     PoolAdvanceReport advance(ParticlePool<Real>& pool, double dt) override;
     // Valid after the first advance (packet sizes depend on the pool).
     EngineInfo info() const;
@@ -102,7 +104,8 @@ std::vector<std::string> list_devices();
 // the build options used; throws std::runtime_error with the build log on failure.
 std::string compile_kernel_file(const std::string& file, const std::string& precision,
                                 const std::string& device_spec = "");
-// Programs built / taken from the cache so far (the process-wide cache).
+// Programs built / taken from a cache so far, counted over every engine of the process (each
+// engine owns its cache: ocl.hpp ProgramCache).
 std::size_t program_builds();
 std::size_t program_cache_hits();
 

@@ -42,14 +42,14 @@ enum class EngineMode { Resident, Swapped };
 // The mode named `word` ("resident", "swapped"); false for any other word.
 bool parse_engine_mode(const std::string& word, EngineMode& out);
 
-// Built programs, keyed by source text + options. A build failure throws
-// std::runtime_error naming the file, the options and CL_PROGRAM_BUILD_LOG.
+// Built programs, keyed by context, source text and options; owned by whoever builds (each
+// engine has its own, as it has its own context: programs and contexts are freed with it). A
+// build failure throws std::runtime_error naming the file, the options and CL_PROGRAM_BUILD_LOG.
 class ProgramCache {
 public:
     cl::Program get(const DeviceChoice& dev, const std::string& file, const std::string& options);
     std::size_t builds() const { return builds_; }
     std::size_t hits() const { return hits_; }
-    static ProgramCache& global();
 
 private:
     std::mutex mutex_;

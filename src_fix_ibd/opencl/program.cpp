@@ -1,4 +1,5 @@
 // Kernel sources and the program cache.
+#include <atomic>
 #include <cstdint>
 #include <cstdlib>
 #include <fstream>
@@ -54,10 +55,11 @@ bool parse_engine_mode(const std::string& word, EngineMode& out) {
     return true;
 }
 
-ProgramCache& ProgramCache::global() {
-    static ProgramCache cache;
-    return cache;
-}
+namespace {
+// Counts over every ProgramCache of the process (program_builds, program_cache_hits): statistics
+// for tests and logs, not state anything reads back.
+std::atomic<std::size_t> g_builds{0}, g_hits{0};
+}  // namespace
 
 cl::Program ProgramCache::get(const DeviceChoice& dev, const std::string& file,
                               const std::string& options) {
@@ -70,6 +72,7 @@ cl::Program ProgramCache::get(const DeviceChoice& dev, const std::string& file,
     auto it = cache_.find(key.str());
     if (it != cache_.end()) {
         ++hits_;
+        ++g_hits;
         return it->second;
     }
     cl::Program program(dev.context, source);
@@ -87,6 +90,7 @@ cl::Program ProgramCache::get(const DeviceChoice& dev, const std::string& file,
                                  options + "\n  CL_PROGRAM_BUILD_LOG:\n" + log);
     }
     ++builds_;
+    ++g_builds;
     cache_.emplace(key.str(), program);
     return program;
 }
@@ -101,14 +105,15 @@ std::string compile_kernel_file(const std::string& file, const std::string& prec
         throw std::runtime_error("device '" + dev.device_name + "' has no cl_khr_fp64");
     const std::string options = build_options(dbl, false);
     try {
-        ProgramCache::global().get(dev, file, options);
+        ProgramCache programs;  // a check that the file builds: nothing to keep
+        programs.get(dev, file, options);
     } catch (const cl::Error& e) {
         throw std::runtime_error(describe(e));
     }
     return options;
 }
 
-std::size_t program_builds() { return ProgramCache::global().builds(); }
-std::size_t program_cache_hits() { return ProgramCache::global().hits(); }
+std::size_t program_builds() { return g_builds; }
+std::size_t program_cache_hits() { return g_hits; }
 
 }  // namespace ibd::ocl

@@ -153,7 +153,7 @@ TEST(ParticleStore, PlanLeavesHostParticlesOut) {
     std::vector<std::unique_ptr<ibd::ParticleSolver>> solvers;
     for (std::size_t i = 0; i < 3; ++i) solvers.push_back(make_case<float>(i, pools));
     solvers[1]->set_engine_steps(false);
-    const ibd::PoolPlan<float> plan = pools->pools<float>().at(0)->plan(1e-2, "rkl2");
+    const ibd::PoolPlan<float> plan = pools->pools<float>().at(0)->plan(1e-2, ibd::Scheme::Rkl2);
     const int* info = plan.info.data() + 1 * ibd::kPoolInfoStride;
     EXPECT_EQ(info[0], 0);
     EXPECT_EQ(info[1], info[2]);

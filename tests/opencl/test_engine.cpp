@@ -496,18 +496,20 @@ template <class Real>
 double engine_vs_cpu_backend(ibd::PoolEngine<Real>& engine, const std::string& scheme, double limits,
                              ibd::Precision precision, std::string cpu_scheme = "") {
     if (cpu_scheme.empty()) cpu_scheme = scheme;
+    ibd::Scheme id = ibd::Scheme::Euler;
+    EXPECT_TRUE(ibd::parse_scheme(scheme, id)) << scheme;
     const int n = kSchemeGrid;
     auto pool = make_pool<Real>(n, kSchemeParticles);
     const ibd::Boundary b = mixed_boundary(n);
     std::vector<std::unique_ptr<ibd::ParticleSolver>> solvers = make_solvers(precision, n, kSchemeParticles);
-    engine.set_scheme(scheme);
+    engine.set_scheme(id);
     const double dt = limits * pool->substep_limit(0);
     for (int k = 0; k < kThermalSteps; ++k) {
         for (std::size_t i = 0; i < kSchemeParticles; ++i) {
             pool->set_sources(i, contact_sources(i, k, b));
             solvers[i]->set_sources(contact_sources(i, k, b));
         }
-        const ibd::PoolPlan<Real> plan = pool->plan(dt, scheme);
+        const ibd::PoolPlan<Real> plan = pool->plan(dt, id);
         const ibd::PoolAdvanceReport rep = engine.advance(*pool, dt);
         EXPECT_TRUE(rep.ok) << rep.message;
         for (std::size_t i = 0; i < kSchemeParticles; ++i) {
@@ -585,7 +587,7 @@ TEST(OpenClSchemes, AutoPicksEulerOrRkl2) {
     // where auto would (docs/opencl.md).
     {
         auto pool = make_pool<double>(schemes_on_engine::kSchemeGrid, schemes_on_engine::kSchemeParticles);
-        const ibd::PoolPlan<double> plan = pool->plan(20.0 * pool->substep_limit(0), "auto");
+        const ibd::PoolPlan<double> plan = pool->plan(20.0 * pool->substep_limit(0), ibd::Scheme::Auto);
         EXPECT_EQ(plan.schemes, 3u);  // both euler and rkl2 particles
     }
     schemes_on_engine::expect_scheme_matches<double>("auto", 20.0, 1e-12, 0, "per-particle");
@@ -595,14 +597,14 @@ TEST(OpenClSchemes, ImplicitSchemesAreRefusedWithTheSchemesItRuns) {
     SKIP_WITHOUT_OPENCL();
     ibd::ocl::OpenClEngine<double> engine({});
     try {
-        engine.set_scheme("implicit");
+        engine.set_scheme(ibd::Scheme::Implicit);
         FAIL() << "implicit accepted";
     } catch (const std::invalid_argument& e) {
         EXPECT_NE(std::string(e.what()).find("does not run scheme 'implicit'"), std::string::npos) << e.what();
         EXPECT_NE(std::string(e.what()).find("euler|rkl2|euler-fct|auto"), std::string::npos) << e.what();
     }
     ibd::CpuPoolEngine<double> cpu;
-    EXPECT_THROW(cpu.set_scheme("rkl2"), std::invalid_argument);
+    EXPECT_THROW(cpu.set_scheme(ibd::Scheme::Rkl2), std::invalid_argument);
 }
 
 }  // namespace

@@ -216,15 +216,21 @@ const char* pool_scheme_name(PoolScheme s) {
     }
 }
 
-template <class Real> bool PoolEngine<Real>::runs(const std::string& scheme) const {
-    const std::string list = "|" + schemes() + "|";
-    return list.find("|" + scheme + "|") != std::string::npos;
+template <class Real> std::string PoolEngine<Real>::scheme_list() const {
+    std::string list;
+    for (const Scheme s : schemes()) list += (list.empty() ? "" : "|") + std::string(scheme_name(s));
+    return list;
 }
 
-template <class Real> void PoolEngine<Real>::set_scheme(const std::string& scheme) {
+template <class Real> bool PoolEngine<Real>::runs(Scheme scheme) const {
+    const std::vector<Scheme> list = schemes();
+    return std::find(list.begin(), list.end(), scheme) != list.end();
+}
+
+template <class Real> void PoolEngine<Real>::set_scheme(Scheme scheme) {
     if (!runs(scheme))
-        throw std::invalid_argument("backend " + name() + " does not run scheme '" + scheme +
-                                    "' (it runs " + schemes() + ")");
+        throw std::invalid_argument("backend " + name() + " does not run scheme '" + scheme_name(scheme) +
+                                    "' (it runs " + scheme_list() + ")");
     scheme_ = scheme;
 }
 
@@ -232,24 +238,26 @@ namespace {
 
 // The scheme particle i of `pool` takes for an advance by dt (ParticlePool::plan).
 template <class Real>
-PoolScheme particle_scheme(const ParticlePool<Real>& pool, std::size_t i, double dt, const std::string& scheme) {
-    if (scheme == "euler") return PoolScheme::Euler;
-    if (scheme == "rkl2") return PoolScheme::Rkl2;
-    if (scheme == "euler-fct") return PoolScheme::EulerFct;
-    if (scheme != "auto") throw std::invalid_argument("pool: no engine runs scheme '" + scheme + "'");
-    // trbdf2 / implicit-be (which the fix leaves to the host) become rkl2 on an engine.
-    return std::string(pool.auto_choice(i, dt)) == "euler" ? PoolScheme::Euler : PoolScheme::Rkl2;
+PoolScheme particle_scheme(const ParticlePool<Real>& pool, std::size_t i, double dt, Scheme scheme) {
+    switch (scheme) {
+        case Scheme::Euler: return PoolScheme::Euler;
+        case Scheme::Rkl2: return PoolScheme::Rkl2;
+        case Scheme::EulerFct: return PoolScheme::EulerFct;
+        case Scheme::Auto:  // trbdf2 / implicit-be (which the fix leaves to the host) become rkl2
+            return pool.auto_choice(i, dt) == Scheme::Euler ? PoolScheme::Euler : PoolScheme::Rkl2;
+        default: throw std::invalid_argument(std::string("pool: no engine runs scheme '") + scheme_name(scheme) + "'");
+    }
 }
 
 }  // namespace
 
-template <class Real> const char* ParticlePool<Real>::auto_choice(std::size_t i, double dt) const {
+template <class Real> Scheme ParticlePool<Real>::auto_choice(std::size_t i, double dt) const {
     const OperatorView<Real> op = view(i);
     const double rate = double(op.flux_scale) / mass_scale(i) * op.n / 2.0;  // diffusion_rate
-    return scheme_name(schemes::auto_choice(dt, substep_limit(i), stable_dt(i), rate));
+    return schemes::auto_choice(dt, substep_limit(i), stable_dt(i), rate);
 }
 
-template <class Real> PoolPlan<Real> ParticlePool<Real>::plan(double dt, const std::string& scheme) const {
+template <class Real> PoolPlan<Real> ParticlePool<Real>::plan(double dt, Scheme scheme) const {
     PoolPlan<Real> p;
     const std::size_t np = size();
     const std::size_t ps = patch_count() * IBD_PATCH_STRIDE;

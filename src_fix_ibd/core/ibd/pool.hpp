@@ -34,6 +34,7 @@
 #include "ibd/boundary.hpp"
 #include "ibd/metric.hpp"
 #include "ibd/operator.hpp"
+#include "ibd/scheme_id.hpp"
 #include "ibd/solver.hpp"
 
 namespace ibd {
@@ -152,7 +153,7 @@ public:
     double stable_dt(std::size_t i) const { return limits_[i].stable; }
     // The scheme `auto` picks for particle i and an advance by dt (schemes::auto_choice, the
     // same choice as ParticleSolver::advance with "auto"): an engine runs euler and rkl2 itself.
-    const char* auto_choice(std::size_t i, double dt) const;
+    Scheme auto_choice(std::size_t i, double dt) const;
     // step_limits(metric, boundary(i), k, alpha, scale), kept current by the setters.
     const StepLimits& limits(std::size_t i) const { return limits_[i]; }
     // Sub-step count and size for an advance by dt (the euler scheme's rule).
@@ -173,7 +174,7 @@ public:
     // scheme's rule (euler: the euler scheme's; rkl2 / euler-fct: as advance_rkl2 /
     // advance_euler_fct; auto: `auto_choice`, where it names a scheme the engine cannot run
     // (trbdf2, implicit-be) rkl2).
-    PoolPlan<Real> plan(double dt, const std::string& scheme = "euler") const;
+    PoolPlan<Real> plan(double dt, Scheme scheme = Scheme::Euler) const;
 
     std::size_t field_bytes() const { return field_.size() * sizeof(Real); }
 
@@ -267,15 +268,16 @@ public:
     virtual std::string name() const = 0;
     // Advances every particle by dt with the scheme set by set_scheme (default euler).
     virtual PoolAdvanceReport advance(ParticlePool<Real>& pool, double dt) = 0;
-    // The scheme names this engine runs, "euler|..." (the fix checks its scheme keyword here).
-    virtual std::string schemes() const { return "euler"; }
-    bool runs(const std::string& scheme) const;
+    // The schemes this engine runs (the fix checks its scheme keyword here).
+    virtual std::vector<Scheme> schemes() const { return {Scheme::Euler}; }
+    std::string scheme_list() const;  // "euler|..." for messages
+    bool runs(Scheme scheme) const;
     // Throws std::invalid_argument naming the scheme and those the engine runs.
-    void set_scheme(const std::string& scheme);
-    const std::string& scheme() const { return scheme_; }
+    void set_scheme(Scheme scheme);
+    Scheme scheme() const { return scheme_; }
 
 private:
-    std::string scheme_ = "euler";
+    Scheme scheme_ = Scheme::Euler;
 };
 
 // The OpenMP CPU engine: forward Euler with each particle's own sub-cycling, OpenMP over

@@ -161,7 +161,7 @@ public:
         if (on) materialize();  // the engine reads the cells from the pool
         pool_->set_on_host(slot_, !on);
     }
-    const char* auto_choice(double dt) const override { return pool_->auto_choice(slot_, dt); }
+    Scheme auto_choice(double dt) const override { return pool_->auto_choice(slot_, dt); }
     void field_written() override { changed(kUnknown); }
 
     void set_material(const Material& m) override {

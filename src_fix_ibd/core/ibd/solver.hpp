@@ -176,7 +176,7 @@ public:
     // `on`; otherwise the host advances it with advance() (ParticlePool::set_on_host).
     virtual void set_engine_steps(bool on) = 0;
     // The scheme "auto" picks for this particle and an advance by dt (ParticlePool::auto_choice).
-    virtual const char* auto_choice(double dt) const = 0;
+    virtual Scheme auto_choice(double dt) const = 0;
     // A pool engine wrote the field: what is known of it without a pass is dropped.
     virtual void field_written() = 0;
 
