@@ -66,8 +66,7 @@ template bool check_sweeps<double>(const Stepper<double>&, double, double, const
 template bool check_sweeps<float>(const Stepper<float>&, double, double, const std::string&, AdvanceResult&);
 
 template <class Real> double diffusion_rate(const Stepper<Real>& s) {
-    // flux_scale = k L h, inv_mass_scale = 1 / (rho c_p L^3), h = 2 / n.
-    return double(s.op.flux_scale) * s.inv_mass_scale * s.op.n / 2.0;
+    return ibd::diffusion_rate(s.op, s.inv_mass_scale);
 }
 
 }  // namespace schemes

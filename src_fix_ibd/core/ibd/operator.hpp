@@ -26,6 +26,12 @@ template <class Real> struct OperatorView {
     const Metric* metric = nullptr;
 };
 
+// Diffusion rate alpha / L^2 of a particle (1/s), from its view and 1 / (rho c_p L^3):
+// flux_scale = k L h and h = 2 / n (docs/method.md 2.4). The rate `auto` chooses by (5.6).
+template <class Real> double diffusion_rate(const OperatorView<Real>& op, double inv_mass_scale) {
+    return double(op.flux_scale) * inv_mass_scale * op.n / 2.0;
+}
+
 template <class Real>
 OperatorView<Real> make_view(const Metric& metric, const PatchMap& map, const Real* patch,
                              double k, double scale);

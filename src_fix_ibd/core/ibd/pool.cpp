@@ -253,8 +253,7 @@ PoolScheme particle_scheme(const ParticlePool<Real>& pool, std::size_t i, double
 
 template <class Real> Scheme ParticlePool<Real>::auto_choice(std::size_t i, double dt) const {
     const OperatorView<Real> op = view(i);
-    const double rate = double(op.flux_scale) / mass_scale(i) * op.n / 2.0;  // diffusion_rate
-    return schemes::auto_choice(dt, substep_limit(i), stable_dt(i), rate);
+    return schemes::auto_choice(dt, substep_limit(i), stable_dt(i), diffusion_rate(op, 1.0 / mass_scale(i)));
 }
 
 template <class Real> PoolPlan<Real> ParticlePool<Real>::plan(double dt, Scheme scheme) const {
