@@ -1,6 +1,7 @@
-// A process-wide serial number for the objects caches are keyed on (Metric, PatchMap). A cache
-// keyed on an object's address can return an entry built for a freed object to a new one that
-// reuses the address (after MetricCache::clear(), say); serial numbers are never reused.
+// A process-wide serial number for the objects caches are keyed on (Metric, PatchMap, and the
+// pools an engine keeps device buffers for). A cache keyed on an object's address can return an
+// entry built for a freed object to a new one that reuses the address (after
+// MetricCache::clear(), say); serial numbers are never reused.
 #pragma once
 #include <atomic>
 #include <cstdint>

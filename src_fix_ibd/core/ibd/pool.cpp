@@ -1,7 +1,6 @@
 #include "ibd/pool.hpp"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -21,11 +20,6 @@
 #endif
 
 namespace ibd {
-
-std::uint64_t next_pool_id() {
-    static std::atomic<std::uint64_t> next{1};
-    return next.fetch_add(1);
-}
 
 template <class Real>
 ParticlePool<Real>::ParticlePool(std::shared_ptr<const Metric> metric,

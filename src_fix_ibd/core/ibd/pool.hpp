@@ -33,6 +33,7 @@
 #include "ibd/aligned.hpp"
 #include "ibd/boundary.hpp"
 #include "ibd/metric.hpp"
+#include "ibd/object_id.hpp"
 #include "ibd/operator.hpp"
 #include "ibd/scheme_id.hpp"
 #include "ibd/solver.hpp"
@@ -42,9 +43,6 @@ namespace ibd {
 // The schemes a pool engine may run (docs/opencl.md); ids as stored in the plan.
 enum class PoolScheme : int { Euler = 0, Rkl2 = 1, EulerFct = 2 };
 const char* pool_scheme_name(PoolScheme s);
-
-// Process-wide counter behind ParticlePool::id() (never returns the same value twice).
-std::uint64_t next_pool_id();
 
 // Per-particle parameters the kernels read, one row of `param_stride` numbers per particle
 // (layout constants of kernels/ibd_kernel.h):
@@ -196,10 +194,10 @@ private:
 
     struct UniqueId {  // a fresh value for every pool, copies and assigned pools included
         std::uint64_t value;
-        UniqueId() : value(next_pool_id()) {}
+        UniqueId() : value(next_object_id()) {}
         UniqueId(const UniqueId&) : UniqueId() {}
         UniqueId& operator=(const UniqueId&) {
-            value = next_pool_id();
+            value = next_object_id();
             return *this;
         }
     };
