@@ -327,19 +327,14 @@ template <class Real> AdvanceResult advance_auto(Stepper<Real>& s, double dt) {
     return res;
 }
 
+// Row I of the table: kRaw[I], which is in the order of the Scheme enum.
+template <int I> SchemeEntry raw_entry() {
+    return {static_cast<Scheme>(I), kRaw[I].name, kRaw[I].summary, &run_guarded<double, I>,
+            &run_guarded<float, I>, kRaw[I].excursion, kRaw[I].rings};
+}
+
 const std::vector<SchemeEntry> kSchemes = {
-    {Scheme::Euler, kRaw[0].name, kRaw[0].summary, &run_guarded<double, 0>, &run_guarded<float, 0>, kRaw[0].excursion,
-     kRaw[0].rings},
-    {Scheme::EulerFct, kRaw[1].name, kRaw[1].summary, &run_guarded<double, 1>, &run_guarded<float, 1>, kRaw[1].excursion,
-     kRaw[1].rings},
-    {Scheme::Rkl2, kRaw[2].name, kRaw[2].summary, &run_guarded<double, 2>, &run_guarded<float, 2>, kRaw[2].excursion,
-     kRaw[2].rings},
-    {Scheme::Implicit, kRaw[3].name, kRaw[3].summary, &run_guarded<double, 3>, &run_guarded<float, 3>, kRaw[3].excursion,
-     kRaw[3].rings},
-    {Scheme::ImplicitBe, kRaw[4].name, kRaw[4].summary, &run_guarded<double, 4>, &run_guarded<float, 4>, kRaw[4].excursion,
-     kRaw[4].rings},
-    {Scheme::Trbdf2, kRaw[5].name, kRaw[5].summary, &run_guarded<double, 5>, &run_guarded<float, 5>, kRaw[5].excursion,
-     kRaw[5].rings},
+    raw_entry<0>(), raw_entry<1>(), raw_entry<2>(), raw_entry<3>(), raw_entry<4>(), raw_entry<5>(),
     // auto's excursion is that of the scheme it picks; listed here: the largest of its choices.
     {Scheme::Auto, "auto", "cheapest of euler / rkl2 / trbdf2 / implicit-be meeting 1e-3 at this dt",
      &advance_auto<double>, &advance_auto<float>, kRaw[2].excursion},
