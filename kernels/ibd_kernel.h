@@ -160,6 +160,24 @@ IBD_FN ibd_real ibd_boundary_flux(int type, ibd_real value, ibd_real h_conv, ibd
     return ibd_boundary_heat(coef, target, q, tp);
 }
 
+#if !defined(__OPENCL_VERSION__) || defined(IBD_DOUBLE) || defined(IBD_FP64)
+/* Temperature on a boundary face (the surface column is the area-weighted mean of these,
+ * docs/method.md 2.5): Dirichlet the imposed value; Robin from flux continuity across the
+ * half cell, G (ts - tp) = h A (t_inf - ts) with G = 2 flux_scale kdd and h A = (h_conv
+ * area_scale) area; Neumann the adjacent cell's. In double (needs cl_khr_fp64 in OpenCL). */
+IBD_FN double ibd_surface_temperature(int type, ibd_real value, ibd_real h_conv, ibd_real t_inf,
+                                      ibd_real kdd, ibd_real area, ibd_real tp,
+                                      ibd_real flux_scale, ibd_real area_scale) {
+    if (type == IBD_BC_DIRICHLET) return (double)value;
+    if (type == IBD_BC_ROBIN) {
+        double g = 2.0 * (double)flux_scale * (double)kdd;
+        double ha = (double)(h_conv * area_scale) * (double)area;
+        return (g * (double)tp + ha * (double)t_inf) / (g + ha);
+    }
+    return (double)tp;
+}
+#endif
+
 /* Per-index gradient h dT/dxi at a cell whose two neighbours along xi are cells: the centred
  * difference (halving is exact: the same bits as dividing by 2). */
 IBD_FN ibd_real ibd_centred_gradient(ibd_real t_low, ibd_real t_high) {

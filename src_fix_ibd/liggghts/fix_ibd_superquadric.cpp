@@ -213,6 +213,7 @@ void FixIbdSuperquadric::setup(int) {
     write_vtk();
     timing_.reset();  // the breakdown covers the run's loop, as LIGGGHTS' own sections
     engine_traffic_ = {};
+    engine_traffic_.fetched_seen = pools_->fetched_bytes();
     ledger_.invalidate();
 }
 
@@ -428,16 +429,23 @@ void FixIbdSuperquadric::thermal_step() {
     timing_.end();
     book_generated_heat(generated_before);
     timing_.begin(ibd::lig::kStatistics);
-    // A skipped particle's field, sources and boundary are as they were: its columns stand.
-#pragma omp parallel for schedule(dynamic, 16) if (n >= 64)
-    for (int i = 0; i < n; ++i)
-        if (restat_[i]) refresh_stats(i);
+    refresh_columns();
     timing_.end();
     timing_.begin(ibd::lig::kCommunication);
     check_runaway();
     comm->forward_comm_fix(this);
     if (fix_temp_) fix_temp_->do_forward_comm();
     timing_.end();
+}
+
+// The per-atom columns at the end of a thermal step. A skipped particle's field, sources and
+// boundary are as they were: its columns stand. Fields an engine holds on its device give their
+// statistics from the summaries it brought down (docs/opencl.md "Fields on the device").
+void FixIbdSuperquadric::refresh_columns() {
+    const int n = atom->nlocal;
+#pragma omp parallel for schedule(dynamic, 16) if (n >= 64)
+    for (int i = 0; i < n; ++i)
+        if (restat_[i]) refresh_stats(i);
 }
 
 // Heat generated inside (heat_generation) goes into f_ID[12] with heatSource's, as the solvers
@@ -508,6 +516,7 @@ void FixIbdSuperquadric::advance_on_engine(ibd::PoolEngine<Real>& engine, double
         restat_[i] = 1;
     }
     ++engine_traffic_.thermal_steps;
+    count_fetched_bytes();  // fields and summaries the host fetched since the last advance
     bool failed = false;
     for (const std::shared_ptr<ibd::ParticlePool<Real>>& pool : pools_->pools<Real>()) {
         bool any = false;
@@ -524,10 +533,19 @@ void FixIbdSuperquadric::advance_on_engine(ibd::PoolEngine<Real>& engine, double
     }
 }
 
+// What the host fetched from fields and summaries a device holds (ParticlePool::hold_on_device)
+// counts as traffic too.
+void FixIbdSuperquadric::count_fetched_bytes() {
+    const double fetched = pools_->fetched_bytes();
+    engine_traffic_.bytes += fetched - engine_traffic_.fetched_seen;
+    engine_traffic_.fetched_seen = fetched;
+}
+
 // End of a run on a pool engine: bytes moved between host and device per thermal step, summed
 // over ranks, against the bytes of the fields the engine advanced (2 = every field up and down).
-void FixIbdSuperquadric::report_engine_traffic() const {
+void FixIbdSuperquadric::report_engine_traffic() {
     if (!engine_double_ && !engine_float_) return;
+    count_fetched_bytes();
     const double local[2] = {engine_traffic_.bytes, engine_traffic_.field_bytes};
     double sum[2] = {0, 0};
     MPI_Reduce(local, sum, 2, MPI_DOUBLE, MPI_SUM, 0, world);

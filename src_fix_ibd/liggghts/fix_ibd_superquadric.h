@@ -132,6 +132,7 @@ private:
     // The global vector, summed over ranks once per step and state (ledger_totals.hpp).
     const std::vector<double>& global_vector();
     void refresh_stats(int i);
+    void refresh_columns();
     void fold_tallies();
     void retire(int j);
     void write_vtk();
@@ -190,8 +191,10 @@ private:
     struct EngineTraffic {
         double bytes = 0, field_bytes = 0;
         long thermal_steps = 0;
+        double fetched_seen = 0;  // PoolRegistry::fetched_bytes() already counted
     } engine_traffic_;
-    void report_engine_traffic() const;
+    void count_fetched_bytes();
+    void report_engine_traffic();
     // This run's contact evaluations and those the exchange bound limited, reported by post_run
     // when any was.
     ibd::lig::ContactBound contact_bound_;

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <sstream>
 #include <stdexcept>
 
@@ -26,6 +27,8 @@ namespace {
 constexpr const char* kKernelFile = "ibd_diffusion.cl";  // two-pass Euler (any grid)
 constexpr const char* kFusedFile = "ibd_fused.cl";       // fused Euler and RKL2 (per grid)
 constexpr const char* kFctFile = "ibd_fct.cl";           // euler-fct (per grid)
+constexpr const char* kStatsFile = "ibd_stats.cl";       // field summaries (per grid, fp64)
+constexpr int kSummaryColumns = 6;                       // ibd_stats.cl's output columns
 constexpr std::size_t kDefaultPacket = 64;
 constexpr std::size_t kMaxChunk = 256;
 
@@ -51,6 +54,51 @@ template <class Real> void nan_fill(Real* x, std::size_t count, int threads) {
 }
 
 }  // namespace
+
+// A resident pool's device fields and summaries, for the fields the pool's host copy lacks
+// (ParticlePool::hold_on_device): reads on its own in-order queue, one at a time.
+template <class Real> class HeldFields final : public DeviceFields<Real> {
+public:
+    HeldFields(cl::CommandQueue queue, cl::Buffer fields, cl::Buffer summary, std::size_t stride,
+               std::size_t cells)
+        : queue_(std::move(queue)), fields_(std::move(fields)), summary_(std::move(summary)),
+          stride_(stride), cells_(cells) {}
+
+    double fetch_fields(std::size_t first, std::size_t count, Real* to) override {
+        const std::size_t row = cells_ * sizeof(Real);
+        std::lock_guard<std::mutex> lock(mutex_);
+        try {
+            queue_.enqueueReadBuffer(fields_, CL_TRUE, first * row, count * row, to);
+        } catch (const cl::Error& e) {
+            throw std::runtime_error(describe(e));
+        }
+        return static_cast<double>(count * row);
+    }
+
+    // The summaries of particles [first, first + count) (ibd_stats.cl's columns); the bytes moved.
+    double fetch_summaries(std::size_t first, std::size_t count, FieldSummary* to) {
+        std::vector<double> c[kSummaryColumns];
+        std::lock_guard<std::mutex> lock(mutex_);
+        try {
+            for (int col = 0; col < kSummaryColumns; ++col) {
+                c[col].resize(count);
+                queue_.enqueueReadBuffer(summary_, CL_FALSE, (col * stride_ + first) * sizeof(double),
+                                         count * sizeof(double), c[col].data());
+            }
+            queue_.finish();
+        } catch (const cl::Error& e) {
+            throw std::runtime_error(describe(e));
+        }
+        for (std::size_t k = 0; k < count; ++k) to[k] = {c[0][k], c[1][k], c[2][k], c[3][k], c[4][k], c[5][k]};
+        return static_cast<double>(kSummaryColumns * count * sizeof(double));
+    }
+
+private:
+    cl::CommandQueue queue_;
+    cl::Buffer fields_, summary_;
+    std::size_t stride_, cells_;
+    std::mutex mutex_;
+};
 
 // One staging slot of the swapped mode: a pinned host buffer mapped once, the device packet
 // buffer and the kernel scratch, on its own in-order queue.
@@ -103,18 +151,31 @@ template <class Real> struct OpenClEngine<Real>::Impl {
     // the buffer's own host memory, which the driver need not copy (clEnqueueReadBuffer /
     // clEnqueueWriteBuffer on host_ptr + offset, all commands on the buffer finished), and no
     // second copy of the fields exists. Bytes are counted as a discrete device moves them.
+    // With device summaries (ibd_stats.cl; fp64 devices) the stepped slots' fields stay on
+    // the device after an advance: only their summaries' first columns come down, and the pool
+    // fetches a field when the host reads it (ParticlePool::hold_on_device).
     struct Resident {
         cl::Buffer buffer;
         std::uint64_t generation = 0;
         std::size_t values = 0;         // the buffer covers the pool's capacity
         std::uint64_t synced_epoch = 0; // host writes stamped from here on are not uploaded yet
+        cl::Buffer summary;             // kSummaryColumns columns of `stride` doubles
+        std::size_t stride = 0;         // the pool's capacity in particles
+        std::shared_ptr<HeldFields<Real>> held;
     };
     std::map<std::uint64_t, Resident> residents;
     bool zero_copy = false;
     Resident& resident_for(ParticlePool<Real>& pool);
     void upload_written(ParticlePool<Real>& pool, Resident& r);
     void download_stepped(ParticlePool<Real>& pool, Resident& r);
+    void hold_stepped(ParticlePool<Real>& pool, Resident& r, const PoolPlan<Real>& plan);
     void ensure_resident_scratch();
+    // Field summaries on the device (kernels/ibd_stats.cl): built per grid where the device has
+    // cl_khr_fp64 (`summaries`), with each metric's cell volumes in double.
+    bool summaries = false;
+    cl::Kernel summary_kernel;
+    std::map<std::uint64_t, cl::Buffer> volumes;  // by Metric::id()
+    const cl::Buffer& volume_buffer(const Metric& metric);
 
     void log(const std::string& s) const {
         if (opt.verbose) std::cerr << "ibd opencl: " << s << "\n";
@@ -270,6 +331,9 @@ template <class Real> void OpenClEngine<Real>::Impl::prepare_programs(int n) {
         rkl2_fused = cl::Kernel(f, "ibd_rkl2_stage");
     }
     fct = cl::Kernel();  // built when a plan first asks for euler-fct (upload_plan)
+    summaries = dev.has_fp64 && opt.device_summaries;
+    if (summaries)
+        summary_kernel = cl::Kernel(programs.get(dev, kStatsFile, grid_options), "ibd_field_summary");
     grid = n;
     log("grid " + std::to_string(n) + ": " + (fused ? "fused kernels" : "two-pass euler kernel") +
         ", options " + grid_options);
@@ -443,6 +507,12 @@ typename OpenClEngine<Real>::Impl::Resident& OpenClEngine<Real>::Impl::resident_
                          : device_buffer<Real>(dev.context, values);
     r.generation = pool.storage_generation();
     r.values = values;
+    if (summaries) {
+        r.stride = std::max<std::size_t>(pool.capacity(), 1);
+        r.summary = device_buffer<double>(dev.context, kSummaryColumns * r.stride);
+        r.held = std::make_shared<HeldFields<Real>>(cl::CommandQueue(dev.context, dev.device), r.buffer,
+                                                    r.summary, r.stride, pool.cells());
+    }
     return r;
 }
 
@@ -476,6 +546,48 @@ void OpenClEngine<Real>::Impl::download_stepped(ParticlePool<Real>& pool, Reside
     }
 }
 
+template <class Real> const cl::Buffer& OpenClEngine<Real>::Impl::volume_buffer(const Metric& metric) {
+    cl::Buffer& b = volumes[metric.id()];
+    if (b() == nullptr) {
+        const std::vector<double>& v = metric.volume();
+        b = device_buffer<double>(dev.context, v.size());
+        slots[0].queue.enqueueWriteBuffer(b, CL_TRUE, 0, v.size() * sizeof(double), v.data());
+        bytes += static_cast<double>(v.size() * sizeof(double));
+    }
+    return b;
+}
+
+// The stepped slots stay on the device: their summaries are formed there (ibd_stats.cl) and come
+// down (the statistics columns the fix keeps current every thermal step), and the pool holds the
+// fields (ParticlePool::hold_on_device).
+template <class Real>
+void OpenClEngine<Real>::Impl::hold_stepped(ParticlePool<Real>& pool, Resident& r, const PoolPlan<Real>& plan) {
+    const auto stepped = runs_of(pool.size(), [&](std::size_t i) { return !pool.on_host(i); });
+    cl::Kernel& k = summary_kernel;
+    for (const auto& [first, count] : stepped) {
+        int a = 0;
+        k.setArg(a++, static_cast<int>(first));
+        k.setArg(a++, static_cast<int>(count));
+        k.setArg(a++, r.buffer);
+        k.setArg(a++, static_cast<int>(first));
+        k.setArg(a++, volume_buffer(pool.metric()));
+        k.setArg(a++, kface);
+        k.setArg(a++, barea);
+        k.setArg(a++, bpatch);
+        k.setArg(a++, params);
+        k.setArg(a++, plan.param_stride);
+        k.setArg(a++, r.summary);
+        k.setArg(a++, static_cast<int>(r.stride));
+        slots[0].queue.enqueueNDRangeKernel(k, cl::NullRange, cl::NDRange(count), cl::NullRange);
+    }
+    slots[0].queue.finish();
+    for (const auto& [first, count] : stepped) {
+        std::vector<FieldSummary> s(count);
+        bytes += r.held->fetch_summaries(first, count, s.data());
+        for (std::size_t m = 0; m < count; ++m) pool.hold_on_device(r.held, first + m, s[m]);
+    }
+}
+
 template <class Real>
 void OpenClEngine<Real>::Impl::run_resident(ParticlePool<Real>& pool, const PoolPlan<Real>& plan) {
     ensure_resident_scratch();
@@ -493,7 +605,8 @@ void OpenClEngine<Real>::Impl::run_resident(ParticlePool<Real>& pool, const Pool
                first, count, first, 0, plan.max_substeps, plan.param_stride);
     }
     for (Slot<Real>& s : slots) s.queue.finish();
-    download_stepped(pool, r);
+    if (summaries) hold_stepped(pool, r, plan);
+    else download_stepped(pool, r);
 }
 
 template <class Real>
@@ -537,6 +650,7 @@ template <class Real> void OpenClEngine<Real>::Impl::drain(Slot<Real>& s, Partic
 template <class Real>
 void OpenClEngine<Real>::Impl::run_swapped(ParticlePool<Real>& pool, const PoolPlan<Real>& plan) {
     const std::size_t cells = pool.cells(), np = pool.size();
+    pool.fetch_all();  // packets are staged from the host copy
     for (Slot<Real>& s : slots) ensure_slot(s, packet, cells);
     const long k = opt.residency_substeps > 0 ? opt.residency_substeps : plan.max_substeps;
     const long rounds = (plan.max_substeps + k - 1) / k;
@@ -616,7 +730,9 @@ PoolAdvanceReport OpenClEngine<Real>::advance(ParticlePool<Real>& pool, double d
     rep.max_substeps = plan.max_substeps;
     rep.cell_updates = static_cast<double>(plan.sweeps) * static_cast<double>(pool.cells());
     rep.bytes_host_device = m.bytes;
-    rep.bad_particle = first_bad_particle(pool);
+    rep.bad_particle = -1;  // a non-finite cell makes the stored heat non-finite
+    for (std::size_t i = 0; i < pool.size() && rep.bad_particle < 0; ++i)
+        if (!pool.on_host(i) && !std::isfinite(pool.energy(i))) rep.bad_particle = static_cast<long>(i);
     if (rep.bad_particle >= 0) {
         rep.ok = false;
         rep.message = "non-finite temperature in particle " + std::to_string(rep.bad_particle);
@@ -633,7 +749,8 @@ namespace ibd::ocl {
 
 const char* const kOptionKeywords =
     "mode resident|swapped, device SPEC, packet P, queues Q, swap_memory BYTES, residency K, "
-    "chunk C, local L, poison yes|no, contract yes|no, threads T, verbose yes|no, zero_copy yes|no";
+    "chunk C, local L, poison yes|no, contract yes|no, threads T, verbose yes|no, zero_copy yes|no, "
+    "summaries yes|no";
 
 namespace {
 
@@ -677,6 +794,7 @@ void set_option(EngineOptions& o, const std::string& key, const std::string& v) 
     else if (key == "contract") o.contract = yes_no(key, v);
     else if (key == "verbose") o.verbose = yes_no(key, v);
     else if (key == "zero_copy") o.zero_copy = yes_no(key, v);
+    else if (key == "summaries") o.device_summaries = yes_no(key, v);
     else throw std::invalid_argument("opencl: unknown keyword '" + key + "' (" + kOptionKeywords + ")");
 }
 

@@ -48,6 +48,9 @@ struct EngineOptions {
     bool zero_copy = true;            // on a host-unified device (pocl): resident, the device
                                       // buffer wraps the pool's storage (no second copy);
                                       // swapped, the kernels run on the pinned buffers
+    bool device_summaries = true;     // resident on a cl_khr_fp64 device: the stepped fields stay
+                                      // on the device, their summaries (ibd_stats.cl) come down,
+                                      // the pool fetches a field when the host reads it
     // Debug/test hook: called after particles [first, first + count) were handed to the
     // device (staged and, with poison, NaN-filled in the pool) and before they come back.
     std::function<void(std::size_t first, std::size_t count)> on_device;
@@ -88,7 +91,7 @@ template <class Real> std::unique_ptr<OpenClEngine<Real>> make_engine(const Engi
 }
 
 // Sets one option from a keyword (mode, device, packet, queues, swap_memory, residency, chunk,
-// local, poison, contract, threads, verbose, zero_copy: values as text, yes/no for switches). Throws
+// local, poison, contract, threads, verbose, zero_copy, summaries: values as text, yes/no for switches). Throws
 // std::invalid_argument naming the keyword and the accepted ones.
 void set_option(EngineOptions& o, const std::string& key, const std::string& value);
 extern const char* const kOptionKeywords;

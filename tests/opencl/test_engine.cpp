@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
+#include <initializer_list>
+#include <utility>
 
 #include "ibd/memory.hpp"
 #include "opencl/engine.hpp"
@@ -220,10 +222,12 @@ TEST(OpenClEngine, ZeroCopyFollowsThePoolFloat) {
 }
 
 // Resident between advances: an advance uploads only the slots written on the host since the
-// last one (fill, add, a slot remove() filled) that the engine steps, and downloads only the
-// slots it stepped; a slot the host steps meanwhile goes up when the engine steps it again.
-// With zero_copy no (a separate device copy) a slot not uploaded would keep its old values, so
-// agreeing with the CPU engine shows that every write reached the device.
+// last one (fill, add, a slot remove() filled) that the engine steps, and brings down only the
+// summaries of the slots it stepped (their fields stay on the device until the host reads them:
+// max_rel_diff here reads every field, counted by the pool, not by the advance); a slot the host
+// steps meanwhile goes up when the engine steps it again. With zero_copy no (a separate device
+// copy) a slot not uploaded would keep its old values, so agreeing with the CPU engine shows
+// that every write reached the device.
 TEST(OpenClEngine, ResidentMovesOnlyWrittenAndSteppedSlots) {
     SKIP_WITHOUT_OPENCL();
     for (const bool zero_copy : {false, true}) {
@@ -244,22 +248,109 @@ TEST(OpenClEngine, ResidentMovesOnlyWrittenAndSteppedSlots) {
             return rep.bytes_host_device;
         };
         auto none = [](ibd::ParticlePool<double>&) {};
-        const double first = both(none), steady = both(none);
-        EXPECT_GE(first, 20 * row);  // every field up, every field down
-        EXPECT_GE(steady, 10 * row);  // every stepped field down ...
-        EXPECT_LT(steady, 11 * row);  // ... and nothing up but the plan tables
+        const double first = both(none), fetched = ocl->fetched_bytes(), steady = both(none);
+        EXPECT_GE(first, 10 * row);           // every field up (and the geometry), none down ...
+        EXPECT_DOUBLE_EQ(fetched, 10 * row);  // ... until the host read them all
+        EXPECT_LT(steady, row);  // nothing up or down but the tables and the summaries
+        EXPECT_DOUBLE_EQ(ocl->fetched_bytes() - fetched, 10 * row);
         EXPECT_DOUBLE_EQ(both([](auto& p) { p.fill(3, 333.0); }) - steady, row);
         // Slot 5 on the host: neither down nor up, though the host writes it meanwhile.
         const double hosted = both([](auto& p) {
             p.set_on_host(5, true);
             p.fill(5, 320.0);
         });
-        EXPECT_LE(hosted, steady - row);
+        EXPECT_LT(hosted, steady);  // one summary fewer
         const double back = both([](auto& p) { p.set_on_host(5, false); });  // goes up now
         EXPECT_DOUBLE_EQ(back - steady, row);
         both([](auto& p) { p.remove(2); });  // the last slot moves into slot 2
         both(none);
     }
+}
+
+// The stepped fields stay on the device (ParticlePool::hold_on_device): the host copy is stale
+// (NaN with poison) until something reads it; the summaries the advance brought down give the
+// statistics and the stored heat of field_stats to round-off without a field crossing; any read, removal, growth or copy
+// of the pool fetches what it needs first, so results equal the CPU engine's throughout.
+template <class Real> void expect_fields_stay_on_the_device(double tol) {
+    for (const bool poison : {false, true}) {
+        SCOPED_TRACE(poison ? "poison" : "plain");
+        auto cpu = make_pool<Real>(kGrid, 9), ocl = make_pool<Real>(kGrid, 9);
+        ibd::CpuPoolEngine<Real> c(1);
+        ibd::ocl::EngineOptions o;
+        o.poison = poison;  // also a separate device copy (zero copy off)
+        ibd::ocl::OpenClEngine<Real> e(o);
+        const double dt = 4.0 * cpu->substep_limit(0) * 0.999;
+        const double row = static_cast<double>(ocl->cells() * sizeof(Real));
+        ocl->set_on_host(4, true);  // the host keeps this one
+        cpu->set_on_host(4, true);
+        ASSERT_TRUE(c.advance(*cpu, dt).ok);
+        ASSERT_TRUE(e.advance(*ocl, dt).ok);
+        EXPECT_EQ(ocl->held_count(), 8u);
+        EXPECT_FALSE(ocl->held(4));
+        if (poison) EXPECT_TRUE(std::isnan(ocl->storage()[2 * ocl->cells() + 5]));  // stale host copy
+        EXPECT_EQ(ocl->fetched_bytes(), 0.0);
+        for (std::size_t i = 0; i < ocl->size(); ++i) {  // statistics without the cells
+            const ibd::Stats a = ocl->stats(i), b = cpu->stats(i);
+            const std::initializer_list<std::pair<double, double>> columns = {
+                {a.mean_T, b.mean_T},         {a.min_T, b.min_T},         {a.max_T, b.max_T},
+                {a.center_T, b.center_T},     {a.surface_T, b.surface_T}, {a.heat_rate_W, b.heat_rate_W},
+                {a.energy_J, b.energy_J}};
+            for (const auto& [x, y] : columns)
+                EXPECT_NEAR(x, y, tol * std::max(1.0, std::fabs(y))) << "particle " << i;
+            EXPECT_NEAR(ocl->energy(i), cpu->energy(i), tol * std::fabs(cpu->energy(i)));
+        }
+        EXPECT_EQ(ocl->held_count(), 8u);  // no field came down for them
+        EXPECT_EQ(ocl->fetched_bytes(), 0.0);
+        // A read fetches exactly that field.
+        const double before = ocl->fetched_bytes();
+        const double fetched_value = std::as_const(*ocl).field(2)[5], expected = cpu->field(2)[5];
+        EXPECT_NEAR(fetched_value, expected, tol * std::fabs(expected));
+        EXPECT_DOUBLE_EQ(ocl->fetched_bytes() - before, row);
+        EXPECT_EQ(ocl->held_count(), 7u);
+        // A copy fetches into the original first; removal and growth keep every field.
+        const ibd::ParticlePool<Real> copy = *ocl;
+        EXPECT_EQ(ocl->held_count(), 0u);
+        EXPECT_EQ(max_rel_diff(copy, *cpu), 0.0);
+        ASSERT_TRUE(e.advance(*ocl, dt).ok);
+        ASSERT_TRUE(c.advance(*cpu, dt).ok);
+        ocl->remove(1);  // the last (held) slot moves into slot 1
+        cpu->remove(1);
+        for (ibd::ParticlePool<Real>* p : {ocl.get(), cpu.get()}) {  // beyond the capacity: growth
+            const std::vector<ibd::PatchBc> values = p->boundary(0).values;
+            for (std::size_t k = 0, more = 2 * p->capacity(); k < more; ++k)
+                p->fill(p->add(1.0, {2.0, 1000.0, 900.0}, values), 310.0);
+        }
+        ASSERT_TRUE(e.advance(*ocl, dt).ok);
+        ASSERT_TRUE(c.advance(*cpu, dt).ok);
+        EXPECT_LT(max_rel_diff(*ocl, *cpu), tol);
+    }
+}
+
+TEST(OpenClEngine, FieldsStayOnTheDeviceUntilReadDouble) {
+    SKIP_WITHOUT_OPENCL();
+    expect_fields_stay_on_the_device<double>(1e-12);
+}
+
+TEST(OpenClEngine, FieldsStayOnTheDeviceUntilReadFloat) {
+    SKIP_WITHOUT_OPENCL();
+    expect_fields_stay_on_the_device<float>(1e-5);
+}
+
+// summaries no: the stepped fields come down with every advance, as before.
+TEST(OpenClEngine, SummariesOffDownloadsTheSteppedFields) {
+    SKIP_WITHOUT_OPENCL();
+    auto cpu = make_pool<double>(kGrid, 5), ocl = make_pool<double>(kGrid, 5);
+    ibd::ocl::EngineOptions o;
+    ibd::ocl::set_option(o, "summaries", "no");
+    ibd::ocl::OpenClEngine<double> e(o);
+    const double dt = 3.0 * cpu->substep_limit(0) * 0.999, row = kGrid * kGrid * kGrid * sizeof(double);
+    ASSERT_TRUE(ibd::CpuPoolEngine<double>(1).advance(*cpu, dt).ok);
+    const ibd::PoolAdvanceReport rep = e.advance(*ocl, dt);
+    ASSERT_TRUE(rep.ok);
+    EXPECT_EQ(ocl->held_count(), 0u);
+    EXPECT_GE(rep.bytes_host_device, 10 * row);  // every field up and down
+    EXPECT_LT(max_rel_diff(*ocl, *cpu), 1e-12);
+    EXPECT_THROW(ibd::ocl::set_option(o, "summaries", "maybe"), std::invalid_argument);
 }
 
 // The memory a resident advance adds: with zero copy on a host-unified device (pocl) the fields

@@ -55,6 +55,7 @@ template <class Real> struct Kernel;
     IBD_KERNEL_FORWARD(NS, face_flux_conducting, ibd_face_flux_conducting)     \
     IBD_KERNEL_FORWARD(NS, boundary_flux_conducting, ibd_boundary_flux_conducting) \
     IBD_KERNEL_FORWARD(NS, stored_heat_increment, ibd_stored_heat_increment)   \
+    IBD_KERNEL_FORWARD(NS, surface_temperature, ibd_surface_temperature)       \
     IBD_KERNEL_FORWARD(NS, cell_gradients_inline, ibd_cell_gradients)
 
 template <> struct Kernel<double> { IBD_KERNEL_TABLE(kernel_double) };

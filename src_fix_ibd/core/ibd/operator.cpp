@@ -88,17 +88,8 @@ double surface_mean_temperature(const OperatorView<Real>& op, const Real* t) {
     for_each_boundary_face_indexed(op.n, [&](std::size_t bf, std::size_t kdd, std::size_t cell) {
         const Real* q = op.patch + IBD_PATCH_STRIDE * op.bpatch[bf];
         const double a = op.barea[bf];
-        const double tp = t[cell];
-        double ts = tp;
-        if (static_cast<int>(q[0]) == IBD_BC_DIRICHLET) {
-            ts = q[1];
-        } else if (static_cast<int>(q[0]) == IBD_BC_ROBIN) {
-            // Flux continuity G (ts - tp) = hA (t_inf - ts).
-            const double g = 2.0 * op.flux_scale * op.kface[kdd];
-            const double ha = q[2] * op.area_scale * a;
-            ts = (g * tp + ha * q[3]) / (g + ha);
-        }
-        weighted += a * ts;
+        weighted += a * Kernel<Real>::surface_temperature(static_cast<int>(q[0]), q[1], q[2], q[3], op.kface[kdd],
+                                                          op.barea[bf], t[cell], op.flux_scale, op.area_scale);
         area += a;
     });
     return weighted / area;

@@ -29,6 +29,7 @@ ParticlePool<Real>::ParticlePool(std::shared_ptr<const Metric> metric,
     if (map_->n() != metric_->n())
         throw std::invalid_argument("pool: boundary map grid does not match the metric grid");
     cells_ = metric_->cells();
+    for (const double v : metric_->volume()) volume_sum_ += v;  // field_stats' `total`
 }
 
 template <class Real>
@@ -42,6 +43,7 @@ std::size_t ParticlePool<Real>::add(double scale, const Material& material,
                                     " patch values given, the map has " +
                                     std::to_string(patch_count()) + " (adiabatic + one per rule)");
     const std::size_t i = size();
+    before_growth(i + 1);
     const Real* before = field_.data();
     field_.resize((i + 1) * cells_, Real(0));
     note_storage(before);
@@ -55,14 +57,19 @@ std::size_t ParticlePool<Real>::add(double scale, const Material& material,
     owner_.push_back(owner);
     on_host_.push_back(0);
     written_.push_back(write_epoch_);
+    held_.push_back(0);
+    summary_.emplace_back();
+    summary_valid_.push_back(0);
     set_patch_values(i, values);  // also computes the limits
     return i;
 }
 
 template <class Real> std::size_t ParticlePool<Real>::remove(std::size_t i) {
     const std::size_t last = size() - 1;
+    release(i);  // its field goes: not fetched
     if (i != last) {
-        std::copy(field(last), field(last) + cells_, field(i));
+        const Real* from = std::as_const(*this).field(last);  // fetched if held
+        std::copy(from, from + cells_, overwrite(i));
         const std::size_t ps = patch_count() * IBD_PATCH_STRIDE;
         std::copy(patch_.begin() + last * ps, patch_.begin() + (last + 1) * ps,
                   patch_.begin() + i * ps);
@@ -89,6 +96,9 @@ template <class Real> std::size_t ParticlePool<Real>::remove(std::size_t i) {
     owner_.pop_back();
     on_host_.pop_back();
     written_.pop_back();
+    held_.pop_back();
+    summary_.pop_back();
+    summary_valid_.pop_back();
     return last;
 }
 
@@ -153,13 +163,14 @@ template <class Real> OperatorView<Real> ParticlePool<Real>::view(std::size_t i)
 }
 
 template <class Real> void ParticlePool<Real>::fill(std::size_t i, double t0) {
-    std::fill(field(i), field(i) + cells_, static_cast<Real>(t0));
+    Real* t = overwrite(i);
+    std::fill(t, t + cells_, static_cast<Real>(t0));
     restart_ledger(i);
 }
 
 template <class Real>
 void ParticlePool<Real>::set_field(std::size_t i, const std::function<double(const Vec3&)>& f) {
-    Real* t = field(i);
+    Real* t = overwrite(i);
     for (std::size_t c = 0; c < cells_; ++c) {
         Vec3 x = metric_->cell_centre(c);
         for (double& v : x) v *= scale_[i];
@@ -174,15 +185,71 @@ template <class Real> void ParticlePool<Real>::restart_ledger(std::size_t i) {
 }
 
 template <class Real> double ParticlePool<Real>::energy(std::size_t i) const {
+    if (const FieldSummary* s = summary(i)) return s->weighted * mass_scale(i);  // field_energy's product
     return field_energy(*metric_, field(i), mass_scale(i));
 }
 
-// The same statistics as ParticleSolver::stats() (one function serves both).
+// The same statistics as ParticleSolver::stats() (one function serves both). A field a device
+// holds gives them from its summary, formed there as field_stats forms them.
 template <class Real> Stats ParticlePool<Real>::stats(std::size_t i) const {
     double src = 0;
     for (const PointSource& p : sources_[i]) src += p.watts;
+    if (const FieldSummary* s = summary(i)) {
+        Stats st;
+        st.mean_T = s->weighted / volume_sum_;
+        st.min_T = s->min_T;
+        st.max_T = s->max_T;
+        st.center_T = s->center_T;
+        st.surface_T = s->surface_T;
+        st.heat_rate_W = s->boundary_rate_W + src;
+        st.energy_J = s->weighted * mass_scale(i);
+        return st;
+    }
     return field_stats(*metric_, view(i), field(i), src, mass_scale(i));
 }
+
+template <class Real>
+void ParticlePool<Real>::hold_on_device(const std::shared_ptr<DeviceFields<Real>>& device, std::size_t i,
+                                        const FieldSummary& s) {
+    if (device_ && device_ != device) fetch_all();  // held by another device
+    device_ = device;
+    copy_fetches_.owner = this;
+    if (!held_[i]) ++held_count_;
+    held_[i] = 1;
+    summary_[i] = s;
+    summary_valid_[i] = 1;
+}
+
+template <class Real> void ParticlePool<Real>::fetch_held(std::size_t i) const {
+    std::lock_guard<std::mutex> lock(*fetch_lock_.m);
+    if (!held(i)) return;  // another thread fetched it
+    fetched_bytes_ += device_->fetch_fields(i, 1, const_cast<Real*>(field_.data()) + i * cells_);
+    release(i);
+}
+
+namespace {
+// Runs [first, first + count) of consecutive slots i < n with keep(i).
+template <class Keep> std::vector<std::pair<std::size_t, std::size_t>> slot_runs(std::size_t n, Keep keep) {
+    std::vector<std::pair<std::size_t, std::size_t>> runs;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!keep(i)) continue;
+        if (!runs.empty() && runs.back().first + runs.back().second == i) ++runs.back().second;
+        else runs.push_back({i, 1});
+    }
+    return runs;
+}
+}  // namespace
+
+template <class Real> void ParticlePool<Real>::fetch_all() const {
+    if (held_count_ == 0) return;
+    std::lock_guard<std::mutex> lock(*fetch_lock_.m);
+    const std::shared_ptr<DeviceFields<Real>> device = device_;  // release() drops device_
+    for (const auto& [first, count] : slot_runs(size(), [&](std::size_t i) { return held(i); })) {
+        fetched_bytes_ += device->fetch_fields(first, count, const_cast<Real*>(field_.data()) + first * cells_);
+        for (std::size_t i = first; i < first + count; ++i) release(i);
+    }
+}
+
 
 template <class Real> void ParticlePool<Real>::pack(std::size_t i, double* out) const {
     const Real* t = field(i);
@@ -194,7 +261,7 @@ template <class Real> void ParticlePool<Real>::pack(std::size_t i, double* out) 
 }
 
 template <class Real> void ParticlePool<Real>::unpack(std::size_t i, const double* in) {
-    Real* t = field(i);
+    Real* t = overwrite(i);
     for (std::size_t c = 0; c < cells_; ++c) t[c] = static_cast<Real>(in[c]);
     ledger_[i].initial_J = in[cells_ + 0];
     ledger_[i].boundary_J = in[cells_ + 1];
@@ -394,6 +461,7 @@ std::vector<Group> make_groups(const ParticlePool<Real>& pool, double dt, int th
 template <class Real>
 PoolAdvanceReport CpuPoolEngine<Real>::advance(ParticlePool<Real>& pool, double dt) {
     PoolAdvanceReport rep;
+    pool.fetch_all();  // fields another engine left on its device, in one batch
     const std::size_t cells = pool.cells();
     long total = 0, worst = 0;
     const std::shared_ptr<const SweepTable<Real>> table = sweep_table<Real>(pool.metric_ptr());
@@ -534,6 +602,13 @@ std::size_t PoolRegistry::field_bytes() const {
     std::size_t sum = 0;
     for (const auto& entry : double_) sum += entry.second->field_bytes();
     for (const auto& entry : float_) sum += entry.second->field_bytes();
+    return sum;
+}
+
+double PoolRegistry::fetched_bytes() const {
+    double sum = 0;
+    for (const auto& entry : double_) sum += entry.second->fetched_bytes();
+    for (const auto& entry : float_) sum += entry.second->fetched_bytes();
     return sum;
 }
 

@@ -26,6 +26,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <utility>
 #include <vector>
@@ -67,6 +68,24 @@ template <class Real> struct PoolPlan {
 constexpr int kPoolParamHead = IBD_PARAM_HEAD;
 constexpr int kPoolInfoStride = IBD_INFO_STRIDE;
 
+// What the host needs of a field an engine left on its device (ParticlePool::hold_on_device):
+// the sums and extremes of field_stats, formed as it forms them (docs/opencl.md "Fields on the
+// device"), from which stats() and energy() follow without the cells.
+struct FieldSummary {
+    double weighted = 0;  // sum over cells of unit-shape volume x T: stored heat / (rho c_p L^3)
+    double min_T = 0, max_T = 0, center_T = 0, surface_T = 0;
+    double boundary_rate_W = 0;  // heat rate through the boundary, sources not included
+};
+
+// An engine's device copy of a pool's fields, for the fields the host copy lacks (held slots).
+// Thread-safe: several threads of the fix may fetch at once.
+template <class Real> class DeviceFields {
+public:
+    virtual ~DeviceFields() = default;
+    // Particles [first, first + count) into `to` (count x cells values); returns the bytes moved.
+    virtual double fetch_fields(std::size_t first, std::size_t count, Real* to) = 0;
+};
+
 template <class Real> class ParticlePool {
 public:
     ParticlePool(std::shared_ptr<const Metric> metric, std::shared_ptr<const PatchMap> map);
@@ -88,6 +107,7 @@ public:
     // Room for `particles` fields in place: adding up to that many then never reallocates (a
     // reallocation holds the old and the new array at once, up to twice the fields).
     void reserve(std::size_t particles) {
+        before_growth(particles);
         const Real* before = field_.data();
         field_.reserve(particles * cells_);
         patch_.reserve(particles * patch_count() * IBD_PATCH_STRIDE);
@@ -116,17 +136,46 @@ public:
     void set_on_host(std::size_t i, bool on) { on_host_[i] = on ? 1 : 0; }
     bool on_host(std::size_t i) const { return on_host_[i] != 0; }
 
-    // Writable access marks the slot written on the host (see written_since).
+    // Writable access marks the slot written on the host (see written_since). Every access
+    // brings a field held on a device to the host first (hold_on_device).
     Real* field(std::size_t i) {
-        written_[i] = write_epoch_;
+        fetch(i);
+        return overwrite(i);
+    }
+    const Real* field(std::size_t i) const {
+        fetch(i);
         return field_.data() + i * cells_;
     }
-    const Real* field(std::size_t i) const { return field_.data() + i * cells_; }
     Real* data() {
+        fetch_all();
         std::fill(written_.begin(), written_.end(), write_epoch_);
+        std::fill(summary_valid_.begin(), summary_valid_.end(), 0);
         return field_.data();
     }
-    const Real* data() const { return field_.data(); }
+    const Real* data() const {
+        fetch_all();
+        return field_.data();
+    }
+
+    // Fields held on a device (docs/opencl.md "Fields on the device"). An engine that keeps the
+    // fields on its device between advances may leave a stepped slot's newer field there: it
+    // hands the pool its summary and `device`, which can fetch it. The host copy of a held slot
+    // is stale; every host access to its cells (field, data, pack, remove, growth) fetches it
+    // first, so no host code can read a stale field. The summary serves energy() and stats()
+    // without the cells while the field is unchanged.
+    // A slot held by another device is fetched before `device` takes the pool.
+    void hold_on_device(const std::shared_ptr<DeviceFields<Real>>& device, std::size_t i,
+                        const FieldSummary& summary);
+    bool held(std::size_t i) const { return held_count_ > 0 && held_[i] != 0; }
+    std::size_t held_count() const { return held_count_; }
+    // The summary of the field as it is now (set by hold_on_device), or null once it changed.
+    const FieldSummary* summary(std::size_t i) const { return summary_valid_[i] ? &summary_[i] : nullptr; }
+    void fetch_all() const;  // every held field to the host
+    // Slot i's field is about to be replaced (a lumped particle's deferred value): a held field
+    // is dropped unfetched, the summary forgotten, the slot marked written.
+    void discard(std::size_t i) { overwrite(i); }
+    // Bytes of fields fetched from a device so far.
+    double fetched_bytes() const { return fetched_bytes_; }
 
     // Host writes, for an engine that keeps the fields on a device between advances: every
     // writable access (field(i), data(), fill, set_field, unpack, add, the slot remove() fills)
@@ -157,8 +206,10 @@ public:
     // Sub-step count and size for an advance by dt (the euler scheme's rule).
     long substeps(std::size_t i, double dt) const;
 
+    // From the summary while there is one (hold_on_device), else from the cells.
     Stats stats(std::size_t i) const;
     double energy(std::size_t i) const;
+
     Ledger& ledger(std::size_t i) { return ledger_[i]; }
     const Ledger& ledger(std::size_t i) const { return ledger_[i]; }
 
@@ -191,7 +242,43 @@ private:
     void note_storage(const Real* before) {
         if (field_.data() != before) ++generation_;
     }
+    // Slot i's cells for writing them all: a held field is dropped, not fetched.
+    Real* overwrite(std::size_t i) {
+        release(i);
+        written_[i] = write_epoch_;
+        summary_valid_[i] = 0;
+        return field_.data() + i * cells_;
+    }
+    void fetch(std::size_t i) const {
+        if (held(i)) fetch_held(i);
+    }
+    void fetch_held(std::size_t i) const;
+    void release(std::size_t i) const {  // the host copy is current (or about to be overwritten)
+        if (!held(i)) return;
+        held_[i] = 0;
+        if (--held_count_ > 0) return;
+        device_.reset();
+        copy_fetches_.owner = nullptr;
+    }
+    // Growth moves the field array: held fields come to the host first.
+    void before_growth(std::size_t particles) {
+        if (held_count_ > 0 && particles > capacity()) fetch_all();
+    }
 
+    // Declared first, so copied first: a copy of a pool holding fields on a device fetches
+    // them into the original before the other members are copied (the copy holds nothing).
+    struct CopyFetches {
+        const ParticlePool* owner = nullptr;  // set while fields are held
+        CopyFetches() = default;
+        CopyFetches(const CopyFetches& o) {
+            if (o.owner) o.owner->fetch_all();
+        }
+        CopyFetches& operator=(const CopyFetches& o) {
+            if (o.owner) o.owner->fetch_all();
+            return *this;
+        }
+    };
+    mutable CopyFetches copy_fetches_;
     struct UniqueId {  // a fresh value for every pool, copies and assigned pools included
         std::uint64_t value;
         UniqueId() : value(next_object_id()) {}
@@ -219,6 +306,21 @@ private:
     std::vector<Ledger> ledger_;
     std::vector<std::size_t*> owner_;  // add's `owner` (may be null)
     std::vector<char> on_host_;
+    // Device holds (hold_on_device); mutable: a read of a held field fetches it.
+    mutable std::vector<char> held_;
+    mutable std::size_t held_count_ = 0;
+    mutable std::shared_ptr<DeviceFields<Real>> device_;
+    mutable std::vector<FieldSummary> summary_;
+    mutable std::vector<char> summary_valid_;
+    mutable double fetched_bytes_ = 0;
+    double volume_sum_ = 0;  // sum of the unit-shape cell volumes, in field_stats' order
+    struct FetchLock {  // one fetch at a time (threads of the fix); copies get their own
+        std::unique_ptr<std::mutex> m = std::make_unique<std::mutex>();
+        FetchLock() = default;
+        FetchLock(const FetchLock&) : FetchLock() {}
+        FetchLock& operator=(const FetchLock&) { return *this; }
+    };
+    FetchLock fetch_lock_;
 };
 
 // The pools of one owner (the fix): one per (metric, patch map, precision), made on first use.
@@ -238,6 +340,8 @@ public:
     // Called by a solver before it adds itself to `pool`.
     template <class Real> void before_add(ParticlePool<Real>& pool);
     std::size_t field_bytes() const;  // every pool's fields
+    // Bytes fetched from devices so far, every pool (ParticlePool::hold_on_device).
+    double fetched_bytes() const;
 
 private:
     using Key = std::pair<std::uint64_t, std::uint64_t>;

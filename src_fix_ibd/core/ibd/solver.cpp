@@ -284,7 +284,8 @@ public:
         double src = 0;
         for (const PointSource& p : sources()) src += p.watts;
         if (lumped_and_uniform()) return lumped_stats(src);
-        Stats st = field_stats(*metric_, view(), field(), src, mass_scale());
+        materialize();
+        Stats st = pool_->stats(slot_);  // from the cells, or a device's summary of them
         if (properties_) {  // [properties hook] rho V H(T) with a c_p table; faces at k(T)
             st.energy_J = energy();
             st.heat_rate_W = src + property_boundary_heat_rate(view(), *metric_, boundary(), scale(), material().k,
@@ -303,7 +304,7 @@ public:
             energy_ = properties_  // [properties hook] rho V H(T) with a c_p table
                           ? property_energy(*metric_, field(), scale, material().rho * this->scale() * this->scale() * this->scale(), *properties_)
                       : uniform_ == kUniform && lumps() ? static_cast<double>(front()) * heat_capacity()
-                                                        : field_energy(*metric_, field(), scale);
+                                                        : (materialize(), pool_->energy(slot_));
             energy_scale_ = scale;
             energy_valid_ = true;
         }
@@ -400,6 +401,12 @@ private:
             if (p.watts != 0) return false;
         if (generation_.active()) return false;
         const Boundary& b = boundary();
+        // A field a device holds: its extremes (the same test; holds_within(lo, hi) implies it at
+        // every temperature between them), rounded as the pass below rounds the spread.
+        if (const FieldSummary* s = deferred_ ? nullptr : pool_->summary(slot_)) {
+            const Real lo = static_cast<Real>(s->min_T), hi = static_cast<Real>(s->max_T);
+            return hi - lo <= tol && b.holds_within(lo, hi, tol);
+        }
         // Necessary (lo <= front <= hi), and it spares the pass over a field in a driving boundary.
         Real lo = front(), hi = lo;
         if (!b.holds_within(lo, lo, tol)) return false;
@@ -442,6 +449,7 @@ private:
         }
         deferred_value_ = static_cast<Real>(t1);  // the cells are written when read (materialize)
         deferred_ = true;
+        pool_->discard(slot_);  // a field a device held, and its summary, are superseded
         changed(kUniform);
         Ledger& ledger = pool_->ledger(slot_);
         ledger.source_J += src * dt;
