@@ -189,6 +189,7 @@ private:
     // This run's traffic of a pool engine (backend opencl), reported by post_run.
     struct EngineTraffic {
         double bytes = 0, field_bytes = 0;
+        double table_bytes = 0;  // of `bytes`, the engine's tables (PoolAdvanceReport::bytes_tables)
         long thermal_steps = 0;
     } engine_traffic_;
     void report_engine_traffic() const;

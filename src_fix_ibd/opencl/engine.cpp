@@ -79,16 +79,36 @@ template <class Real> struct OpenClEngine<Real>::Impl {
     cl::Kernel euler_fused, rkl2_fused, fct;
     std::size_t local_mem = 0;
     std::vector<Slot<Real>> slots;
-    // Shared tables (metric + patch map), uploaded once per pool geometry.
-    const Metric* metric_key = nullptr;
-    const PatchMap* map_key = nullptr;
-    cl::Buffer kface, barea, bpatch, inv_vol, table;
-    int table_stride = 0, table_yoff = 0, table_zoff = 0;
-    std::size_t fixed_bytes = 0;
-    // Per-advance tables.
-    cl::Buffer params, info, src_cell, src_watts, coef, acc;
-    std::size_t params_cap = 0, info_cap = 0, src_cell_cap = 0, src_watts_cap = 0, coef_cap = 0,
-                acc_cap = 0;
+    // A read-only device table and a host mirror of the bytes it holds, so that an advance
+    // uploads only the elements that changed since the last one (upload_changes).
+    struct Table {
+        cl::Buffer buffer;
+        std::vector<unsigned char> mirror;  // what the buffer holds
+        std::size_t capacity = 0;           // bytes
+    };
+    // Geometry tables (metric + patch map), uploaded once per (Metric::id(), PatchMap::id()).
+    struct Geometry {
+        cl::Buffer kface, barea, bpatch, inv_vol, table;
+        int table_stride = 0, table_yoff = 0, table_zoff = 0;
+        std::size_t bytes = 0;  // device bytes of the five tables
+        std::uint64_t used = 0; // the last advance (advances) that used it
+    };
+    // A pool's plan tables (PoolPlan), keyed by the pool's id() like `residents`.
+    struct PlanTables {
+        Table params, info, src_cell, src_watts, coef, acc;
+        std::uint64_t used = 0;
+    };
+    // No hook tells the engine that a pool or geometry is gone: an entry no advance used for
+    // the last kForgetAfter advances of this engine is dropped (a pool that comes back then
+    // uploads its tables whole once, as on its first advance).
+    static constexpr std::uint64_t kForgetAfter = 64;
+    std::uint64_t advances = 0;
+    std::map<std::pair<std::uint64_t, std::uint64_t>, Geometry> geometries;
+    std::map<std::uint64_t, PlanTables> plan_tables;
+    const Geometry* geo = nullptr;   // the advance in progress's pool's
+    PlanTables* tables = nullptr;    // the advance in progress's pool's
+    std::size_t fixed_bytes = 0;     // device bytes of all geometries
+    double table_bytes = 0;          // host -> device this advance for tables (part of bytes)
     unsigned schemes = 0;            // PoolPlan::schemes of the advance in progress
     std::size_t scratch_per = 0;     // scratch reals per particle of the advance in progress
     std::vector<cl::Buffer> resident_scratch;  // resident mode, one per queue
@@ -122,20 +142,13 @@ template <class Real> struct OpenClEngine<Real>::Impl {
     int threads() const { return opt.host_threads > 0 ? opt.host_threads : omp_threads(); }
     static int omp_threads();
 
-    template <class T> void upload(cl::Buffer& buf, std::size_t& cap, const std::vector<T>& v) {
-        if (v.size() > cap || cap == 0) {
-            cap = std::max<std::size_t>(v.size(), 1);
-            buf = cl::Buffer(dev.context, CL_MEM_READ_ONLY, cap * sizeof(T));
-        }
-        if (!v.empty()) {
-            slots[0].queue.enqueueWriteBuffer(buf, CL_TRUE, 0, v.size() * sizeof(T), v.data());
-            bytes += static_cast<double>(v.size() * sizeof(T));
-        }
-    }
+    template <class T> cl::Buffer upload_whole(const std::vector<T>& v);
+    template <class T> void upload_changes(Table& t, const std::vector<T>& v);
+    void forget_unused();
 
     void upload_geometry(const ParticlePool<Real>& pool);
     void prepare_programs(int n);
-    void upload_plan(const PoolPlan<Real>& plan, std::size_t cells);
+    void upload_plan(const ParticlePool<Real>& pool, const PoolPlan<Real>& plan);
     void launch_one(cl::CommandQueue& q, const ParticlePool<Real>& pool, int sch, const cl::Buffer& fields,
                     const cl::Buffer& scratch, std::size_t first, std::size_t count,
                     std::size_t field_first, long done, long steps, int stage, int pstride);
@@ -229,28 +242,88 @@ template <class Real> EngineInfo OpenClEngine<Real>::info() const {
     return i;
 }
 
+// A fresh read-only buffer holding `v` (one element when `v` is empty: kernels need a buffer).
+template <class Real>
+template <class T>
+cl::Buffer OpenClEngine<Real>::Impl::upload_whole(const std::vector<T>& v) {
+    cl::Buffer buf(dev.context, CL_MEM_READ_ONLY, std::max<std::size_t>(v.size(), 1) * sizeof(T));
+    if (!v.empty()) {
+        slots[0].queue.enqueueWriteBuffer(buf, CL_TRUE, 0, v.size() * sizeof(T), v.data());
+        bytes += static_cast<double>(v.size() * sizeof(T));
+        table_bytes += static_cast<double>(v.size() * sizeof(T));
+    }
+    return buf;
+}
+
+// Brings table `t` to `v`: whole when its length changed (or the buffer is too small), else the
+// runs of elements that differ from the mirror, compared bytewise (a -0.0 for a 0.0 goes up).
+// Runs closer than kMergeGap elements are written as one, fewer commands for a few bytes more.
+template <class Real>
+template <class T>
+void OpenClEngine<Real>::Impl::upload_changes(Table& t, const std::vector<T>& v) {
+    constexpr std::size_t kMergeGap = 16;
+    const std::size_t n = v.size() * sizeof(T);
+    const auto* now = reinterpret_cast<const unsigned char*>(v.data());
+    if (n > t.capacity || t.buffer() == nullptr) {
+        t.capacity = std::max<std::size_t>(n, sizeof(T));
+        t.buffer = cl::Buffer(dev.context, CL_MEM_READ_ONLY, t.capacity);
+        t.mirror.clear();
+    }
+    std::vector<std::pair<std::size_t, std::size_t>> runs;  // [first, end) in elements
+    if (n != t.mirror.size()) {
+        if (n > 0) runs.push_back({0, v.size()});
+    } else {
+        for (std::size_t i = 0; i < v.size(); ++i) {
+            if (std::memcmp(now + i * sizeof(T), t.mirror.data() + i * sizeof(T), sizeof(T)) == 0) continue;
+            if (!runs.empty() && i - runs.back().second < kMergeGap) runs.back().second = i + 1;
+            else runs.push_back({i, i + 1});
+        }
+    }
+    for (const auto& [first, end] : runs) {
+        const std::size_t at = first * sizeof(T), len = (end - first) * sizeof(T);
+        slots[0].queue.enqueueWriteBuffer(t.buffer, CL_TRUE, at, len, now + at);
+        bytes += static_cast<double>(len);
+        table_bytes += static_cast<double>(len);
+    }
+    t.mirror.assign(now, now + n);
+}
+
+// Drops the geometries and plan tables no advance used for kForgetAfter advances.
+template <class Real> void OpenClEngine<Real>::Impl::forget_unused() {
+    auto stale = [&](std::uint64_t used) { return used + kForgetAfter < advances; };
+    for (auto it = geometries.begin(); it != geometries.end();)
+        it = stale(it->second.used) ? geometries.erase(it) : std::next(it);
+    for (auto it = plan_tables.begin(); it != plan_tables.end();)
+        it = stale(it->second.used) ? plan_tables.erase(it) : std::next(it);
+}
+
+// The pool's geometry tables, uploaded on the first advance of its (metric, patch map).
 template <class Real> void OpenClEngine<Real>::Impl::upload_geometry(const ParticlePool<Real>& pool) {
-    if (metric_key == &pool.metric() && map_key == &pool.map()) return;
-    const Metric& g = pool.metric();
-    std::vector<Real> kf = g.template kface<Real>(), ba = g.template barea<Real>(),
-                      iv = g.template inv_volume<Real>();
-    const std::vector<unsigned char>& ids = pool.map().ids();
-    std::size_t cap[4] = {0, 0, 0, 0};  // always fresh buffers
-    upload(kface, cap[0], kf);
-    upload(barea, cap[1], ba);
-    upload(inv_vol, cap[2], iv);
-    upload(bpatch, cap[3], ids);
-    // The fused kernels read the sweep's re-laid coefficients (sweep.hpp SweepTable).
-    const std::shared_ptr<const SweepTable<Real>> st = sweep_table<Real>(pool.metric_ptr());
-    const std::vector<Real> tab(st->plane(0), st->plane(0) + st->n() * st->plane_stride());
-    std::size_t tcap = 0;
-    upload(table, tcap, tab);
-    table_stride = static_cast<int>(st->plane_stride());
-    table_yoff = static_cast<int>(st->y_offset());
-    table_zoff = static_cast<int>(st->z_offset());
-    fixed_bytes = (kf.size() + ba.size() + iv.size() + tab.size()) * sizeof(Real) + ids.size();
-    metric_key = &g;
-    map_key = &pool.map();
+    ++advances;
+    forget_unused();
+    Geometry& e = geometries[{pool.metric().id(), pool.map().id()}];
+    e.used = advances;
+    geo = &e;
+    if (e.kface() == nullptr) {
+        const Metric& g = pool.metric();
+        const std::vector<Real> kf = g.template kface<Real>(), ba = g.template barea<Real>(),
+                                iv = g.template inv_volume<Real>();
+        const std::vector<unsigned char>& ids = pool.map().ids();
+        e.kface = upload_whole(kf);
+        e.barea = upload_whole(ba);
+        e.inv_vol = upload_whole(iv);
+        e.bpatch = upload_whole(ids);
+        // The fused kernels read the sweep's re-laid coefficients (sweep.hpp SweepTable).
+        const std::shared_ptr<const SweepTable<Real>> st = sweep_table<Real>(pool.metric_ptr());
+        const std::vector<Real> tab(st->plane(0), st->plane(0) + st->n() * st->plane_stride());
+        e.table = upload_whole(tab);
+        e.table_stride = static_cast<int>(st->plane_stride());
+        e.table_yoff = static_cast<int>(st->y_offset());
+        e.table_zoff = static_cast<int>(st->z_offset());
+        e.bytes = (kf.size() + ba.size() + iv.size() + tab.size()) * sizeof(Real) + ids.size();
+    }
+    fixed_bytes = 0;
+    for (const auto& entry : geometries) fixed_bytes += entry.second.bytes;
 }
 
 // The per-grid programs: grid and work-group size are compile-time constants of the fused
@@ -275,12 +348,16 @@ template <class Real> void OpenClEngine<Real>::Impl::prepare_programs(int n) {
         ", options " + grid_options);
 }
 
+// The plan's tables into the pool's own buffers: only what changed since its last advance.
 template <class Real>
-void OpenClEngine<Real>::Impl::upload_plan(const PoolPlan<Real>& plan, std::size_t cells) {
-    upload(params, params_cap, plan.params);
-    upload(info, info_cap, plan.info);
-    upload(src_cell, src_cell_cap, plan.src_cell);
-    upload(src_watts, src_watts_cap, plan.src_watts);
+void OpenClEngine<Real>::Impl::upload_plan(const ParticlePool<Real>& pool, const PoolPlan<Real>& plan) {
+    const std::size_t cells = pool.cells();
+    tables = &plan_tables[pool.id()];
+    tables->used = advances;
+    upload_changes(tables->params, plan.params);
+    upload_changes(tables->info, plan.info);
+    upload_changes(tables->src_cell, plan.src_cell);
+    upload_changes(tables->src_watts, plan.src_watts);
     schemes = plan.schemes;
     max_stages = 0;
     for (std::size_t i = 0; i < plan.info.size(); i += kPoolInfoStride) max_stages = std::max(max_stages, plan.info[i + 4]);
@@ -290,12 +367,12 @@ void OpenClEngine<Real>::Impl::upload_plan(const PoolPlan<Real>& plan, std::size
         throw std::runtime_error("opencl: scheme rkl2 needs the fused kernel, which does not fit grid " +
                                  std::to_string(grid) + " on '" + dev.device_name + "' (local memory " +
                                  std::to_string(local_mem) + " B): use scheme euler or backend cpu");
-    if (rkl2) upload(coef, coef_cap, plan.coef);
+    if (rkl2) upload_changes(tables->coef, plan.coef);
     if (fct_used && fct() == nullptr)
         fct = cl::Kernel(programs.get(dev, kFctFile, grid_options), "ibd_fct_packet");
     if (fct_used) {  // h and 1 / (rho c_p L^3) in the kernel's accumulation type
-        if (dev.has_fp64) upload(acc, acc_cap, plan.acc);
-        else upload(acc, acc_cap, std::vector<float>(plan.acc.begin(), plan.acc.end()));
+        if (dev.has_fp64) upload_changes(tables->acc, plan.acc);
+        else upload_changes(tables->acc, std::vector<float>(plan.acc.begin(), plan.acc.end()));
     }
     const std::size_t block = static_cast<std::size_t>(grid + 1) * grid * grid;
     scratch_per = 0;
@@ -383,22 +460,22 @@ void OpenClEngine<Real>::Impl::launch_one(cl::CommandQueue& q, const ParticlePoo
     k.setArg(a++, static_cast<int>(field_first));
     if (sch != int(PoolScheme::Euler) || two_pass) k.setArg(a++, scratch);
     if (sch != int(PoolScheme::EulerFct) && !two_pass) {
-        k.setArg(a++, table);
-        k.setArg(a++, table_stride);
-        k.setArg(a++, table_yoff);
-        k.setArg(a++, table_zoff);
+        k.setArg(a++, geo->table);
+        k.setArg(a++, geo->table_stride);
+        k.setArg(a++, geo->table_yoff);
+        k.setArg(a++, geo->table_zoff);
     }
-    k.setArg(a++, kface);
-    k.setArg(a++, barea);
-    k.setArg(a++, bpatch);
-    k.setArg(a++, inv_vol);
-    k.setArg(a++, params);
+    k.setArg(a++, geo->kface);
+    k.setArg(a++, geo->barea);
+    k.setArg(a++, geo->bpatch);
+    k.setArg(a++, geo->inv_vol);
+    k.setArg(a++, tables->params.buffer);
     k.setArg(a++, pstride);
-    k.setArg(a++, info);
-    k.setArg(a++, src_cell);
-    k.setArg(a++, src_watts);
-    if (sch == int(PoolScheme::Rkl2)) k.setArg(a++, coef);
-    if (sch == int(PoolScheme::EulerFct)) k.setArg(a++, acc);
+    k.setArg(a++, tables->info.buffer);
+    k.setArg(a++, tables->src_cell.buffer);
+    k.setArg(a++, tables->src_watts.buffer);
+    if (sch == int(PoolScheme::Rkl2)) k.setArg(a++, tables->coef.buffer);
+    if (sch == int(PoolScheme::EulerFct)) k.setArg(a++, tables->acc.buffer);
     if (sch != int(PoolScheme::EulerFct) && !two_pass) {  // ibd_fused.cl IBD_LOCAL_ARGS
         const std::size_t n = static_cast<std::size_t>(grid), nn = n * n;
         for (const std::size_t reals : {6 * nn, nn, 2 * nn, nn + n, nn + 1, nn, 24 * nn})
@@ -589,11 +666,12 @@ PoolAdvanceReport OpenClEngine<Real>::advance(ParticlePool<Real>& pool, double d
     for (std::size_t i = 0; i < pool.size(); ++i)
         if (!pool.on_host(i)) e0[i] = pool.energy(i);
     m.bytes = 0;
+    m.table_bytes = 0;
     try {
         m.upload_geometry(pool);
         m.prepare_programs(pool.n());
         m.size_packets(pool);
-        m.upload_plan(plan, pool.cells());
+        m.upload_plan(pool, plan);
         if (m.mode == EngineMode::Resident) m.run_resident(pool, plan);
         else m.run_swapped(pool, plan);
     } catch (const cl::Error& e) {
@@ -616,6 +694,7 @@ PoolAdvanceReport OpenClEngine<Real>::advance(ParticlePool<Real>& pool, double d
     rep.max_substeps = plan.max_substeps;
     rep.cell_updates = static_cast<double>(plan.sweeps) * static_cast<double>(pool.cells());
     rep.bytes_host_device = m.bytes;
+    rep.bytes_tables = m.table_bytes;
     rep.bad_particle = first_bad_particle(pool);
     if (rep.bad_particle >= 0) {
         rep.ok = false;

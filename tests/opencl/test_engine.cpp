@@ -219,6 +219,20 @@ TEST(OpenClEngine, ZeroCopyFollowsThePoolFloat) {
     expect_zero_copy_follows_the_pool<float>(1e-5);
 }
 
+// Applies `change` to both pools, advances each on its engine and expects the same fields;
+// returns the OpenCL engine's report.
+template <class Change>
+ibd::PoolAdvanceReport change_and_advance(Change&& change, ibd::CpuPoolEngine<double>& c, ibd::ParticlePool<double>& cpu,
+                                          ibd::ocl::OpenClEngine<double>& e, ibd::ParticlePool<double>& ocl, double dt) {
+    change(cpu);
+    change(ocl);
+    EXPECT_TRUE(c.advance(cpu, dt).ok);
+    const ibd::PoolAdvanceReport rep = e.advance(ocl, dt);
+    EXPECT_TRUE(rep.ok) << rep.message;
+    EXPECT_LT(max_rel_diff(ocl, cpu), 1e-12);
+    return rep;
+}
+
 // Resident between advances: an advance uploads only the slots written on the host since the
 // last one (fill, add, a slot remove() filled) that the engine steps, and downloads only the
 // slots it stepped; a slot the host steps meanwhile goes up when the engine steps it again.
@@ -235,19 +249,14 @@ TEST(OpenClEngine, ResidentMovesOnlyWrittenAndSteppedSlots) {
         ibd::ocl::OpenClEngine<double> e(o);
         const double dt = 3.0 * cpu->substep_limit(0) * 0.999, row = kGrid * kGrid * kGrid * sizeof(double);
         auto both = [&](auto&& change) {
-            change(*cpu);
-            change(*ocl);
-            EXPECT_TRUE(c.advance(*cpu, dt).ok);
-            const ibd::PoolAdvanceReport rep = e.advance(*ocl, dt);
-            EXPECT_TRUE(rep.ok);
-            EXPECT_LT(max_rel_diff(*ocl, *cpu), 1e-12);
-            return rep.bytes_host_device;
+            const ibd::PoolAdvanceReport rep = change_and_advance(change, c, *cpu, e, *ocl, dt);
+            return rep.bytes_host_device - rep.bytes_tables;  // the fields' (tables: see below)
         };
         auto none = [](ibd::ParticlePool<double>&) {};
         const double first = both(none), steady = both(none);
         EXPECT_GE(first, 20 * row);  // every field up, every field down
         EXPECT_GE(steady, 10 * row);  // every stepped field down ...
-        EXPECT_LT(steady, 11 * row);  // ... and nothing up but the plan tables
+        EXPECT_LT(steady, 11 * row);  // ... and no field up
         EXPECT_DOUBLE_EQ(both([](auto& p) { p.fill(3, 333.0); }) - steady, row);
         // Slot 5 on the host: neither down nor up, though the host writes it meanwhile.
         const double hosted = both([](auto& p) {
@@ -259,6 +268,108 @@ TEST(OpenClEngine, ResidentMovesOnlyWrittenAndSteppedSlots) {
         EXPECT_DOUBLE_EQ(back - steady, row);
         both([](auto& p) { p.remove(2); });  // the last slot moves into slot 2
         both(none);
+    }
+}
+
+// ---- the plan and geometry tables: per pool and per geometry, uploaded where they changed
+
+// Bytes of a plan's euler tables uploaded whole (parameters, sub-step info, sources).
+template <class Real> double plan_table_bytes(const ibd::PoolPlan<Real>& p) {
+    return static_cast<double>((p.params.size() + p.src_watts.size()) * sizeof(Real) +
+                               (p.info.size() + p.src_cell.size()) * sizeof(int));
+}
+
+// Both modes on a pool of 10: swapped in packets of 3 over 2 queues, 2 sub-steps per residency.
+ibd::ocl::EngineOptions table_test_options(const char* mode) {
+    ibd::ocl::EngineOptions o;
+    o.mode = mode;
+    if (std::string(mode) == "swapped") {
+        o.packet = 3;
+        o.queues = 2;
+        o.residency_substeps = 2;
+    }
+    return o;
+}
+
+// Each pool's plan tables stay on the device beside a host mirror: an advance uploads only the
+// elements that differ from what the pool's last advance left there. Unchanged inputs: nothing;
+// one particle's contact heat changed: its three watts; a source added (the source tables change
+// length): those two tables whole and the sub-step info's shifted offsets, not the parameters.
+// The fields equal the CPU engine's throughout.
+TEST(OpenClEngine, PlanTablesUploadOnlyWhatChanged) {
+    SKIP_WITHOUT_OPENCL();
+    for (const char* mode : {"resident", "swapped"}) {
+        SCOPED_TRACE(mode);
+        auto cpu = make_pool<double>(kGrid, 10), ocl = make_pool<double>(kGrid, 10);
+        ibd::CpuPoolEngine<double> c(1);
+        ibd::ocl::OpenClEngine<double> e(table_test_options(mode));
+        const double dt = 5.0 * cpu->substep_limit(0) * 0.999;
+        auto both = [&](auto&& change) {
+            const ibd::PoolAdvanceReport rep = change_and_advance(change, c, *cpu, e, *ocl, dt);
+            EXPECT_LE(rep.bytes_tables, rep.bytes_host_device);  // a part of them
+            return rep.bytes_tables;
+        };
+        auto none = [](ibd::ParticlePool<double>&) {};
+        const ibd::PoolPlan<double> plan = ocl->plan(dt, ibd::Scheme::Euler);
+        const double whole = plan_table_bytes(plan);
+        EXPECT_GT(both(none), whole);  // the plan tables and the geometry, all of them
+        EXPECT_EQ(both(none), 0.0);
+        ASSERT_EQ(ocl->sources(4).size(), 3u);
+        const double hotter = both([](ibd::ParticlePool<double>& p) {
+            std::vector<ibd::PointSource> s = p.sources(4);
+            for (ibd::PointSource& q : s) q.watts *= 2.0;
+            p.set_sources(4, s);
+        });
+        EXPECT_EQ(hotter, 3.0 * sizeof(double));
+        const double added = both([](ibd::ParticlePool<double>& p) {
+            std::vector<ibd::PointSource> s = p.sources(4);
+            s.push_back({0, 4e-3});
+            p.set_sources(4, s);
+        });
+        const double sources_whole = (plan.src_cell.size() + 1) * (sizeof(int) + sizeof(double));
+        EXPECT_GT(added, sources_whole);                                   // and some info
+        EXPECT_LT(added, sources_whole + plan.info.size() * sizeof(int));  // no parameters
+        EXPECT_EQ(both(none), 0.0);
+    }
+}
+
+// Two pools of different patch maps advanced in turn by one engine: each has its own geometry
+// tables (metric, map) and plan tables on the device, so after the first round nothing is
+// uploaded again, and each pool steps with its own map (equal to the CPU engine). An entry no
+// advance used for 64 advances is dropped: the engine then holds one geometry again.
+TEST(OpenClEngine, PoolsOfDifferentPatchMapsKeepTheirTables) {
+    SKIP_WITHOUT_OPENCL();
+    using ibd::PatchBc;
+    using ibd::PatchSelector;
+    const ibd::Boundary other = ibd::Boundary::from_rules(
+        kGrid, {{PatchSelector::MinusY, PatchBc::dirichlet(380.0)}, {PatchSelector::PlusZ, PatchBc::robin(50.0, 290.0)}});
+    for (const char* mode : {"resident", "swapped"}) {
+        SCOPED_TRACE(mode);
+        auto cpu_a = make_pool<double>(kGrid, 10), a = make_pool<double>(kGrid, 10);
+        auto cpu_b = make_pool<double>(kGrid, 7, other), b = make_pool<double>(kGrid, 7, other);
+        ASSERT_NE(a->map().id(), b->map().id());
+        ibd::CpuPoolEngine<double> c(1);
+        ibd::ocl::OpenClEngine<double> e(table_test_options(mode)), single(table_test_options(mode));
+        const double dt = 3.0 * a->substep_limit(0) * 0.999;
+        ASSERT_TRUE(single.advance(*make_pool<double>(kGrid, 2), dt).ok);
+        const std::size_t one_geometry = single.info().fixed_device_bytes;
+        EXPECT_GT(one_geometry, 0u);
+        for (int round = 0; round < 3; ++round) {
+            for (auto [cpu, ocl] : {std::pair{cpu_a.get(), a.get()}, std::pair{cpu_b.get(), b.get()}}) {
+                ASSERT_TRUE(c.advance(*cpu, dt).ok);
+                const ibd::PoolAdvanceReport rep = e.advance(*ocl, dt);
+                ASSERT_TRUE(rep.ok);
+                EXPECT_LT(max_rel_diff(*ocl, *cpu), 1e-12) << "round " << round;
+                if (round == 0) EXPECT_GT(rep.bytes_tables, plan_table_bytes(ocl->plan(dt, ibd::Scheme::Euler)));
+                else EXPECT_EQ(rep.bytes_tables, 0.0) << "round " << round;
+            }
+        }
+        EXPECT_GT(max_rel_diff(*b, *make_pool<double>(kGrid, 7, other)), 1e-3);  // b's fields moved
+        EXPECT_EQ(e.info().fixed_device_bytes, 2 * one_geometry);
+        for (int k = 0; k < 65; ++k) ASSERT_TRUE(e.advance(*a, 0.1 * dt).ok);
+        EXPECT_EQ(e.info().fixed_device_bytes, one_geometry);  // b's geometry was dropped
+        const ibd::PoolAdvanceReport back = e.advance(*b, dt);  // uploads b's tables whole again
+        EXPECT_GT(back.bytes_tables, plan_table_bytes(b->plan(dt, ibd::Scheme::Euler)));
     }
 }
 

@@ -56,9 +56,9 @@ inline double initial_field(const ParticleCase& c, const ibd::Vec3& x) {
     return c.t_base + 20.0 * std::sin(2000.0 * x[0]) * std::cos(1500.0 * x[1]) + 3000.0 * x[2];
 }
 
+// make_pool's particles on the patch map of `b` (which has at least two rules).
 template <class Real>
-std::unique_ptr<ibd::ParticlePool<Real>> make_pool(int n, std::size_t count) {
-    const ibd::Boundary b = mixed_boundary(n);
+std::unique_ptr<ibd::ParticlePool<Real>> make_pool(int n, std::size_t count, const ibd::Boundary& b) {
     auto pool = std::make_unique<ibd::ParticlePool<Real>>(test_metric(n), b.map);
     for (std::size_t i = 0; i < count; ++i) {
         const ParticleCase c = particle_case(i, n, b);
@@ -67,6 +67,11 @@ std::unique_ptr<ibd::ParticlePool<Real>> make_pool(int n, std::size_t count) {
         pool->set_sources(k, c.sources);
     }
     return pool;
+}
+
+template <class Real>
+std::unique_ptr<ibd::ParticlePool<Real>> make_pool(int n, std::size_t count) {
+    return make_pool<Real>(n, count, mixed_boundary(n));
 }
 
 // ParticleSolvers with the same particles as make_pool (fields set, no sources).

@@ -254,6 +254,7 @@ struct PoolAdvanceReport {
     long particle_substeps = 0;   // sum over particles
     double cell_updates = 0;      // particle_substeps * cells
     double bytes_host_device = 0; // bytes copied between host and device (0 on the CPU)
+    double bytes_tables = 0;      // of those, the engine's plan and geometry tables (the rest: fields)
     bool ok = true;
     long bad_particle = -1;       // first particle with a non-finite value
     std::string message;
