@@ -255,9 +255,11 @@ cl::Buffer OpenClEngine<Real>::Impl::upload_whole(const std::vector<T>& v) {
     return buf;
 }
 
-// Brings table `t` to `v`: whole when its length changed (or the buffer is too small), else the
-// runs of elements that differ from the mirror, compared bytewise (a -0.0 for a 0.0 goes up).
-// Runs closer than kMergeGap elements are written as one, fewer commands for a few bytes more.
+// Brings table `t` to `v`, uploading the runs of elements that differ from the mirror (compared
+// bytewise: a -0.0 for a 0.0 goes up) and, when `v` is longer, its tail. Runs closer than
+// kMergeGap elements are written as one: fewer commands for a few bytes more. A buffer too small
+// is replaced by one with headroom (a growing pool keeps it a while) that first takes the old
+// contents on the device, which is no host <-> device traffic.
 template <class Real>
 template <class T>
 void OpenClEngine<Real>::Impl::upload_changes(Table& t, const std::vector<T>& v) {
@@ -265,20 +267,24 @@ void OpenClEngine<Real>::Impl::upload_changes(Table& t, const std::vector<T>& v)
     const std::size_t n = v.size() * sizeof(T);
     const auto* now = reinterpret_cast<const unsigned char*>(v.data());
     if (n > t.capacity || t.buffer() == nullptr) {
-        t.capacity = std::max<std::size_t>(n, sizeof(T));
-        t.buffer = cl::Buffer(dev.context, CL_MEM_READ_ONLY, t.capacity);
-        t.mirror.clear();
+        const std::size_t capacity = std::max<std::size_t>(n + n / 2, sizeof(T));
+        cl::Buffer grown(dev.context, CL_MEM_READ_ONLY, capacity);
+        if (!t.mirror.empty()) {  // finished before any queue's kernels read the buffer
+            slots[0].queue.enqueueCopyBuffer(t.buffer, grown, 0, 0, t.mirror.size());
+            slots[0].queue.finish();
+        }
+        t.buffer = grown;
+        t.capacity = capacity;
     }
     std::vector<std::pair<std::size_t, std::size_t>> runs;  // [first, end) in elements
-    if (n != t.mirror.size()) {
-        if (n > 0) runs.push_back({0, v.size()});
-    } else {
-        for (std::size_t i = 0; i < v.size(); ++i) {
-            if (std::memcmp(now + i * sizeof(T), t.mirror.data() + i * sizeof(T), sizeof(T)) == 0) continue;
-            if (!runs.empty() && i - runs.back().second < kMergeGap) runs.back().second = i + 1;
-            else runs.push_back({i, i + 1});
-        }
-    }
+    auto mark = [&](std::size_t first, std::size_t end) {
+        if (!runs.empty() && first - runs.back().second < kMergeGap) runs.back().second = end;
+        else runs.push_back({first, end});
+    };
+    const std::size_t common = std::min(n, t.mirror.size()) / sizeof(T);
+    for (std::size_t i = 0; i < common; ++i)
+        if (std::memcmp(now + i * sizeof(T), t.mirror.data() + i * sizeof(T), sizeof(T)) != 0) mark(i, i + 1);
+    if (v.size() > common) mark(common, v.size());
     for (const auto& [first, end] : runs) {
         const std::size_t at = first * sizeof(T), len = (end - first) * sizeof(T);
         slots[0].queue.enqueueWriteBuffer(t.buffer, CL_TRUE, at, len, now + at);

@@ -293,9 +293,9 @@ ibd::ocl::EngineOptions table_test_options(const char* mode) {
 
 // Each pool's plan tables stay on the device beside a host mirror: an advance uploads only the
 // elements that differ from what the pool's last advance left there. Unchanged inputs: nothing;
-// one particle's contact heat changed: its three watts; a source added (the source tables change
-// length): those two tables whole and the sub-step info's shifted offsets, not the parameters.
-// The fields equal the CPU engine's throughout.
+// one particle's contact heat changed: its three watts; a source added (the source tables grow):
+// the sources from there on and the sub-step info's shifted offsets, not the parameters; a
+// particle added or removed: a part of the tables. The fields equal the CPU engine's throughout.
 TEST(OpenClEngine, PlanTablesUploadOnlyWhatChanged) {
     SKIP_WITHOUT_OPENCL();
     for (const char* mode : {"resident", "swapped"}) {
@@ -327,9 +327,23 @@ TEST(OpenClEngine, PlanTablesUploadOnlyWhatChanged) {
             p.set_sources(4, s);
         });
         const double sources_whole = (plan.src_cell.size() + 1) * (sizeof(int) + sizeof(double));
-        EXPECT_GT(added, sources_whole);                                   // and some info
-        EXPECT_LT(added, sources_whole + plan.info.size() * sizeof(int));  // no parameters
+        EXPECT_GE(added, sizeof(int) + sizeof(double));                    // the new source ...
+        EXPECT_LT(added, sources_whole + plan.info.size() * sizeof(int));  // ... no parameters
         EXPECT_EQ(both(none), 0.0);
+        const double grown = both([](ibd::ParticlePool<double>& p) {  // a particle more: its rows
+            const ParticleCase pc = particle_case(p.size(), kGrid, mixed_boundary(kGrid));
+            const std::size_t i = p.add(pc.scale, pc.material, pc.values);
+            p.set_field(i, [&](const ibd::Vec3& x) { return initial_field(pc, x); });
+            p.set_sources(i, pc.sources);
+        });
+        EXPECT_GT(grown, 0.0);
+        EXPECT_LT(grown, 0.25 * whole);
+        const double removed = both([](ibd::ParticlePool<double>& p) { p.remove(2); });  // the last into 2
+        EXPECT_GT(removed, 0.0);
+        EXPECT_LT(removed, 0.5 * whole);
+        EXPECT_EQ(both(none), 0.0);
+        std::printf("%s: table bytes of %g whole: watts %g, a source %g, a particle %g, one removed %g\n", mode,
+                    whole, hotter, added, grown, removed);
     }
 }
 
