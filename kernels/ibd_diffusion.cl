@@ -82,3 +82,10 @@ __kernel void ibd_fill_nan(__global ibd_real* x, int count) {
     const int i = (int)get_global_id(0);
     if (i < count) x[i] = (ibd_real)NAN;
 }
+
+/* x[first .. first + count) = value: a field the host set uniform (ParticlePool::fill) is set
+ * on the device from its one value. */
+__kernel void ibd_fill_value(__global ibd_real* x, long first, int count, ibd_real value) {
+    const int i = (int)get_global_id(0);
+    if (i < count) x[first + i] = value;
+}

@@ -539,37 +539,30 @@ void FixIbdSuperquadric::advance_on_engine(ibd::PoolEngine<Real>& engine, double
 void FixIbdSuperquadric::count_fetched_bytes() {
     const double fetched = pools_->fetched_bytes();
     engine_traffic_.bytes += fetched - engine_traffic_.fetched_seen;
+    engine_traffic_.fetched_bytes += fetched - engine_traffic_.fetched_seen;
     engine_traffic_.fetched_seen = fetched;
 }
 
 // End of a run on a pool engine: bytes moved between host and device per thermal step, summed
-<<<<<<< HEAD
-// over ranks, against the bytes of the fields the engine advanced (2 = every field up and down).
+// over ranks, against the bytes of the fields the engine advanced (2 = every field up and down),
+// and the parts of them that were the engine's tables and fields the host read back.
 void FixIbdSuperquadric::report_engine_traffic() {
     if (!engine_double_ && !engine_float_) return;
     count_fetched_bytes();
-    const double local[2] = {engine_traffic_.bytes, engine_traffic_.field_bytes};
-    double sum[2] = {0, 0};
-    MPI_Reduce(local, sum, 2, MPI_DOUBLE, MPI_SUM, 0, world);
-=======
-// over ranks, against the bytes of the fields the engine advanced (2 = every field up and down),
-// and the part of them that was the engine's tables.
-void FixIbdSuperquadric::report_engine_traffic() const {
-    if (!engine_double_ && !engine_float_) return;
-    const double local[3] = {engine_traffic_.bytes, engine_traffic_.field_bytes, engine_traffic_.table_bytes};
-    double sum[3] = {0, 0, 0};
-    MPI_Reduce(local, sum, 3, MPI_DOUBLE, MPI_SUM, 0, world);
->>>>>>> s8-tables
+    const double local[4] = {engine_traffic_.bytes, engine_traffic_.field_bytes, engine_traffic_.table_bytes,
+                             engine_traffic_.fetched_bytes};
+    double sum[4] = {0, 0, 0, 0};
+    MPI_Reduce(local, sum, 4, MPI_DOUBLE, MPI_SUM, 0, world);
     if (comm->me != 0 || engine_traffic_.thermal_steps == 0) return;
     const double steps = static_cast<double>(engine_traffic_.thermal_steps);
-    char line[384];
+    const double fields = sum[1] > 0 ? sum[1] : 1;
+    char line[512];
     std::snprintf(line, sizeof line,
                   "fix %s backend %s: %.4g bytes host<->device per thermal step over %ld thermal steps, "
                   "%.3g x the fields advanced on the device (%.4g bytes per thermal step), "
-                  "of which %.4g tables (%.3g x the fields)\n",
-                  id, cfg_.backend.c_str(), sum[0] / steps, engine_traffic_.thermal_steps,
-                  sum[1] > 0 ? sum[0] / sum[1] : 0.0, sum[1] / steps, sum[2] / steps,
-                  sum[1] > 0 ? sum[2] / sum[1] : 0.0);
+                  "of which %.4g tables (%.3g x the fields), %.4g fields read back by the host (%.3g x)\n",
+                  id, cfg_.backend.c_str(), sum[0] / steps, engine_traffic_.thermal_steps, sum[0] / fields,
+                  sum[1] / steps, sum[2] / steps, sum[2] / fields, sum[3] / steps, sum[3] / fields);
     if (screen) std::fputs(line, screen);
     if (logfile) std::fputs(line, logfile);
 }

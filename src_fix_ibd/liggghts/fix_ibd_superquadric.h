@@ -192,7 +192,8 @@ private:
         double bytes = 0, field_bytes = 0;
         double table_bytes = 0;  // of `bytes`, the engine's tables (PoolAdvanceReport::bytes_tables)
         long thermal_steps = 0;
-        double fetched_seen = 0;  // PoolRegistry::fetched_bytes() already counted
+        double fetched_seen = 0;   // PoolRegistry::fetched_bytes() already counted
+        double fetched_bytes = 0;  // of `bytes`, fields the host read back from the device
     } engine_traffic_;
     void count_fetched_bytes();
     void report_engine_traffic();

@@ -60,10 +60,29 @@ template <class Real> void nan_fill(Real* x, std::size_t count, int threads) {
 // (ParticlePool::hold_on_device): reads on its own in-order queue, one at a time.
 template <class Real> class HeldFields final : public DeviceFields<Real> {
 public:
-    HeldFields(cl::CommandQueue queue, cl::Buffer fields, cl::Buffer summary, std::size_t stride,
-               std::size_t cells)
-        : queue_(std::move(queue)), fields_(std::move(fields)), summary_(std::move(summary)),
-          stride_(stride), cells_(cells) {}
+    HeldFields(cl::CommandQueue queue, std::size_t cells, bool shares_storage)
+        : queue_(std::move(queue)), cells_(cells), shares_storage_(shares_storage) {}
+
+    // The buffers of the pool's current storage (a resident buffer rebuilt after growth).
+    void rebind(cl::Buffer fields, cl::Buffer summary, std::size_t stride) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        fields_ = std::move(fields);
+        summary_ = std::move(summary);
+        stride_ = stride;
+    }
+
+    void move_field(std::size_t from, std::size_t to) override {
+        const std::size_t row = cells_ * sizeof(Real);
+        std::lock_guard<std::mutex> lock(mutex_);
+        try {
+            queue_.enqueueCopyBuffer(fields_, fields_, from * row, to * row, row);
+            queue_.finish();
+        } catch (const cl::Error& e) {
+            throw std::runtime_error(describe(e));
+        }
+    }
+
+    bool shares_storage() const override { return shares_storage_; }
 
     double fetch_fields(std::size_t first, std::size_t count, Real* to) override {
         const std::size_t row = cells_ * sizeof(Real);
@@ -97,7 +116,8 @@ public:
 private:
     cl::CommandQueue queue_;
     cl::Buffer fields_, summary_;
-    std::size_t stride_, cells_;
+    std::size_t stride_ = 0, cells_;
+    bool shares_storage_;
     std::mutex mutex_;
 };
 
@@ -120,7 +140,7 @@ template <class Real> struct OpenClEngine<Real>::Impl {
     ProgramCache programs;  // this engine's builds (its own context): freed with the engine
     std::string options;
     cl::Program program;
-    cl::Kernel kernel, fill_nan;
+    cl::Kernel kernel, fill_nan, fill_value;
     // Per grid (built by prepare_programs): the fused Euler / RKL2 kernels and euler-fct.
     int grid = -1;
     bool fused = false;  // the fused kernels fit the device (local memory, n >= 3)
@@ -252,6 +272,7 @@ template <class Real> OpenClEngine<Real>::OpenClEngine(const EngineOptions& o) :
         m.local_mem = m.dev.device.template getInfo<CL_DEVICE_LOCAL_MEM_SIZE>();
         m.kernel = cl::Kernel(m.program, "ibd_euler_packet");
         m.fill_nan = cl::Kernel(m.program, "ibd_fill_nan");
+        m.fill_value = cl::Kernel(m.program, "ibd_fill_value");
         m.slots.resize(static_cast<std::size_t>(o.queues));
         for (Slot<Real>& s : m.slots) s.queue = cl::CommandQueue(m.dev.context, m.dev.device);
         // CPU devices (pocl): one work-item per particle measured fastest (docs/opencl.md).
@@ -585,8 +606,11 @@ template <class Keep> std::vector<std::pair<std::size_t, std::size_t>> runs_of(s
 
 }  // namespace
 
-// The device buffer of `pool` (a new one, every slot to be uploaded, after the pool's storage
-// moved: a wrapped buffer would name memory the pool no longer uses).
+// The device buffer of `pool`. A new pool (or one forgotten by forget_unused) starts from its host
+// copy: every slot goes up, after whatever it holds on a device came back. After growth (the
+// storage moved) a new buffer takes over from the old one without a transfer: on zero copy the
+// storage moved the fields (the pool synchronised them first), otherwise the device copies them;
+// the slots written since the last sync go up as usual, and held fields stay held.
 template <class Real>
 typename OpenClEngine<Real>::Impl::Resident& OpenClEngine<Real>::Impl::resident_for(ParticlePool<Real>& pool) {
     Resident& r = residents[pool.id()];
@@ -594,7 +618,8 @@ typename OpenClEngine<Real>::Impl::Resident& OpenClEngine<Real>::Impl::resident_
     const std::size_t values = std::max<std::size_t>(pool.capacity(), 1) * pool.cells();
     if (r.buffer() != nullptr && r.generation == pool.storage_generation() && r.values >= pool.size() * pool.cells())
         return r;
-    pool.fetch_all();  // a new buffer starts from the host copy: fields held elsewhere come back
+    Resident old = std::move(r);
+    if (old.buffer() == nullptr) pool.fetch_all();
     r = Resident{};
     r.used = advances;
     r.buffer = zero_copy ? cl::Buffer(dev.context, CL_MEM_READ_WRITE | CL_MEM_USE_HOST_PTR, values * sizeof(Real),
@@ -602,11 +627,19 @@ typename OpenClEngine<Real>::Impl::Resident& OpenClEngine<Real>::Impl::resident_
                          : device_buffer<Real>(dev.context, values);
     r.generation = pool.storage_generation();
     r.values = values;
+    if (old.buffer() != nullptr) {
+        r.synced_epoch = old.synced_epoch;
+        const std::size_t kept = std::min(old.values, values);
+        if (!zero_copy) slots[0].queue.enqueueCopyBuffer(old.buffer, r.buffer, 0, 0, kept * sizeof(Real));
+        slots[0].queue.finish();
+    }
     if (summaries) {
         r.stride = std::max<std::size_t>(pool.capacity(), 1);
         r.summary = device_buffer<double>(dev.context, kSummaryColumns * r.stride);
-        r.held = std::make_shared<HeldFields<Real>>(cl::CommandQueue(dev.context, dev.device), r.buffer,
-                                                    r.summary, r.stride, pool.cells());
+        r.held = old.held ? old.held
+                          : std::make_shared<HeldFields<Real>>(cl::CommandQueue(dev.context, dev.device),
+                                                               pool.cells(), zero_copy);
+        r.held->rebind(r.buffer, r.summary, r.stride);
     }
     return r;
 }
@@ -623,11 +656,23 @@ void OpenClEngine<Real>::Impl::upload_written(ParticlePool<Real>& pool, Resident
         else up[i] = 1;
     }
     const std::size_t row = pool.cells() * sizeof(Real);
+    for (std::size_t i = 0; i < pool.size(); ++i) {  // uniform fields: one value each
+        Real value;
+        if (!up[i] || !pool.written_uniform(i, value)) continue;
+        up[i] = 0;
+        fill_value.setArg(0, r.buffer);
+        fill_value.setArg(1, static_cast<cl_long>(i * pool.cells()));
+        fill_value.setArg(2, static_cast<int>(pool.cells()));
+        fill_value.setArg(3, value);
+        slots[0].queue.enqueueNDRangeKernel(fill_value, cl::NullRange, cl::NDRange(pool.cells()), cl::NullRange);
+        bytes += static_cast<double>(sizeof(Real));
+    }
     for (const auto& [first, count] : runs_of(pool.size(), [&](std::size_t i) { return up[i] != 0; })) {
         slots[0].queue.enqueueWriteBuffer(r.buffer, CL_TRUE, first * row, count * row,
                                           pool.storage() + first * pool.cells());
         bytes += static_cast<double>(count * row);
     }
+    slots[0].queue.finish();
 }
 
 // Device -> host: the slots the engine stepped (the others' device copies did not change).

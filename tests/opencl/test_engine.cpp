@@ -262,11 +262,14 @@ TEST(OpenClEngine, ResidentMovesOnlyWrittenAndSteppedSlots) {
         EXPECT_DOUBLE_EQ(fetched, 10 * row);  // ... until the host read them all
         EXPECT_LT(steady, row);  // nothing up or down but the tables and the summaries
         EXPECT_DOUBLE_EQ(ocl->fetched_bytes() - fetched, 10 * row);
-        EXPECT_DOUBLE_EQ(both([](auto& p) { p.fill(3, 333.0); }) - steady, row);
+        auto ramp = [](const ibd::Vec3& x) { return 330.0 + 1e3 * x[0]; };
+        EXPECT_DOUBLE_EQ(both([&](auto& p) { p.set_field(3, ramp); }) - steady, row);
+        // A uniform field goes up as its one value (set on the device).
+        EXPECT_DOUBLE_EQ(both([](auto& p) { p.fill(3, 333.0); }) - steady, sizeof(double));
         // Slot 5 on the host: neither down nor up, though the host writes it meanwhile.
-        const double hosted = both([](auto& p) {
+        const double hosted = both([&](auto& p) {
             p.set_on_host(5, true);
-            p.fill(5, 320.0);
+            p.set_field(5, ramp);
         });
         EXPECT_LT(hosted, steady);  // one summary fewer
         const double back = both([](auto& p) { p.set_on_host(5, false); });  // goes up now
@@ -279,7 +282,8 @@ TEST(OpenClEngine, ResidentMovesOnlyWrittenAndSteppedSlots) {
 // The stepped fields stay on the device (ParticlePool::hold_on_device): the host copy is stale
 // (NaN with poison) until something reads it; the summaries the advance brought down give the
 // statistics and the stored heat of field_stats to round-off without a field crossing; any read, removal, growth or copy
-// of the pool fetches what it needs first, so results equal the CPU engine's throughout.
+// of the pool fetches what it needs first (removal and growth without a transfer), so results
+// equal the CPU engine's throughout.
 template <class Real> void expect_fields_stay_on_the_device(double tol) {
     for (const bool poison : {false, true}) {
         SCOPED_TRACE(poison ? "poison" : "plain");
@@ -322,13 +326,17 @@ template <class Real> void expect_fields_stay_on_the_device(double tol) {
         EXPECT_EQ(max_rel_diff(copy, *cpu), 0.0);
         ASSERT_TRUE(e.advance(*ocl, dt).ok);
         ASSERT_TRUE(c.advance(*cpu, dt).ok);
-        ocl->remove(1);  // the last (held) slot moves into slot 1
+        const double kept = ocl->fetched_bytes();
+        ocl->remove(1);  // the last (held) slot moves into slot 1, on the device
         cpu->remove(1);
+        EXPECT_TRUE(ocl->held(1));
         for (ibd::ParticlePool<Real>* p : {ocl.get(), cpu.get()}) {  // beyond the capacity: growth
             const std::vector<ibd::PatchBc> values = p->boundary(0).values;
             for (std::size_t k = 0, more = 2 * p->capacity(); k < more; ++k)
                 p->fill(p->add(1.0, {2.0, 1000.0, 900.0}, values), 310.0);
         }
+        EXPECT_EQ(ocl->fetched_bytes(), kept);  // neither brought a field to the host
+        if (poison) EXPECT_EQ(ocl->held_count(), 7u);  // a separate device copy keeps them
         ASSERT_TRUE(e.advance(*ocl, dt).ok);
         ASSERT_TRUE(c.advance(*cpu, dt).ok);
         EXPECT_LT(max_rel_diff(*ocl, *cpu), tol);

@@ -60,6 +60,8 @@ std::size_t ParticlePool<Real>::add(double scale, const Material& material,
     held_.push_back(0);
     summary_.emplace_back();
     summary_valid_.push_back(0);
+    uniform_.push_back(1);  // the zero field
+    uniform_value_.push_back(Real(0));
     set_patch_values(i, values);  // also computes the limits
     return i;
 }
@@ -67,9 +69,25 @@ std::size_t ParticlePool<Real>::add(double scale, const Material& material,
 template <class Real> std::size_t ParticlePool<Real>::remove(std::size_t i) {
     const std::size_t last = size() - 1;
     release(i);  // its field goes: not fetched
-    if (i != last) {
-        const Real* from = std::as_const(*this).field(last);  // fetched if held
+    if (i != last && held(last)) {  // moved on the device: the slot is held as `last` was
+        device_->move_field(last, i);
+        held_[i] = 1;
+        ++held_count_;
+        summary_[i] = summary_[last];
+        summary_valid_[i] = summary_valid_[last];
+        written_[i] = written_[last];
+        uniform_[i] = uniform_[last];
+        uniform_value_[i] = uniform_value_[last];
+        release(last);
+    } else if (i != last) {
+        const Real* from = field_.data() + last * cells_;
         std::copy(from, from + cells_, overwrite(i));
+        summary_[i] = summary_[last];  // the same field
+        summary_valid_[i] = summary_valid_[last];
+        uniform_[i] = uniform_[last];
+        uniform_value_[i] = uniform_value_[last];
+    }
+    if (i != last) {
         const std::size_t ps = patch_count() * IBD_PATCH_STRIDE;
         std::copy(patch_.begin() + last * ps, patch_.begin() + (last + 1) * ps,
                   patch_.begin() + i * ps);
@@ -99,6 +117,8 @@ template <class Real> std::size_t ParticlePool<Real>::remove(std::size_t i) {
     held_.pop_back();
     summary_.pop_back();
     summary_valid_.pop_back();
+    uniform_.pop_back();
+    uniform_value_.pop_back();
     return last;
 }
 
@@ -165,6 +185,8 @@ template <class Real> OperatorView<Real> ParticlePool<Real>::view(std::size_t i)
 template <class Real> void ParticlePool<Real>::fill(std::size_t i, double t0) {
     Real* t = overwrite(i);
     std::fill(t, t + cells_, static_cast<Real>(t0));
+    uniform_[i] = 1;
+    uniform_value_[i] = static_cast<Real>(t0);
     restart_ledger(i);
 }
 
@@ -240,12 +262,15 @@ template <class Keep> std::vector<std::pair<std::size_t, std::size_t>> slot_runs
 }
 }  // namespace
 
-template <class Real> void ParticlePool<Real>::fetch_all() const {
+template <class Real> void ParticlePool<Real>::fetch_all() const { fetch_all(true); }
+
+template <class Real> void ParticlePool<Real>::fetch_all(bool counted) const {
     if (held_count_ == 0) return;
     std::lock_guard<std::mutex> lock(*fetch_lock_.m);
     const std::shared_ptr<DeviceFields<Real>> device = device_;  // release() drops device_
     for (const auto& [first, count] : slot_runs(size(), [&](std::size_t i) { return held(i); })) {
-        fetched_bytes_ += device->fetch_fields(first, count, const_cast<Real*>(field_.data()) + first * cells_);
+        const double moved = device->fetch_fields(first, count, const_cast<Real*>(field_.data()) + first * cells_);
+        if (counted) fetched_bytes_ += moved;
         for (std::size_t i = first; i < first + count; ++i) release(i);
     }
 }

@@ -84,6 +84,11 @@ public:
     virtual ~DeviceFields() = default;
     // Particles [first, first + count) into `to` (count x cells values); returns the bytes moved.
     virtual double fetch_fields(std::size_t first, std::size_t count, Real* to) = 0;
+    // Copies slot `from`'s field into slot `to` on the device (ParticlePool::remove).
+    virtual void move_field(std::size_t from, std::size_t to) = 0;
+    // The device's buffer is the pool's own storage (zero copy): growth of the pool moves the
+    // fields with the storage, and a fetch before it is a synchronisation, no transfer.
+    virtual bool shares_storage() const = 0;
 };
 
 template <class Real> class ParticlePool {
@@ -160,9 +165,11 @@ public:
     // Fields held on a device (docs/opencl.md "Fields on the device"). An engine that keeps the
     // fields on its device between advances may leave a stepped slot's newer field there: it
     // hands the pool its summary and `device`, which can fetch it. The host copy of a held slot
-    // is stale; every host access to its cells (field, data, pack, remove, growth) fetches it
-    // first, so no host code can read a stale field. The summary serves energy() and stats()
-    // without the cells while the field is unchanged.
+    // is stale; every host access to its cells (field, data, pack) fetches it first, so no host
+    // code can read a stale field. The summary serves energy() and stats() without the cells
+    // while the field is unchanged. remove() moves a held field on the device, and growth keeps
+    // the holds (the device's own buffer does not move; a buffer that is the storage is
+    // synchronised first), so neither brings fields to the host.
     // A slot held by another device is fetched before `device` takes the pool.
     void hold_on_device(const std::shared_ptr<DeviceFields<Real>>& device, std::size_t i,
                         const FieldSummary& summary);
@@ -183,6 +190,12 @@ public:
     // `since = its last epoch`, uploads the slots written_since(i, since) and keeps
     // next_write_epoch() for the next sync; several engines may sync the same pool.
     bool written_since(std::size_t i, std::uint64_t epoch) const { return written_[i] >= epoch; }
+    // The last write of slot i was fill(i, value): an engine may set it on the device from the
+    // one value instead of uploading the cells.
+    bool written_uniform(std::size_t i, Real& value) const {
+        value = uniform_value_[i];
+        return uniform_[i] != 0;
+    }
     std::uint64_t next_write_epoch() { return ++write_epoch_; }
     void mark_written(std::size_t i) { written_[i] = write_epoch_; }  // still to be uploaded
     // The field array for an engine's own transfers: does not mark slots written.
@@ -247,6 +260,7 @@ private:
         release(i);
         written_[i] = write_epoch_;
         summary_valid_[i] = 0;
+        uniform_[i] = 0;
         return field_.data() + i * cells_;
     }
     void fetch(std::size_t i) const {
@@ -260,10 +274,12 @@ private:
         device_.reset();
         copy_fetches_.owner = nullptr;
     }
-    // Growth moves the field array: held fields come to the host first.
+    // Growth moves the field array: fields held in a buffer that is the storage itself are
+    // synchronised first (the move then carries them); a device's own buffer keeps its fields.
     void before_growth(std::size_t particles) {
-        if (held_count_ > 0 && particles > capacity()) fetch_all();
+        if (held_count_ > 0 && particles > capacity() && device_->shares_storage()) fetch_all(false);
     }
+    void fetch_all(bool counted) const;
 
     // Declared first, so copied first: a copy of a pool holding fields on a device fetches
     // them into the original before the other members are copied (the copy holds nothing).
@@ -313,6 +329,8 @@ private:
     mutable std::vector<FieldSummary> summary_;
     mutable std::vector<char> summary_valid_;
     mutable double fetched_bytes_ = 0;
+    std::vector<char> uniform_;        // written_uniform
+    std::vector<Real> uniform_value_;
     double volume_sum_ = 0;  // sum of the unit-shape cell volumes, in field_stats' order
     struct FetchLock {  // one fetch at a time (threads of the fix); copies get their own
         std::unique_ptr<std::mutex> m = std::make_unique<std::mutex>();
