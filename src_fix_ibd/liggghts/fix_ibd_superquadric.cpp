@@ -619,6 +619,9 @@ void FixIbdSuperquadric::gather_sources() {
     // Contact start times are absolute: step * dt survives read_restart (update->atime does not).
     const double now = static_cast<double>(update->ntimestep) * update->dt;
     timing_.begin(ibd::lig::kContactSearch);
+    // Contact patches read cells of the fields (patch_temperature): fields an engine holds come
+    // back in one batch per pool rather than one read per particle.
+    pools_->fetch_all();
     walls_.find_mesh_hits(atom, [this](int i) { return solvers_[i] != nullptr; }, *bodies_);
     find_contacts(now, dt);
     timing_.end();
@@ -827,6 +830,7 @@ const std::vector<double>& FixIbdSuperquadric::global_vector() {
 void FixIbdSuperquadric::write_vtk() {
     const bigint step = update->ntimestep;
     if (!vtk_.due(step)) return;
+    pools_->fetch_all();  // one batch per pool for fields an engine holds
     std::vector<ibd::io::FieldBlock> blocks;
     for (int i = 0; i < atom->nlocal; ++i)
         if (solvers_[i])

@@ -242,6 +242,7 @@ template <class Real> struct OpenClEngine<Real>::Impl {
                 std::size_t field_first, long done, long steps, int pstride);
     void run_resident(ParticlePool<Real>& pool, const PoolPlan<Real>& plan);
     void run_swapped(ParticlePool<Real>& pool, const PoolPlan<Real>& plan);
+    void run_swapped_in_place(ParticlePool<Real>& pool, const PoolPlan<Real>& plan);
     void ensure_slot(Slot<Real>& s, std::size_t particles, std::size_t cells);
     void stage(Slot<Real>& s, ParticlePool<Real>& pool);
     void drain(Slot<Real>& s, ParticlePool<Real>& pool);
@@ -591,20 +592,6 @@ template <class Real> void OpenClEngine<Real>::Impl::ensure_resident_scratch() {
             b = device_buffer<Real>(dev.context, scratch_values());
 }
 
-namespace {
-
-// Runs [first, first + count) of consecutive slots i < n with keep(i).
-template <class Keep> std::vector<std::pair<std::size_t, std::size_t>> runs_of(std::size_t n, Keep keep) {
-    std::vector<std::pair<std::size_t, std::size_t>> runs;
-    for (std::size_t i = 0; i < n; ++i) {
-        if (!keep(i)) continue;
-        if (!runs.empty() && runs.back().first + runs.back().second == i) ++runs.back().second;
-        else runs.push_back({i, 1});
-    }
-    return runs;
-}
-
-}  // namespace
 
 // The device buffer of `pool`. A new pool (or one forgotten by forget_unused) starts from its host
 // copy: every slot goes up, after whatever it holds on a device came back. After growth (the
@@ -667,7 +654,7 @@ void OpenClEngine<Real>::Impl::upload_written(ParticlePool<Real>& pool, Resident
         slots[0].queue.enqueueNDRangeKernel(fill_value, cl::NullRange, cl::NDRange(pool.cells()), cl::NullRange);
         bytes += static_cast<double>(sizeof(Real));
     }
-    for (const auto& [first, count] : runs_of(pool.size(), [&](std::size_t i) { return up[i] != 0; })) {
+    for (const auto& [first, count] : slot_runs(pool.size(), [&](std::size_t i) { return up[i] != 0; })) {
         slots[0].queue.enqueueWriteBuffer(r.buffer, CL_TRUE, first * row, count * row,
                                           pool.storage() + first * pool.cells());
         bytes += static_cast<double>(count * row);
@@ -679,7 +666,7 @@ void OpenClEngine<Real>::Impl::upload_written(ParticlePool<Real>& pool, Resident
 template <class Real>
 void OpenClEngine<Real>::Impl::download_stepped(ParticlePool<Real>& pool, Resident& r) {
     const std::size_t row = pool.cells() * sizeof(Real);
-    for (const auto& [first, count] : runs_of(pool.size(), [&](std::size_t i) { return !pool.on_host(i); })) {
+    for (const auto& [first, count] : slot_runs(pool.size(), [&](std::size_t i) { return !pool.on_host(i); })) {
         slots[0].queue.enqueueReadBuffer(r.buffer, CL_TRUE, first * row, count * row,
                                          pool.storage() + first * pool.cells());
         bytes += static_cast<double>(count * row);
@@ -691,7 +678,7 @@ void OpenClEngine<Real>::Impl::download_stepped(ParticlePool<Real>& pool, Reside
 // fields (ParticlePool::hold_on_device).
 template <class Real>
 void OpenClEngine<Real>::Impl::hold_stepped(ParticlePool<Real>& pool, Resident& r, const PoolPlan<Real>& plan) {
-    const auto stepped = runs_of(pool.size(), [&](std::size_t i) { return !pool.on_host(i); });
+    const auto stepped = slot_runs(pool.size(), [&](std::size_t i) { return !pool.on_host(i); });
     cl::Kernel& k = summary_kernel;
     for (const auto& [first, count] : stepped) {
         int a = 0;
@@ -723,7 +710,7 @@ void OpenClEngine<Real>::Impl::run_resident(ParticlePool<Real>& pool, const Pool
     Resident& r = resident_for(pool);
     upload_written(pool, r);
     if (opt.poison)  // the stepped slots' host copies, which come back from the device
-        for (const auto& [first, count] : runs_of(pool.size(), [&](std::size_t i) { return !pool.on_host(i); }))
+        for (const auto& [first, count] : slot_runs(pool.size(), [&](std::size_t i) { return !pool.on_host(i); }))
             nan_fill(pool.storage() + first * pool.cells(), count * pool.cells(), threads());
     if (opt.on_device) opt.on_device(0, pool.size());
     // Chunks round-robin over the queues (each queue has its own scratch).
@@ -752,8 +739,7 @@ void OpenClEngine<Real>::Impl::ensure_slot(Slot<Real>& s, std::size_t particles,
     s.pinned = cl::Buffer(dev.context, CL_MEM_READ_WRITE | CL_MEM_ALLOC_HOST_PTR, need * sizeof(Real));
     s.host = static_cast<Real*>(s.queue.enqueueMapBuffer(
         s.pinned, CL_TRUE, CL_MAP_READ | CL_MAP_WRITE, 0, need * sizeof(Real)));
-    // Zero copy: the kernels run on the pinned buffer itself (one host copy per way, not two).
-    s.fields = zero_copy ? s.pinned : device_buffer<Real>(dev.context, need);
+    s.fields = device_buffer<Real>(dev.context, need);
     s.scratch = device_buffer<Real>(dev.context, scratch_values());
     s.capacity = need;
     s.scratch_capacity = scratch_values();
@@ -776,10 +762,40 @@ template <class Real> void OpenClEngine<Real>::Impl::drain(Slot<Real>& s, Partic
     s.packet = -1;
 }
 
+// Swapped mode on a device that shares host memory (zero copy): the device memory a packet would
+// be staged into is host memory, so the kernels run on the pool's own storage, packet by packet
+// and round by round as below (a packet's rounds on one in-order queue), with no staging copy
+// and no device field buffer at all. Bytes are counted as a discrete device moves them: each
+// packet up and down once per residency.
+template <class Real>
+void OpenClEngine<Real>::Impl::run_swapped_in_place(ParticlePool<Real>& pool, const PoolPlan<Real>& plan) {
+    const std::size_t cells = pool.cells(), np = pool.size();
+    ensure_resident_scratch();
+    const cl::Buffer storage(dev.context, CL_MEM_READ_WRITE | CL_MEM_USE_HOST_PTR,
+                             np * cells * sizeof(Real), pool.storage());
+    const long k = opt.residency_substeps > 0 ? opt.residency_substeps : plan.max_substeps;
+    const long rounds = (plan.max_substeps + k - 1) / k;
+    const long packets = static_cast<long>((np + packet - 1) / packet);
+    for (long round = 0; round < rounds; ++round)
+        for (long pk = 0; pk < packets; ++pk) {
+            const std::size_t first = pk * packet, count = std::min(packet, np - first);
+            int need = 0;  // skip packets with no sub-step left this round
+            for (std::size_t i = first; i < first + count; ++i) need = std::max(need, plan.info[i * kPoolInfoStride]);
+            if (need <= round * k) continue;
+            const std::size_t q = static_cast<std::size_t>(pk) % slots.size();
+            launch(slots[q].queue, pool, storage, resident_scratch[q], first, count, first, round * k, k,
+                   plan.param_stride);
+            bytes += 2.0 * static_cast<double>(count * cells * sizeof(Real));
+            if (opt.on_device) opt.on_device(first, count);
+        }
+    for (Slot<Real>& s : slots) s.queue.finish();
+}
+
 template <class Real>
 void OpenClEngine<Real>::Impl::run_swapped(ParticlePool<Real>& pool, const PoolPlan<Real>& plan) {
     const std::size_t cells = pool.cells(), np = pool.size();
     pool.fetch_all();  // packets are staged from the host copy
+    if (zero_copy) return run_swapped_in_place(pool, plan);
     for (Slot<Real>& s : slots) ensure_slot(s, packet, cells);
     const long k = opt.residency_substeps > 0 ? opt.residency_substeps : plan.max_substeps;
     const long rounds = (plan.max_substeps + k - 1) / k;
@@ -801,16 +817,9 @@ void OpenClEngine<Real>::Impl::run_swapped(ParticlePool<Real>& pool, const PoolP
             s.count = count;
             stage(s, pool);
             const std::size_t b = count * cells * sizeof(Real);
-            if (zero_copy) {  // hand the pinned buffer to the kernels and map it back after them
-                s.queue.enqueueUnmapMemObject(s.pinned, s.host);
-                launch(s.queue, pool, s.fields, s.scratch, first, count, 0, round * k, k, plan.param_stride);
-                s.host = static_cast<Real*>(s.queue.enqueueMapBuffer(s.pinned, CL_FALSE, CL_MAP_READ | CL_MAP_WRITE, 0,
-                                                                     s.capacity * sizeof(Real), nullptr, &s.downloaded));
-            } else {
-                s.queue.enqueueWriteBuffer(s.fields, CL_FALSE, 0, b, s.host);
-                launch(s.queue, pool, s.fields, s.scratch, first, count, 0, round * k, k, plan.param_stride);
-                s.queue.enqueueReadBuffer(s.fields, CL_FALSE, 0, b, s.host, nullptr, &s.downloaded);
-            }
+            s.queue.enqueueWriteBuffer(s.fields, CL_FALSE, 0, b, s.host);
+            launch(s.queue, pool, s.fields, s.scratch, first, count, 0, round * k, k, plan.param_stride);
+            s.queue.enqueueReadBuffer(s.fields, CL_FALSE, 0, b, s.host, nullptr, &s.downloaded);
             s.queue.flush();
             bytes += 2.0 * static_cast<double>(b);
             if (opt.on_device) opt.on_device(first, count);

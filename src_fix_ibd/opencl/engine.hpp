@@ -9,14 +9,18 @@
 // Modes (docs/opencl.md):
 //   resident  each pool's fields stay in a device buffer between advances (keyed by the pool's
 //             id and storage generation); an advance uploads the slots written on the host since
-//             the last one (ParticlePool::written_since) and downloads the slots it stepped. On a
+//             the last one (ParticlePool::written_since). The stepped slots stay on the device:
+//             their statistics come down (kernels/ibd_stats.cl) and the pool holds them, fetching
+//             a field when the host touches its cells (ParticlePool::hold_on_device; `summaries
+//             no`, or a device without fp64: the stepped slots come down instead). On a
 //             host-unified device the buffer wraps the pool's own storage (zero_copy).
 //   swapped   packets of `packet` particles are staged through pinned host buffers
 //             (CL_MEM_ALLOC_HOST_PTR, mapped once) on `queues` in-order queues, so the upload of
 //             one packet, the compute of another and the download of a third overlap. Each
 //             residency runs `residency_substeps` sub-steps (0: all of the advance). Device
-//             memory for fields is bounded by `swap_memory` bytes.
-// The host copy is current after every advance (stepped slots come down at once). Ledger: source heat exactly as the CPU
+//             memory for fields is bounded by `swap_memory` bytes. With zero_copy the kernels run
+//             on the pool's storage packet by packet (no staging copy).
+// Swapped, the host copy is current after every advance. Ledger: source heat exactly as the CPU
 // engine; boundary heat from the energy balance (stored-heat change minus source heat, exact to
 // round-off for the conservative operator), so energy_rel_drift carries no information for this
 // engine -- check conservation with the CPU engine.
@@ -47,7 +51,7 @@ struct EngineOptions {
     bool verbose = false;             // progress and choices on stderr
     bool zero_copy = true;            // on a host-unified device (pocl): resident, the device
                                       // buffer wraps the pool's storage (no second copy);
-                                      // swapped, the kernels run on the pinned buffers
+                                      // swapped, the kernels run on the pool storage too
     bool device_summaries = true;     // resident on a cl_khr_fp64 device: the stepped fields stay
                                       // on the device, their summaries (ibd_stats.cl) come down,
                                       // the pool fetches a field when the host reads it
@@ -63,7 +67,7 @@ struct EngineInfo {
                 fixed_device_bytes = 0;
     int queues = 0;
     long residency_substeps = 0;
-    bool zero_copy = false;  // resident: the pool's own storage; swapped: the pinned buffers
+    bool zero_copy = false;  // the kernels run on the pool's own storage (both modes)
     std::string build_options;
 };
 

@@ -249,19 +249,6 @@ template <class Real> void ParticlePool<Real>::fetch_held(std::size_t i) const {
     release(i);
 }
 
-namespace {
-// Runs [first, first + count) of consecutive slots i < n with keep(i).
-template <class Keep> std::vector<std::pair<std::size_t, std::size_t>> slot_runs(std::size_t n, Keep keep) {
-    std::vector<std::pair<std::size_t, std::size_t>> runs;
-    for (std::size_t i = 0; i < n; ++i) {
-        if (!keep(i)) continue;
-        if (!runs.empty() && runs.back().first + runs.back().second == i) ++runs.back().second;
-        else runs.push_back({i, 1});
-    }
-    return runs;
-}
-}  // namespace
-
 template <class Real> void ParticlePool<Real>::fetch_all() const { fetch_all(true); }
 
 template <class Real> void ParticlePool<Real>::fetch_all(bool counted) const {
@@ -628,6 +615,11 @@ std::size_t PoolRegistry::field_bytes() const {
     for (const auto& entry : double_) sum += entry.second->field_bytes();
     for (const auto& entry : float_) sum += entry.second->field_bytes();
     return sum;
+}
+
+void PoolRegistry::fetch_all() const {
+    for (const auto& entry : double_) entry.second->fetch_all();
+    for (const auto& entry : float_) entry.second->fetch_all();
 }
 
 double PoolRegistry::fetched_bytes() const {

@@ -68,6 +68,17 @@ template <class Real> struct PoolPlan {
 constexpr int kPoolParamHead = IBD_PARAM_HEAD;
 constexpr int kPoolInfoStride = IBD_INFO_STRIDE;
 
+// Runs [first, first + count) of consecutive slots i < n with keep(i): one transfer per run.
+template <class Keep> std::vector<std::pair<std::size_t, std::size_t>> slot_runs(std::size_t n, Keep keep) {
+    std::vector<std::pair<std::size_t, std::size_t>> runs;
+    for (std::size_t i = 0; i < n; ++i) {
+        if (!keep(i)) continue;
+        if (!runs.empty() && runs.back().first + runs.back().second == i) ++runs.back().second;
+        else runs.push_back({i, 1});
+    }
+    return runs;
+}
+
 // What the host needs of a field an engine left on its device (ParticlePool::hold_on_device):
 // the sums and extremes of field_stats, formed as it forms them (docs/opencl.md "Fields on the
 // device"), from which stats() and energy() follow without the cells.
@@ -358,8 +369,10 @@ public:
     // Called by a solver before it adds itself to `pool`.
     template <class Real> void before_add(ParticlePool<Real>& pool);
     std::size_t field_bytes() const;  // every pool's fields
-    // Bytes fetched from devices so far, every pool (ParticlePool::hold_on_device).
+    // Bytes fetched from devices so far, every pool (ParticlePool::hold_on_device), and every
+    // held field to the host in one batch per pool (before a pass that reads many).
     double fetched_bytes() const;
+    void fetch_all() const;
 
 private:
     using Key = std::pair<std::uint64_t, std::uint64_t>;
