@@ -83,6 +83,14 @@ __kernel void ibd_fill_nan(__global ibd_real* x, int count) {
     if (i < count) x[i] = (ibd_real)NAN;
 }
 
+/* out[k] = x[index[k]]: the cells of fields held on the device that the host reads (contact
+ * patches' probe cells, ParticlePool::gather_requested). */
+__kernel void ibd_gather(__global const ibd_real* x, __global const long* index, int count,
+                         __global ibd_real* out) {
+    const int k = (int)get_global_id(0);
+    if (k < count) out[k] = x[index[k]];
+}
+
 /* x[first .. first + count) = value: a field the host set uniform (ParticlePool::fill) is set
  * on the device from its one value. */
 __kernel void ibd_fill_value(__global ibd_real* x, long first, int count, ibd_real value) {

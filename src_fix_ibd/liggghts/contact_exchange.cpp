@@ -53,9 +53,9 @@ void ContactExchange::fill_slot(int i, int c, Contact& contact, const ParticleSo
     // the capacity per unit of what the probe reads (docs/contacts.md, "Explicit coupling and the
     // scheme").
     const double swing = settings_.rings ? 2 * probe_gain(patch) : 1.0;
+    if (!patch.whole_body) body.request_cells(patch.probe_cells);
     ContactSlot slot;
-    slot.partner = contact.partner;
-    slot.patch_T = patch_temperature(body, patch);
+    slot.partner = contact.partner;  // patch_T: read_patch_temperatures
     slot.k = body.material().k;
     slot.alpha = body.material().diffusivity();
     slot.patch_radius = patch.equivalent_radius;
@@ -65,6 +65,15 @@ void ContactExchange::fill_slot(int i, int c, Contact& contact, const ParticleSo
     slot.inverse_area = patch.inverse_area;
     slot.cell_depth = patch.cell_depth;
     slots_[i].set(c, slot);
+}
+
+void ContactExchange::read_patch_temperatures(int i, const ParticleSolver& body) {
+    const int n = slots_[i].size();  // set(c, ...) makes the count c + 1: in order, n again
+    for (int c = 0; c < n; ++c) {
+        ContactSlot slot = slots_[i][c];
+        slot.patch_T = patch_temperature(body, patches_[i][c]);
+        slots_[i].set(c, slot);
+    }
 }
 
 // A pair counts only when each side lists the other.

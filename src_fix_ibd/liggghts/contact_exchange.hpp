@@ -220,8 +220,12 @@ public:
 
     // Phase 1 for owned atom i with body `body` at orientation q: the new contact list
     // (histories carried over by partner), its patches and slots; `touching` sorted by partner.
+    // The patches' probe cells are requested from the body (ParticleSolver::request_cells);
+    // read_patch_temperatures then fills the slots' patch temperatures, once the owner of the
+    // bodies has gathered the requested cells of fields a device holds.
     void update(int i, const Touching& touching, double now, double dt, const ParticleSolver& body,
                 const Quaternion& q, const Geometry& geometry, const Inherit& inherit);
+    void read_patch_temperatures(int i, const ParticleSolver& body);
     // Phase 3 for owned atom i (tag): the patch sources of its contacts; heat through walls into
     // wall_J[wall] (J), evaluations into `bound`.
     void evaluate(int i, long tag, double dt, const WallSide& wall_side, std::vector<double>& wall_J,

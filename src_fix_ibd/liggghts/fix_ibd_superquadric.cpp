@@ -619,9 +619,6 @@ void FixIbdSuperquadric::gather_sources() {
     // Contact start times are absolute: step * dt survives read_restart (update->atime does not).
     const double now = static_cast<double>(update->ntimestep) * update->dt;
     timing_.begin(ibd::lig::kContactSearch);
-    // Contact patches read cells of the fields (patch_temperature): fields an engine holds come
-    // back in one batch per pool rather than one read per particle.
-    pools_->fetch_all();
     walls_.find_mesh_hits(atom, [this](int i) { return solvers_[i] != nullptr; }, *bodies_);
     find_contacts(now, dt);
     timing_.end();
@@ -667,6 +664,11 @@ void FixIbdSuperquadric::find_contacts(double now, double dt) {
         const auto inherit = [this, i](const std::vector<Contact>& old, Contact& c) { walls_.inherit(i, old, c); };
         exchange_.update(i, touching[i], now, dt, *solvers_[i], quat_[i], geometry, inherit);
     }
+    // The patches' probe cells of fields an engine holds come down in one batch per pool.
+    pools_->gather_requested();
+#pragma omp parallel for schedule(dynamic, 16) if (threaded && atom->nlocal >= 64)
+    for (int i = 0; i < atom->nlocal; ++i)
+        if (solvers_[i]) exchange_.read_patch_temperatures(i, *solvers_[i]);
 }
 
 // (partner, index) of the group atoms whose bodies overlap each owned atom with a field.

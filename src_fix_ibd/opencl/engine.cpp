@@ -60,8 +60,8 @@ template <class Real> void nan_fill(Real* x, std::size_t count, int threads) {
 // (ParticlePool::hold_on_device): reads on its own in-order queue, one at a time.
 template <class Real> class HeldFields final : public DeviceFields<Real> {
 public:
-    HeldFields(cl::CommandQueue queue, std::size_t cells, bool shares_storage)
-        : queue_(std::move(queue)), cells_(cells), shares_storage_(shares_storage) {}
+    HeldFields(cl::CommandQueue queue, const cl::Program& program, std::size_t cells, bool shares_storage)
+        : queue_(std::move(queue)), gather_(program, "ibd_gather"), cells_(cells), shares_storage_(shares_storage) {}
 
     // The buffers of the pool's current storage (a resident buffer rebuilt after growth).
     void rebind(cl::Buffer fields, cl::Buffer summary, std::size_t stride) {
@@ -83,6 +83,26 @@ public:
     }
 
     bool shares_storage() const override { return shares_storage_; }
+
+    double gather_cells(const std::vector<std::size_t>& index, Real* out) override {
+        const std::vector<cl_long> at(index.begin(), index.end());
+        std::lock_guard<std::mutex> lock(mutex_);
+        try {
+            const cl::Context context = queue_.getInfo<CL_QUEUE_CONTEXT>();
+            cl::Buffer where(context, CL_MEM_READ_ONLY, at.size() * sizeof(cl_long));
+            cl::Buffer values(context, CL_MEM_WRITE_ONLY, at.size() * sizeof(Real));
+            queue_.enqueueWriteBuffer(where, CL_FALSE, 0, at.size() * sizeof(cl_long), at.data());
+            gather_.setArg(0, fields_);
+            gather_.setArg(1, where);
+            gather_.setArg(2, static_cast<int>(at.size()));
+            gather_.setArg(3, values);
+            queue_.enqueueNDRangeKernel(gather_, cl::NullRange, cl::NDRange(at.size()), cl::NullRange);
+            queue_.enqueueReadBuffer(values, CL_TRUE, 0, at.size() * sizeof(Real), out);
+        } catch (const cl::Error& e) {
+            throw std::runtime_error(describe(e));
+        }
+        return static_cast<double>(at.size() * (sizeof(cl_long) + sizeof(Real)));
+    }
 
     double fetch_fields(std::size_t first, std::size_t count, Real* to) override {
         const std::size_t row = cells_ * sizeof(Real);
@@ -115,6 +135,7 @@ public:
 
 private:
     cl::CommandQueue queue_;
+    cl::Kernel gather_;
     cl::Buffer fields_, summary_;
     std::size_t stride_ = 0, cells_;
     bool shares_storage_;
@@ -624,7 +645,7 @@ typename OpenClEngine<Real>::Impl::Resident& OpenClEngine<Real>::Impl::resident_
         r.stride = std::max<std::size_t>(pool.capacity(), 1);
         r.summary = device_buffer<double>(dev.context, kSummaryColumns * r.stride);
         r.held = old.held ? old.held
-                          : std::make_shared<HeldFields<Real>>(cl::CommandQueue(dev.context, dev.device),
+                          : std::make_shared<HeldFields<Real>>(cl::CommandQueue(dev.context, dev.device), program,
                                                                pool.cells(), zero_copy);
         r.held->rebind(r.buffer, r.summary, r.stride);
     }

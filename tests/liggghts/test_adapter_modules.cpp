@@ -316,6 +316,7 @@ struct PairScene {
         };
         const auto inherit = [](const std::vector<lig::Contact>&, lig::Contact&) {};
         exchange.update(i, {{partner, j}}, 0.0, dt, body, {1, 0, 0, 0}, geometry, inherit);
+        exchange.read_patch_temperatures(i, body);
     }
 };
 

@@ -28,8 +28,10 @@ if(TARGET ibd_opencl AND TARGET liggghts-ibd)
     list(GET case 3 np)
     get_filename_component(bed ${dump} NAME_WE)
     set(traffic "")
-    if(bed STREQUAL "poured")
-      set(traffic --traffic-max 1.2)
+    if(bed STREQUAL "poured")  # fields stay on the device: statistics, tables, insertions
+      set(traffic --traffic-max 0.06)
+    else()  # and the contact patches' probe cells of the particles in contact
+      set(traffic --traffic-max 0.2)
     endif()
     if(scheme STREQUAL "euler")
       set(name opencl.fix_backend_${bed}_np${np})
@@ -44,12 +46,20 @@ if(TARGET ibd_opencl AND TARGET liggghts-ibd)
   endforeach()
   # The same with a separate device buffer (the path of a discrete device; on pocl zero copy
   # would hide a slot that was written on the host but not uploaded): insertions, deletions, lost
-  # atoms and a restart read into the pools must all reach the device.
+  # atoms and a restart read into the pools must all reach the device. With poison the host
+  # copies of the fields the device holds are NaN until fetched: a read that did not fetch would
+  # put NaN into the poured bed's columns.
+  add_test(NAME opencl.fix_backend_poured_np2_poison
+           COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fix_backend.py
+                   --exe $<TARGET_FILE:liggghts-ibd> --deck ${PROJECT_SOURCE_DIR}/liggghts_inputs/in.poured_bed
+                   --work ${CMAKE_CURRENT_BINARY_DIR}/fix_backend_poured_poison --np 2 --dump poured.dump
+                   --bopts "backend_option poison yes" --traffic-max 0.06)
+  set_tests_properties(opencl.fix_backend_poured_np2_poison PROPERTIES LABELS opencl TIMEOUT 300 SKIP_RETURN_CODE 77)
   add_test(NAME opencl.fix_backend_discharge_rkl2_np1_device_copy
            COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fix_backend.py
                    --exe $<TARGET_FILE:liggghts-ibd> --deck ${PROJECT_SOURCE_DIR}/liggghts_inputs/in.discharge
                    --work ${CMAKE_CURRENT_BINARY_DIR}/fix_backend_discharge_device_copy --np 1
-                   --scheme rkl2 --dump discharge.dump --traffic-max 1.2)
+                   --scheme rkl2 --dump discharge.dump --traffic-max 0.2)
   add_test(NAME opencl.fix_backend_restart_device_copy
            COMMAND ${IBD_NUMPY_PYTHON} ${CMAKE_CURRENT_SOURCE_DIR}/fix_backend.py
                    --exe $<TARGET_FILE:liggghts-ibd> --deck ${PROJECT_SOURCE_DIR}/liggghts_inputs/in.contact_restart

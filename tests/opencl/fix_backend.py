@@ -52,7 +52,8 @@ def compare_backends(a):
     logs = {}
     for backend in ("cpu", "opencl"):
         work = os.path.join(a.work, backend)
-        rc, logs[backend] = run(a, work, "fix", [("backend", backend), ("scheme", a.scheme)])
+        extra = [("bopts", a.bopts)] if backend == "opencl" and a.bopts else []
+        rc, logs[backend] = run(a, work, "fix", [("backend", backend), ("scheme", a.scheme)] + extra)
         if backend == "opencl" and no_platform(rc, logs[backend]):
             print("SKIP: no OpenCL platform")
             return SKIP
@@ -71,9 +72,11 @@ def compare_backends(a):
             print("FAIL: the ledger of backend %s is open beyond %g" % (backend, a.ledger_tol))
             fails += 1
     # The end-of-run traffic line of a pool engine: bytes per thermal step and their ratio to the
-    # fields advanced on the device (resident: the stepped fields come down, the slots written on
-    # the host go up, about 1.1; 2 when every field went up and down each thermal step; 0 when the
-    # host advances every particle, e.g. `auto` choosing implicit schemes). --traffic-max bounds it.
+    # fields advanced on the device (resident: the statistics of the stepped particles come down,
+    # the slots written on the host go up, fields come back only where the host reads them: about
+    # 0.03-0.05 on the poured bed at grid 6; 2 when every field went up and down each thermal step;
+    # 0 when the host advances every particle, e.g. `auto` choosing implicit schemes).
+    # --traffic-max bounds it.
     traffic = re.findall(r"host<->device per thermal step over \d+ thermal steps, (\S+) x the fields",
                          logs["opencl"])
     print("host<->device traffic per run, x the fields advanced: %s" % ", ".join(traffic))
@@ -127,6 +130,7 @@ def main():
     p.add_argument("--scheme", default="euler")
     p.add_argument("--dump", default="poured.dump")
     p.add_argument("--restart", action="store_true")
+    p.add_argument("--bopts", default="", help="-var bopts for the opencl run (decks that take it)")
     p.add_argument("--traffic-max", type=float, default=10.0,
                    help="largest allowed ratio of the traffic line (bytes / fields advanced)")
     a = p.parse_args()

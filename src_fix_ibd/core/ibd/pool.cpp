@@ -62,6 +62,8 @@ std::size_t ParticlePool<Real>::add(double scale, const Material& material,
     summary_valid_.push_back(0);
     uniform_.push_back(1);  // the zero field
     uniform_value_.push_back(Real(0));
+    requested_.emplace_back();
+    gathered_.emplace_back();
     set_patch_values(i, values);  // also computes the limits
     return i;
 }
@@ -75,6 +77,8 @@ template <class Real> std::size_t ParticlePool<Real>::remove(std::size_t i) {
         ++held_count_;
         summary_[i] = summary_[last];
         summary_valid_[i] = summary_valid_[last];
+        gathered_[i] = std::move(gathered_[last]);
+        requested_[i] = std::move(requested_[last]);
         written_[i] = written_[last];
         uniform_[i] = uniform_[last];
         uniform_value_[i] = uniform_value_[last];
@@ -119,6 +123,8 @@ template <class Real> std::size_t ParticlePool<Real>::remove(std::size_t i) {
     summary_valid_.pop_back();
     uniform_.pop_back();
     uniform_value_.pop_back();
+    requested_.pop_back();
+    gathered_.pop_back();
     return last;
 }
 
@@ -240,6 +246,40 @@ void ParticlePool<Real>::hold_on_device(const std::shared_ptr<DeviceFields<Real>
     held_[i] = 1;
     summary_[i] = s;
     summary_valid_[i] = 1;
+    gathered_[i].clear();  // cells of the field before
+}
+
+template <class Real>
+void ParticlePool<Real>::request_cells(std::size_t i, const std::vector<std::size_t>& cells) const {
+    if (held(i)) requested_[i].insert(requested_[i].end(), cells.begin(), cells.end());
+}
+
+template <class Real> void ParticlePool<Real>::gather_requested() const {
+    if (held_count_ == 0) return;
+    std::lock_guard<std::mutex> lock(*fetch_lock_.m);
+    std::vector<std::size_t> index;
+    for (std::size_t i = 0; i < size(); ++i) {
+        std::vector<std::size_t>& r = requested_[i];
+        std::sort(r.begin(), r.end());
+        r.erase(std::unique(r.begin(), r.end()), r.end());
+        if (!held(i)) r.clear();
+        for (const std::size_t c : r) index.push_back(i * cells_ + c);
+    }
+    if (index.empty()) return;
+    std::vector<Real> values(index.size());
+    fetched_bytes_ += device_->gather_cells(index, values.data());
+    std::size_t k = 0;
+    for (std::size_t i = 0; i < size(); ++i) {
+        for (const std::size_t c : requested_[i]) gathered_[i].push_back({c, values[k++]});
+        requested_[i].clear();
+    }
+}
+
+template <class Real> Real ParticlePool<Real>::cell_value(std::size_t i, std::size_t cell) const {
+    if (held(i))
+        for (const auto& [c, v] : gathered_[i])
+            if (c == cell) return v;
+    return field(i)[cell];  // fetches a held field not gathered
 }
 
 template <class Real> void ParticlePool<Real>::fetch_held(std::size_t i) const {
@@ -615,6 +655,11 @@ std::size_t PoolRegistry::field_bytes() const {
     for (const auto& entry : double_) sum += entry.second->field_bytes();
     for (const auto& entry : float_) sum += entry.second->field_bytes();
     return sum;
+}
+
+void PoolRegistry::gather_requested() const {
+    for (const auto& entry : double_) entry.second->gather_requested();
+    for (const auto& entry : float_) entry.second->gather_requested();
 }
 
 void PoolRegistry::fetch_all() const {

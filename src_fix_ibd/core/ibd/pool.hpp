@@ -97,6 +97,8 @@ public:
     virtual double fetch_fields(std::size_t first, std::size_t count, Real* to) = 0;
     // Copies slot `from`'s field into slot `to` on the device (ParticlePool::remove).
     virtual void move_field(std::size_t from, std::size_t to) = 0;
+    // out[k] = value at index[k] of the pool's field array (slot * cells + cell); the bytes moved.
+    virtual double gather_cells(const std::vector<std::size_t>& index, Real* out) = 0;
     // The device's buffer is the pool's own storage (zero copy): growth of the pool moves the
     // fields with the storage, and a fetch before it is a synchronisation, no transfer.
     virtual bool shares_storage() const = 0;
@@ -189,6 +191,12 @@ public:
     // The summary of the field as it is now (set by hold_on_device), or null once it changed.
     const FieldSummary* summary(std::size_t i) const { return summary_valid_[i] ? &summary_[i] : nullptr; }
     void fetch_all() const;  // every held field to the host
+    // Cells of a held field the host is about to read (a contact patch's probe cells): requested
+    // per slot (thread-safe for distinct slots), brought down in one batch per pool by
+    // gather_requested, then served by cell_value; a cell not gathered fetches the whole field.
+    void request_cells(std::size_t i, const std::vector<std::size_t>& cells) const;
+    void gather_requested() const;
+    Real cell_value(std::size_t i, std::size_t cell) const;
     // Slot i's field is about to be replaced (a lumped particle's deferred value): a held field
     // is dropped unfetched, the summary forgotten, the slot marked written.
     void discard(std::size_t i) { overwrite(i); }
@@ -281,6 +289,8 @@ private:
     void release(std::size_t i) const {  // the host copy is current (or about to be overwritten)
         if (!held(i)) return;
         held_[i] = 0;
+        gathered_[i].clear();
+        requested_[i].clear();
         if (--held_count_ > 0) return;
         device_.reset();
         copy_fetches_.owner = nullptr;
@@ -340,6 +350,8 @@ private:
     mutable std::vector<FieldSummary> summary_;
     mutable std::vector<char> summary_valid_;
     mutable double fetched_bytes_ = 0;
+    mutable std::vector<std::vector<std::size_t>> requested_;                // request_cells
+    mutable std::vector<std::vector<std::pair<std::size_t, Real>>> gathered_;  // cell, value
     std::vector<char> uniform_;        // written_uniform
     std::vector<Real> uniform_value_;
     double volume_sum_ = 0;  // sum of the unit-shape cell volumes, in field_stats' order
@@ -373,6 +385,7 @@ public:
     // held field to the host in one batch per pool (before a pass that reads many).
     double fetched_bytes() const;
     void fetch_all() const;
+    void gather_requested() const;  // every pool's requested cells (ParticlePool::request_cells)
 
 private:
     using Key = std::pair<std::uint64_t, std::uint64_t>;

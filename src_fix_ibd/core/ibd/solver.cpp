@@ -194,7 +194,13 @@ public:
     // the lumped mode (T C) count in their own way (energy()).
     void book_initial_energy() { pool_->ledger(slot_).initial_J = energy(); }
 
-    double value(std::size_t cell) const override { return field()[cell]; }
+    double value(std::size_t cell) const override {
+        if (deferred_) return deferred_value_;
+        return pool_->cell_value(slot_, cell);
+    }
+    void request_cells(const std::vector<std::size_t>& cells) const override {
+        if (!deferred_) pool_->request_cells(slot_, cells);
+    }
 
     using ParticleSolver::advance;
     AdvanceResult advance(double dt, Scheme scheme) override {

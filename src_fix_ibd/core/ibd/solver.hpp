@@ -158,6 +158,9 @@ public:
     virtual void fill(double t0) = 0;
     virtual void set_field(const std::function<double(const Vec3& body_x)>& f) = 0;
     virtual double value(std::size_t cell) const = 0;
+    // Cells value() will be asked for soon (a contact patch's probe cells): where a device holds
+    // the field, only these come to the host (PoolRegistry::gather_requested).
+    virtual void request_cells(const std::vector<std::size_t>& cells) const = 0;
     // Body-frame position of a cell centre for this particle's size.
     Vec3 cell_position(std::size_t cell) const;
 
