@@ -6,6 +6,7 @@
 #include <dirent.h>
 #include <unistd.h>
 
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -314,6 +315,14 @@ template <class Real> void expect_fields_stay_on_the_device(double tol) {
         }
         EXPECT_EQ(ocl->held_count(), 8u);  // no field came down for them
         EXPECT_EQ(ocl->fetched_bytes(), 0.0);
+        // Requested cells come down in one batch (an index and a value each), the field stays held.
+        const std::vector<std::size_t> probe = {0, 7, 100, 7};
+        ocl->request_cells(3, probe);
+        ocl->gather_requested();
+        EXPECT_DOUBLE_EQ(ocl->fetched_bytes(), 3.0 * (sizeof(std::int64_t) + sizeof(Real)));  // 7 once
+        for (const std::size_t c : probe)
+            EXPECT_NEAR(ocl->cell_value(3, c), cpu->field(3)[c], tol * std::fabs(cpu->field(3)[c]));
+        EXPECT_TRUE(ocl->held(3));
         // A read fetches exactly that field.
         const double before = ocl->fetched_bytes();
         const double fetched_value = std::as_const(*ocl).field(2)[5], expected = cpu->field(2)[5];
