@@ -552,8 +552,8 @@ std::string parse_fix_args(const std::vector<std::string>& args, int ntypes, Fix
     if (cfg.area_correction && cfg.contact_model == "none")
         return "keyword 'area_correction yes' needs a contact_model other than none";
     // The engines run the explicit schemes (docs/opencl.md); implicit ones stay on the CPU.
-    if (cfg.backend != "cpu" && cfg.scheme != "euler" && cfg.scheme != "rkl2" &&
-        cfg.scheme != "euler-fct" && cfg.scheme != "auto")
+    const Scheme s = cfg.scheme_id;
+    if (cfg.backend != "cpu" && s != Scheme::Euler && s != Scheme::Rkl2 && s != Scheme::EulerFct && s != Scheme::Auto)
         return "keyword 'scheme': '" + cfg.scheme + "' is an implicit scheme and runs on the CPU only; backend " +
                cfg.backend + " runs euler, rkl2, euler-fct or auto (or use backend cpu)";
     if (!cfg.property_tables.empty())  // particles with tables run the explicit schemes
