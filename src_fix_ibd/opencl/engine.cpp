@@ -666,7 +666,7 @@ void OpenClEngine<Real>::Impl::upload_written(ParticlePool<Real>& pool, Resident
     const std::size_t row = pool.cells() * sizeof(Real);
     for (std::size_t i = 0; i < pool.size(); ++i) {  // uniform fields: one value each
         Real value;
-        if (!up[i] || !pool.written_uniform(i, value)) continue;
+        if (!up[i] || !pool.take_uniform(i, value)) continue;
         up[i] = 0;
         fill_value.setArg(0, r.buffer);
         fill_value.setArg(1, static_cast<cl_long>(i * pool.cells()));

@@ -377,6 +377,18 @@ TEST(OpenClEngine, SummariesOffDownloadsTheSteppedFields) {
     EXPECT_GE(rep.bytes_host_device, 10 * row);  // every field up and down
     EXPECT_LT(max_rel_diff(*ocl, *cpu), 1e-12);
     EXPECT_THROW(ibd::ocl::set_option(o, "summaries", "maybe"), std::invalid_argument);
+    // A filled slot goes up as one value once; stepped since, it is no longer that value: moved
+    // into another slot it goes up whole (a separate device buffer would keep a stale fill).
+    o.zero_copy = false;
+    ibd::ocl::OpenClEngine<double> separate(o);
+    for (ibd::ParticlePool<double>* p : {cpu.get(), ocl.get()}) p->fill(4, 350.0);
+    for (int k = 0; k < 2; ++k) {
+        ASSERT_TRUE(ibd::CpuPoolEngine<double>(1).advance(*cpu, dt).ok);
+        ASSERT_TRUE(separate.advance(*ocl, dt).ok);
+        for (ibd::ParticlePool<double>* p : {cpu.get(), ocl.get()})
+            if (k == 0) p->remove(0);  // the stepped slot 4 moves into slot 0
+    }
+    EXPECT_LT(max_rel_diff(*ocl, *cpu), 1e-12);
 }
 
 // ---- the plan and geometry tables: per pool and per geometry, uploaded where they changed

@@ -80,16 +80,13 @@ template <class Real> std::size_t ParticlePool<Real>::remove(std::size_t i) {
         gathered_[i] = std::move(gathered_[last]);
         requested_[i] = std::move(requested_[last]);
         written_[i] = written_[last];
-        uniform_[i] = uniform_[last];
-        uniform_value_[i] = uniform_value_[last];
+        uniform_[i] = 0;
         release(last);
     } else if (i != last) {
         const Real* from = field_.data() + last * cells_;
         std::copy(from, from + cells_, overwrite(i));
         summary_[i] = summary_[last];  // the same field
         summary_valid_[i] = summary_valid_[last];
-        uniform_[i] = uniform_[last];
-        uniform_value_[i] = uniform_value_[last];
     }
     if (i != last) {
         const std::size_t ps = patch_count() * IBD_PATCH_STRIDE;

@@ -168,6 +168,7 @@ public:
         fetch_all();
         std::fill(written_.begin(), written_.end(), write_epoch_);
         std::fill(summary_valid_.begin(), summary_valid_.end(), 0);
+        std::fill(uniform_.begin(), uniform_.end(), 0);
         return field_.data();
     }
     const Real* data() const {
@@ -209,11 +210,15 @@ public:
     // `since = its last epoch`, uploads the slots written_since(i, since) and keeps
     // next_write_epoch() for the next sync; several engines may sync the same pool.
     bool written_since(std::size_t i, std::uint64_t epoch) const { return written_[i] >= epoch; }
-    // The last write of slot i was fill(i, value): an engine may set it on the device from the
-    // one value instead of uploading the cells.
-    bool written_uniform(std::size_t i, Real& value) const {
+    // The last write of slot i was fill(i, value) and no engine has taken it since: the engine
+    // that syncs the slot may set it on the device from the one value instead of uploading the
+    // cells. Taking clears it (after an engine steps the slot the field is no longer that value;
+    // another engine then uploads the cells).
+    bool take_uniform(std::size_t i, Real& value) {
         value = uniform_value_[i];
-        return uniform_[i] != 0;
+        const bool uniform = uniform_[i] != 0;
+        uniform_[i] = 0;
+        return uniform;
     }
     std::uint64_t next_write_epoch() { return ++write_epoch_; }
     void mark_written(std::size_t i) { written_[i] = write_epoch_; }  // still to be uploaded
@@ -352,7 +357,7 @@ private:
     mutable double fetched_bytes_ = 0;
     mutable std::vector<std::vector<std::size_t>> requested_;                // request_cells
     mutable std::vector<std::vector<std::pair<std::size_t, Real>>> gathered_;  // cell, value
-    std::vector<char> uniform_;        // written_uniform
+    std::vector<char> uniform_;        // take_uniform
     std::vector<Real> uniform_value_;
     double volume_sum_ = 0;  // sum of the unit-shape cell volumes, in field_stats' order
     struct FetchLock {  // one fetch at a time (threads of the fix); copies get their own
