@@ -73,21 +73,17 @@ public:
 
     void move_field(std::size_t from, std::size_t to) override {
         const std::size_t row = cells_ * sizeof(Real);
-        std::lock_guard<std::mutex> lock(mutex_);
-        try {
+        locked([&] {
             queue_.enqueueCopyBuffer(fields_, fields_, from * row, to * row, row);
             queue_.finish();
-        } catch (const cl::Error& e) {
-            throw std::runtime_error(describe(e));
-        }
+        });
     }
 
     bool shares_storage() const override { return shares_storage_; }
 
     double gather_cells(const std::vector<std::size_t>& index, Real* out) override {
         const std::vector<cl_long> at(index.begin(), index.end());
-        std::lock_guard<std::mutex> lock(mutex_);
-        try {
+        locked([&] {
             const cl::Context context = queue_.getInfo<CL_QUEUE_CONTEXT>();
             cl::Buffer where(context, CL_MEM_READ_ONLY, at.size() * sizeof(cl_long));
             cl::Buffer values(context, CL_MEM_WRITE_ONLY, at.size() * sizeof(Real));
@@ -98,42 +94,43 @@ public:
             gather_.setArg(3, values);
             queue_.enqueueNDRangeKernel(gather_, cl::NullRange, cl::NDRange(at.size()), cl::NullRange);
             queue_.enqueueReadBuffer(values, CL_TRUE, 0, at.size() * sizeof(Real), out);
-        } catch (const cl::Error& e) {
-            throw std::runtime_error(describe(e));
-        }
+        });
         return static_cast<double>(at.size() * (sizeof(cl_long) + sizeof(Real)));
     }
 
     double fetch_fields(std::size_t first, std::size_t count, Real* to) override {
         const std::size_t row = cells_ * sizeof(Real);
-        std::lock_guard<std::mutex> lock(mutex_);
-        try {
-            queue_.enqueueReadBuffer(fields_, CL_TRUE, first * row, count * row, to);
-        } catch (const cl::Error& e) {
-            throw std::runtime_error(describe(e));
-        }
+        locked([&] { queue_.enqueueReadBuffer(fields_, CL_TRUE, first * row, count * row, to); });
         return static_cast<double>(count * row);
     }
 
     // The summaries of particles [first, first + count) (ibd_stats.cl's columns); the bytes moved.
     double fetch_summaries(std::size_t first, std::size_t count, FieldSummary* to) {
         std::vector<double> c[kSummaryColumns];
-        std::lock_guard<std::mutex> lock(mutex_);
-        try {
+        locked([&] {
             for (int col = 0; col < kSummaryColumns; ++col) {
                 c[col].resize(count);
                 queue_.enqueueReadBuffer(summary_, CL_FALSE, (col * stride_ + first) * sizeof(double),
                                          count * sizeof(double), c[col].data());
             }
             queue_.finish();
-        } catch (const cl::Error& e) {
-            throw std::runtime_error(describe(e));
-        }
+        });
         for (std::size_t k = 0; k < count; ++k) to[k] = {c[0][k], c[1][k], c[2][k], c[3][k], c[4][k], c[5][k]};
         return static_cast<double>(kSummaryColumns * count * sizeof(double));
     }
 
 private:
+    // One command sequence on the queue at a time (threads of the fix may fetch at once); OpenCL
+    // errors as std::runtime_error, as the engine's own.
+    template <class F> void locked(F&& commands) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        try {
+            commands();
+        } catch (const cl::Error& e) {
+            throw std::runtime_error(describe(e));
+        }
+    }
+
     cl::CommandQueue queue_;
     cl::Kernel gather_;
     cl::Buffer fields_, summary_;
@@ -181,7 +178,7 @@ template <class Real> struct OpenClEngine<Real>::Impl {
         cl::Buffer kface, barea, bpatch, inv_vol, table;
         cl::Buffer volume;      // cell volumes in double (field summaries, ibd_stats.cl)
         int table_stride = 0, table_yoff = 0, table_zoff = 0;
-        std::size_t bytes = 0;  // device bytes of the five tables
+        std::size_t bytes = 0;  // device bytes of these tables
         std::uint64_t used = 0; // the last advance (advances) that used it
     };
     // A pool's plan tables (PoolPlan), keyed by the pool's id() like `residents`.
@@ -264,6 +261,14 @@ template <class Real> struct OpenClEngine<Real>::Impl {
     void run_resident(ParticlePool<Real>& pool, const PoolPlan<Real>& plan);
     void run_swapped(ParticlePool<Real>& pool, const PoolPlan<Real>& plan);
     void run_swapped_in_place(ParticlePool<Real>& pool, const PoolPlan<Real>& plan);
+    // Swapped: K sub-steps per residency, the rounds of the advance, the packets of np particles.
+    struct SwapRounds {
+        long k, rounds, packets;
+    };
+    SwapRounds swap_rounds(const PoolPlan<Real>& plan, std::size_t np) const {
+        const long k = opt.residency_substeps > 0 ? opt.residency_substeps : plan.max_substeps;
+        return {k, (plan.max_substeps + k - 1) / k, static_cast<long>((np + packet - 1) / packet)};
+    }
     void ensure_slot(Slot<Real>& s, std::size_t particles, std::size_t cells);
     void stage(Slot<Real>& s, ParticlePool<Real>& pool);
     void drain(Slot<Real>& s, ParticlePool<Real>& pool);
@@ -783,6 +788,17 @@ template <class Real> void OpenClEngine<Real>::Impl::drain(Slot<Real>& s, Partic
     s.packet = -1;
 }
 
+namespace {
+// Some particle of [first, first + count) has sub-steps after the first `done` (swapped mode
+// skips a packet with none left this round).
+template <class Real>
+bool substeps_after(const PoolPlan<Real>& plan, std::size_t first, std::size_t count, long done) {
+    for (std::size_t i = first; i < first + count; ++i)
+        if (plan.info[i * kPoolInfoStride] > done) return true;
+    return false;
+}
+}  // namespace
+
 // Swapped mode on a device that shares host memory (zero copy): the device memory a packet would
 // be staged into is host memory, so the kernels run on the pool's own storage, packet by packet
 // and round by round as below (a packet's rounds on one in-order queue), with no staging copy
@@ -794,15 +810,11 @@ void OpenClEngine<Real>::Impl::run_swapped_in_place(ParticlePool<Real>& pool, co
     ensure_resident_scratch();
     const cl::Buffer storage(dev.context, CL_MEM_READ_WRITE | CL_MEM_USE_HOST_PTR,
                              np * cells * sizeof(Real), pool.storage());
-    const long k = opt.residency_substeps > 0 ? opt.residency_substeps : plan.max_substeps;
-    const long rounds = (plan.max_substeps + k - 1) / k;
-    const long packets = static_cast<long>((np + packet - 1) / packet);
+    const auto [k, rounds, packets] = swap_rounds(plan, np);
     for (long round = 0; round < rounds; ++round)
         for (long pk = 0; pk < packets; ++pk) {
             const std::size_t first = pk * packet, count = std::min(packet, np - first);
-            int need = 0;  // skip packets with no sub-step left this round
-            for (std::size_t i = first; i < first + count; ++i) need = std::max(need, plan.info[i * kPoolInfoStride]);
-            if (need <= round * k) continue;
+            if (!substeps_after(plan, first, count, round * k)) continue;
             const std::size_t q = static_cast<std::size_t>(pk) % slots.size();
             launch(slots[q].queue, pool, storage, resident_scratch[q], first, count, first, round * k, k,
                    plan.param_stride);
@@ -818,17 +830,12 @@ void OpenClEngine<Real>::Impl::run_swapped(ParticlePool<Real>& pool, const PoolP
     pool.fetch_all();  // packets are staged from the host copy
     if (zero_copy) return run_swapped_in_place(pool, plan);
     for (Slot<Real>& s : slots) ensure_slot(s, packet, cells);
-    const long k = opt.residency_substeps > 0 ? opt.residency_substeps : plan.max_substeps;
-    const long rounds = (plan.max_substeps + k - 1) / k;
-    const long packets = static_cast<long>((np + packet - 1) / packet);
+    const auto [k, rounds, packets] = swap_rounds(plan, np);
     std::size_t next = 0;
     for (long round = 0; round < rounds; ++round) {
         for (long pk = 0; pk < packets; ++pk) {
             const std::size_t first = pk * packet, count = std::min(packet, np - first);
-            int need = 0;  // skip packets with no sub-step left this round
-            for (std::size_t i = first; i < first + count; ++i)
-                need = std::max(need, plan.info[i * kPoolInfoStride]);
-            if (need <= round * k) continue;
+            if (!substeps_after(plan, first, count, round * k)) continue;
             for (Slot<Real>& s : slots)  // the packet may still be in flight from last round
                 if (s.packet == pk) drain(s, pool);
             Slot<Real>& s = slots[next++ % slots.size()];
@@ -884,16 +891,16 @@ PoolAdvanceReport OpenClEngine<Real>::advance(ParticlePool<Real>& pool, double d
         l.source_J += source_in;
         // The operator is conservative (interior fluxes cancel, kernels/ibd_kernel.h), so the
         // heat that came through the boundary is the change of stored heat minus the sources.
-        l.boundary_J += pool.energy(i) - e0[i] - source_in;
+        const double e1 = pool.energy(i);
+        l.boundary_J += e1 - e0[i] - source_in;
         rep.particle_substeps += nsub;
+        // A non-finite cell makes the stored heat non-finite: the first such particle.
+        if (rep.bad_particle < 0 && !std::isfinite(e1)) rep.bad_particle = static_cast<long>(i);
     }
     rep.max_substeps = plan.max_substeps;
     rep.cell_updates = static_cast<double>(plan.sweeps) * static_cast<double>(pool.cells());
     rep.bytes_host_device = m.bytes;
     rep.bytes_tables = m.table_bytes;
-    rep.bad_particle = -1;  // a non-finite cell makes the stored heat non-finite
-    for (std::size_t i = 0; i < pool.size() && rep.bad_particle < 0; ++i)
-        if (!pool.on_host(i) && !std::isfinite(pool.energy(i))) rep.bad_particle = static_cast<long>(i);
     if (rep.bad_particle >= 0) {
         rep.ok = false;
         rep.message = "non-finite temperature in particle " + std::to_string(rep.bad_particle);
