@@ -429,23 +429,17 @@ void FixIbdSuperquadric::thermal_step() {
     timing_.end();
     book_generated_heat(generated_before);
     timing_.begin(ibd::lig::kStatistics);
-    refresh_columns();
+    // A skipped particle's field, sources and boundary are as they were: its columns stand. Fields
+    // an engine holds give theirs from the summaries it brought down (ParticlePool::hold_on_device).
+#pragma omp parallel for schedule(dynamic, 16) if (n >= 64)
+    for (int i = 0; i < n; ++i)
+        if (restat_[i]) refresh_stats(i);
     timing_.end();
     timing_.begin(ibd::lig::kCommunication);
     check_runaway();
     comm->forward_comm_fix(this);
     if (fix_temp_) fix_temp_->do_forward_comm();
     timing_.end();
-}
-
-// The per-atom columns at the end of a thermal step. A skipped particle's field, sources and
-// boundary are as they were: its columns stand. Fields an engine holds on its device give their
-// statistics from the summaries it brought down (docs/opencl.md "Fields on the device").
-void FixIbdSuperquadric::refresh_columns() {
-    const int n = atom->nlocal;
-#pragma omp parallel for schedule(dynamic, 16) if (n >= 64)
-    for (int i = 0; i < n; ++i)
-        if (restat_[i]) refresh_stats(i);
 }
 
 // Heat generated inside (heat_generation) goes into f_ID[12] with heatSource's, as the solvers
@@ -537,9 +531,9 @@ void FixIbdSuperquadric::advance_on_engine(ibd::PoolEngine<Real>& engine, double
 // What the host fetched from fields and summaries a device holds (ParticlePool::hold_on_device)
 // counts as traffic too.
 void FixIbdSuperquadric::count_fetched_bytes() {
-    const double fetched = pools_->fetched_bytes();
-    engine_traffic_.bytes += fetched - engine_traffic_.fetched_seen;
-    engine_traffic_.fetched_bytes += fetched - engine_traffic_.fetched_seen;
+    const double fetched = pools_->fetched_bytes(), since = fetched - engine_traffic_.fetched_seen;
+    engine_traffic_.bytes += since;
+    engine_traffic_.fetched_bytes += since;
     engine_traffic_.fetched_seen = fetched;
 }
 

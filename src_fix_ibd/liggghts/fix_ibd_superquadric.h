@@ -132,7 +132,6 @@ private:
     // The global vector, summed over ranks once per step and state (ledger_totals.hpp).
     const std::vector<double>& global_vector();
     void refresh_stats(int i);
-    void refresh_columns();
     void fold_tallies();
     void retire(int j);
     void write_vtk();

@@ -57,13 +57,7 @@ std::size_t ParticlePool<Real>::add(double scale, const Material& material,
     owner_.push_back(owner);
     on_host_.push_back(0);
     written_.push_back(write_epoch_);
-    held_.push_back(0);
-    summary_.emplace_back();
-    summary_valid_.push_back(0);
-    uniform_.push_back(1);  // the zero field
-    uniform_value_.push_back(Real(0));
-    requested_.emplace_back();
-    gathered_.emplace_back();
+    state_.emplace_back();
     set_patch_values(i, values);  // also computes the limits
     return i;
 }
@@ -73,20 +67,16 @@ template <class Real> std::size_t ParticlePool<Real>::remove(std::size_t i) {
     release(i);  // its field goes: not fetched
     if (i != last && held(last)) {  // moved on the device: the slot is held as `last` was
         device_->move_field(last, i);
-        held_[i] = 1;
+        state_[i] = std::move(state_[last]);  // held, with its summary and cells
+        state_[i].uniform = false;
         ++held_count_;
-        summary_[i] = summary_[last];
-        summary_valid_[i] = summary_valid_[last];
-        gathered_[i] = std::move(gathered_[last]);
-        requested_[i] = std::move(requested_[last]);
         written_[i] = written_[last];
-        uniform_[i] = 0;
         release(last);
     } else if (i != last) {
         const Real* from = field_.data() + last * cells_;
         std::copy(from, from + cells_, overwrite(i));
-        summary_[i] = summary_[last];  // the same field
-        summary_valid_[i] = summary_valid_[last];
+        state_[i].summary = state_[last].summary;  // the same field
+        state_[i].summary_valid = state_[last].summary_valid;
     }
     if (i != last) {
         const std::size_t ps = patch_count() * IBD_PATCH_STRIDE;
@@ -115,13 +105,7 @@ template <class Real> std::size_t ParticlePool<Real>::remove(std::size_t i) {
     owner_.pop_back();
     on_host_.pop_back();
     written_.pop_back();
-    held_.pop_back();
-    summary_.pop_back();
-    summary_valid_.pop_back();
-    uniform_.pop_back();
-    uniform_value_.pop_back();
-    requested_.pop_back();
-    gathered_.pop_back();
+    state_.pop_back();
     return last;
 }
 
@@ -188,8 +172,8 @@ template <class Real> OperatorView<Real> ParticlePool<Real>::view(std::size_t i)
 template <class Real> void ParticlePool<Real>::fill(std::size_t i, double t0) {
     Real* t = overwrite(i);
     std::fill(t, t + cells_, static_cast<Real>(t0));
-    uniform_[i] = 1;
-    uniform_value_[i] = static_cast<Real>(t0);
+    state_[i].uniform = true;
+    state_[i].uniform_value = static_cast<Real>(t0);
     restart_ledger(i);
 }
 
@@ -239,16 +223,17 @@ void ParticlePool<Real>::hold_on_device(const std::shared_ptr<DeviceFields<Real>
     if (device_ && device_ != device) fetch_all();  // held by another device
     device_ = device;
     copy_fetches_.owner = this;
-    if (!held_[i]) ++held_count_;
-    held_[i] = 1;
-    summary_[i] = s;
-    summary_valid_[i] = 1;
-    gathered_[i].clear();  // cells of the field before
+    SlotState& st = state_[i];
+    if (!st.held) ++held_count_;
+    st.held = true;
+    st.summary = s;
+    st.summary_valid = true;
+    st.gathered.clear();  // cells of the field before
 }
 
 template <class Real>
 void ParticlePool<Real>::request_cells(std::size_t i, const std::vector<std::size_t>& cells) const {
-    if (held(i)) requested_[i].insert(requested_[i].end(), cells.begin(), cells.end());
+    if (held(i)) state_[i].requested.insert(state_[i].requested.end(), cells.begin(), cells.end());
 }
 
 template <class Real> void ParticlePool<Real>::gather_requested() const {
@@ -256,7 +241,7 @@ template <class Real> void ParticlePool<Real>::gather_requested() const {
     std::lock_guard<std::mutex> lock(*fetch_lock_.m);
     std::vector<std::size_t> index;
     for (std::size_t i = 0; i < size(); ++i) {
-        std::vector<std::size_t>& r = requested_[i];
+        std::vector<std::size_t>& r = state_[i].requested;
         std::sort(r.begin(), r.end());
         r.erase(std::unique(r.begin(), r.end()), r.end());
         if (!held(i)) r.clear();
@@ -267,14 +252,14 @@ template <class Real> void ParticlePool<Real>::gather_requested() const {
     fetched_bytes_ += device_->gather_cells(index, values.data());
     std::size_t k = 0;
     for (std::size_t i = 0; i < size(); ++i) {
-        for (const std::size_t c : requested_[i]) gathered_[i].push_back({c, values[k++]});
-        requested_[i].clear();
+        for (const std::size_t c : state_[i].requested) state_[i].gathered.push_back({c, values[k++]});
+        state_[i].requested.clear();
     }
 }
 
 template <class Real> Real ParticlePool<Real>::cell_value(std::size_t i, std::size_t cell) const {
     if (held(i))
-        for (const auto& [c, v] : gathered_[i])
+        for (const auto& [c, v] : state_[i].gathered)
             if (c == cell) return v;
     return field(i)[cell];  // fetches a held field not gathered
 }

@@ -167,8 +167,7 @@ public:
     Real* data() {
         fetch_all();
         std::fill(written_.begin(), written_.end(), write_epoch_);
-        std::fill(summary_valid_.begin(), summary_valid_.end(), 0);
-        std::fill(uniform_.begin(), uniform_.end(), 0);
+        for (SlotState& s : state_) s.summary_valid = s.uniform = false;
         return field_.data();
     }
     const Real* data() const {
@@ -187,10 +186,12 @@ public:
     // A slot held by another device is fetched before `device` takes the pool.
     void hold_on_device(const std::shared_ptr<DeviceFields<Real>>& device, std::size_t i,
                         const FieldSummary& summary);
-    bool held(std::size_t i) const { return held_count_ > 0 && held_[i] != 0; }
+    bool held(std::size_t i) const { return held_count_ > 0 && state_[i].held; }
     std::size_t held_count() const { return held_count_; }
     // The summary of the field as it is now (set by hold_on_device), or null once it changed.
-    const FieldSummary* summary(std::size_t i) const { return summary_valid_[i] ? &summary_[i] : nullptr; }
+    const FieldSummary* summary(std::size_t i) const {
+        return state_[i].summary_valid ? &state_[i].summary : nullptr;
+    }
     void fetch_all() const;  // every held field to the host
     // Cells of a held field the host is about to read (a contact patch's probe cells): requested
     // per slot (thread-safe for distinct slots), brought down in one batch per pool by
@@ -215,9 +216,9 @@ public:
     // cells. Taking clears it (after an engine steps the slot the field is no longer that value;
     // another engine then uploads the cells).
     bool take_uniform(std::size_t i, Real& value) {
-        value = uniform_value_[i];
-        const bool uniform = uniform_[i] != 0;
-        uniform_[i] = 0;
+        value = state_[i].uniform_value;
+        const bool uniform = state_[i].uniform;
+        state_[i].uniform = false;
         return uniform;
     }
     std::uint64_t next_write_epoch() { return ++write_epoch_; }
@@ -283,8 +284,7 @@ private:
     Real* overwrite(std::size_t i) {
         release(i);
         written_[i] = write_epoch_;
-        summary_valid_[i] = 0;
-        uniform_[i] = 0;
+        state_[i].summary_valid = state_[i].uniform = false;
         return field_.data() + i * cells_;
     }
     void fetch(std::size_t i) const {
@@ -293,9 +293,9 @@ private:
     void fetch_held(std::size_t i) const;
     void release(std::size_t i) const {  // the host copy is current (or about to be overwritten)
         if (!held(i)) return;
-        held_[i] = 0;
-        gathered_[i].clear();
-        requested_[i].clear();
+        state_[i].held = false;
+        state_[i].gathered.clear();
+        state_[i].requested.clear();
         if (--held_count_ > 0) return;
         device_.reset();
         copy_fetches_.owner = nullptr;
@@ -349,16 +349,22 @@ private:
     std::vector<std::size_t*> owner_;  // add's `owner` (may be null)
     std::vector<char> on_host_;
     // Device holds (hold_on_device); mutable: a read of a held field fetches it.
-    mutable std::vector<char> held_;
+    // Per slot: whether a device holds its field, the summary of the field as it is, the fill it
+    // was last written with, and cells requested from / gathered off a held field. Mutable: a read
+    // of a held field fetches it.
+    struct SlotState {
+        bool held = false;
+        bool summary_valid = false;
+        FieldSummary summary;
+        bool uniform = true;  // take_uniform (a new slot is the zero field)
+        Real uniform_value = 0;
+        std::vector<std::size_t> requested;                   // request_cells
+        std::vector<std::pair<std::size_t, Real>> gathered;   // cell, value
+    };
+    mutable std::vector<SlotState> state_;
     mutable std::size_t held_count_ = 0;
     mutable std::shared_ptr<DeviceFields<Real>> device_;
-    mutable std::vector<FieldSummary> summary_;
-    mutable std::vector<char> summary_valid_;
     mutable double fetched_bytes_ = 0;
-    mutable std::vector<std::vector<std::size_t>> requested_;                // request_cells
-    mutable std::vector<std::vector<std::pair<std::size_t, Real>>> gathered_;  // cell, value
-    std::vector<char> uniform_;        // take_uniform
-    std::vector<Real> uniform_value_;
     double volume_sum_ = 0;  // sum of the unit-shape cell volumes, in field_stats' order
     struct FetchLock {  // one fetch at a time (threads of the fix); copies get their own
         std::unique_ptr<std::mutex> m = std::make_unique<std::mutex>();
